@@ -1,0 +1,126 @@
+//! Contact between two convex gauge bodies (SQ–SQ, sphere–SQ, MS sub-sphere–SQ): the midway
+//! point, then the overlap along the normal through it.
+
+use super::convex::ConvexGauge;
+use super::curvature::CurvatureRule;
+use super::line_surface::line_surface_distance;
+use super::midway::{lambda_guess, solve_midway, MidwaySettings};
+use super::ContactGeometry;
+use crate::math::{Mat3, Vec3};
+
+/// The previous step's midway point in A's body frame, and λ.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WarmStart {
+    pub x_body_a: Vec3,
+    pub lambda: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ConvexContact {
+    pub geometry: Option<ContactGeometry>,
+    pub iterations: u32,
+    pub converged: bool,
+    /// The solve did not converge; a safe approximate geometry (or none) was used.
+    pub fallback: bool,
+    pub warm: WarmStart,
+}
+
+/// Sphere-like first guess: midway between the points where the line of centres leaves A and
+/// enters B.
+fn centre_line_guess<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(a: &A, b: &B) -> Vec3 {
+    let d = b.centre() - a.centre();
+    let dn = d.norm();
+    let u = if dn > 0.0 { d / dn } else { Vec3::x() };
+    let (ta, _) = line_surface_distance(a, &a.centre(), &u);
+    let (tb, _) = line_surface_distance(b, &b.centre(), &(-u));
+    0.5 * ((a.centre() + u * ta) + (b.centre() - u * tb))
+}
+
+/// `frame_a` = (position, rotation body→world) of A, used to store and restore the warm start.
+#[allow(clippy::too_many_arguments)]
+pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    frame_a: (&Vec3, &Mat3),
+    warm: Option<&WarmStart>,
+    settings: &MidwaySettings,
+    rule: &CurvatureRule,
+    r_eq_a: f64,
+    r_eq_b: f64,
+) -> ConvexContact {
+    let (pa, ra) = frame_a;
+    let cold_x = centre_line_guess(a, b);
+    let merit = |x: &Vec3, lam: f64| -> f64 {
+        let (fa, ga) = a.value_grad(x);
+        let (fb, gb) = b.value_grad(x);
+        let l = a.length_scale().min(b.length_scale());
+        ((ga + gb * lam) * l).norm_squared() + (fa - fb).powi(2)
+    };
+    let cold_lam = {
+        let (_, ga) = a.value_grad(&cold_x);
+        let (_, gb) = b.value_grad(&cold_x);
+        lambda_guess(&ga, &gb)
+    };
+    let mut starts: [(Vec3, f64); 2] = [(cold_x, cold_lam), (cold_x, cold_lam)];
+    let mut n_starts = 1;
+    if let Some(w) = warm {
+        let wx = pa + ra * w.x_body_a;
+        if wx.iter().all(|v| v.is_finite()) && w.lambda > 0.0 {
+            if merit(&wx, w.lambda) <= merit(&cold_x, cold_lam) {
+                starts = [(wx, w.lambda), (cold_x, cold_lam)];
+            } else {
+                starts = [(cold_x, cold_lam), (wx, w.lambda)];
+            }
+            n_starts = 2;
+        }
+    }
+    let mut total_it = 0;
+    let mut sol = solve_midway(a, b, starts[0].0, starts[0].1, settings);
+    total_it += sol.iterations;
+    if !sol.converged && n_starts == 2 {
+        let s2 = solve_midway(a, b, starts[1].0, starts[1].1, settings);
+        total_it += s2.iterations;
+        if s2.converged || s2.residual < sol.residual {
+            sol = s2;
+        }
+    }
+    let warm_out = WarmStart { x_body_a: ra.tr_mul(&(sol.x - pa)), lambda: sol.lambda };
+    let f = sol.f_a.max(sol.f_b);
+    let mut out = ConvexContact {
+        geometry: None,
+        iterations: total_it,
+        converged: sol.converged,
+        fallback: !sol.converged,
+        warm: warm_out,
+    };
+    if !(f < 0.0) {
+        return out;
+    }
+    let (_, ga) = a.value_grad(&sol.x);
+    let (_, gb) = b.value_grad(&sol.x);
+    let (na, nb) = (ga.normalize(), gb.normalize());
+    let mut n = if sol.converged { na } else { (na - nb).normalize() };
+    if !n.iter().all(|v| v.is_finite()) {
+        // Degenerate gradients (a point at a centre): fall back to the line of centres.
+        let d = b.centre() - a.centre();
+        n = if d.norm() > 0.0 { d.normalize() } else { Vec3::z() };
+        out.fallback = true;
+    }
+    let (ta, _) = line_surface_distance(a, &sol.x, &n);
+    let (tb, _) = line_surface_distance(b, &sol.x, &(-n));
+    let xa = sol.x + n * ta;
+    let xb = sol.x - n * tb;
+    let geom = ContactGeometry {
+        point: 0.5 * (xa + xb),
+        normal: n,
+        overlap: ta + tb,
+        radius_a: a.contact_radius(&xa, rule, r_eq_a),
+        radius_b: b.contact_radius(&xb, rule, r_eq_b),
+    };
+    if geom.is_finite() && geom.overlap > 0.0 {
+        out.geometry = Some(geom);
+    } else {
+        out.fallback = true;
+    }
+    out
+}

@@ -1,0 +1,42 @@
+use super::convex::ConvexGauge;
+use crate::math::Vec3;
+
+/// Distance t ≥ 0 along the unit direction `d` from an interior point `x0` (F(x0) ≤ 0) to the
+/// surface F = 0. F restricted to the line is convex and F(x0) ≤ 0, so the root is unique; it is
+/// found by Newton's method safeguarded by bisection on a bracket [0, |x0 − c| + R_bound].
+/// Returns the distance and the iteration count.
+pub fn line_surface_distance<B: ConvexGauge + ?Sized>(body: &B, x0: &Vec3, d: &Vec3) -> (f64, u32) {
+    let (f0, g0) = body.value_grad(x0);
+    if f0 >= 0.0 {
+        return (0.0, 0);
+    }
+    let mut lo = 0.0;
+    let mut hi = (x0 - body.centre()).norm() + body.bounding_radius();
+    let scale = body.length_scale();
+    let tol = 1e-14 * scale;
+    let slope0 = g0.dot(d);
+    let mut t = if slope0 > 0.0 { (-f0 / slope0).min(hi) } else { 0.5 * hi };
+    let mut it = 0;
+    while it < 100 {
+        it += 1;
+        let (f, g) = body.value_grad(&(x0 + d * t));
+        if f.abs() < 1e-15 {
+            return (t, it);
+        }
+        if f < 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        let slope = g.dot(d);
+        let mut next = if slope > 0.0 { t - f / slope } else { f64::NAN };
+        if !(next > lo && next < hi) || !next.is_finite() {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - t).abs() < tol || hi - lo < tol {
+            return (next, it);
+        }
+        t = next;
+    }
+    (t, it)
+}

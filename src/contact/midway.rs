@@ -1,0 +1,191 @@
+//! The midway-point Newton solve between two convex bodies A and B (Podlozhnyuk et al. 2017):
+//!
+//!     ∇F_A(X) + λ ∇F_B(X) = 0,   F_A(X) − F_B(X) = 0,   λ = μ² > 0.
+//!
+//! With convex gauges the solution is the minimiser of max(F_A, F_B): it exists and is unique
+//! for strictly convex bodies, and max(F_A, F_B) < 0 there iff the bodies overlap.
+//!
+//! Robustness: the system is scaled (X by the smaller body's length scale L, R1 by L); each
+//! Newton step is limited to half a length scale and accepted only if it reduces the merit
+//! ½|R|² (backtracking); a singular or unhelpful Newton step is replaced by a Levenberg–
+//! Marquardt (Tikhonov-regularised) step with growing damping. The iteration count is bounded.
+
+use super::convex::ConvexGauge;
+use crate::math::{Matrix4, Vec3, Vector4};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MidwaySettings {
+    /// Convergence when |L(∇F_A + λ∇F_B)| ≤ tol and |F_A − F_B| ≤ tol.
+    pub tolerance: f64,
+    pub max_iterations: u32,
+}
+
+impl Default for MidwaySettings {
+    fn default() -> Self {
+        MidwaySettings { tolerance: 1e-10, max_iterations: 60 }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct MidwaySolution {
+    pub x: Vec3,
+    pub lambda: f64,
+    pub iterations: u32,
+    pub converged: bool,
+    /// max-norm of the scaled residual at `x`.
+    pub residual: f64,
+    /// F_A(x) and F_B(x).
+    pub f_a: f64,
+    pub f_b: f64,
+}
+
+struct Eval {
+    r: Vector4<f64>,
+    merit: f64,
+    fa: f64,
+    fb: f64,
+    ga: Vec3,
+    gb: Vec3,
+}
+
+#[inline]
+fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    x: &Vec3,
+    lam: f64,
+    l: f64,
+) -> Eval {
+    let (fa, ga) = a.value_grad(x);
+    let (fb, gb) = b.value_grad(x);
+    let r1 = (ga + gb * lam) * l;
+    let r = Vector4::new(r1.x, r1.y, r1.z, fa - fb);
+    Eval { merit: 0.5 * r.norm_squared(), r, fa, fb, ga, gb }
+}
+
+/// λ that best makes ∇F_A + λ∇F_B vanish at a point (least squares, kept positive).
+#[inline]
+pub fn lambda_guess(ga: &Vec3, gb: &Vec3) -> f64 {
+    let gg = gb.norm_squared();
+    let lam = if gg > 0.0 { -ga.dot(gb) / gg } else { 1.0 };
+    if lam.is_finite() && lam > 1e-6 {
+        lam
+    } else {
+        (ga.norm() / gb.norm().max(1e-300)).clamp(1e-6, 1e6)
+    }
+}
+
+/// Solve from the start point `(x, λ)`.
+pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    x_start: Vec3,
+    lambda_start: f64,
+    s: &MidwaySettings,
+) -> MidwaySolution {
+    let l = a.length_scale().min(b.length_scale());
+    let mut x = x_start;
+    let mut lam = lambda_start.max(1e-8);
+    let mut e = evaluate(a, b, &x, lam, l);
+    let mut it = 0;
+    let mut converged = false;
+    while it < s.max_iterations {
+        if e.r.amax() <= s.tolerance {
+            converged = true;
+            break;
+        }
+        it += 1;
+        // Jacobian in the scaled unknowns (X / L, λ).
+        let (_, _, ha) = a.eval(&x);
+        let (_, _, hb) = b.eval(&x);
+        let h = (ha + hb * lam) * (l * l);
+        let gbl = e.gb * l;
+        let dg = (e.ga - e.gb) * l;
+        let mut j = Matrix4::zeros();
+        for r in 0..3 {
+            for c in 0..3 {
+                j[(r, c)] = h[(r, c)];
+            }
+            j[(r, 3)] = gbl[r];
+            j[(3, r)] = dg[r];
+        }
+        let rhs = -e.r;
+        let mut accepted = false;
+        if let Some(step) = j.lu().solve(&rhs) {
+            if step.iter().all(|v| v.is_finite()) {
+                if let Some(ne) = line_search(a, b, &x, lam, l, &step, &e) {
+                    (x, lam, e) = ne;
+                    accepted = true;
+                }
+            }
+        }
+        if !accepted {
+            // Levenberg–Marquardt: (JᵀJ + ν D) Δ = −Jᵀ R with growing ν.
+            let jtj = j.transpose() * j;
+            let jtr = j.transpose() * rhs;
+            let scale = jtj.diagonal().amax().max(1e-300);
+            let mut nu = 1e-6 * scale;
+            for _ in 0..8 {
+                let mut m = jtj;
+                for k in 0..4 {
+                    m[(k, k)] += nu;
+                }
+                if let Some(step) = m.cholesky().map(|c| c.solve(&jtr)) {
+                    if let Some(ne) = line_search(a, b, &x, lam, l, &step, &e) {
+                        (x, lam, e) = ne;
+                        accepted = true;
+                        break;
+                    }
+                }
+                nu *= 100.0;
+            }
+        }
+        if !accepted {
+            break; // stalled: report not converged at the best point found
+        }
+    }
+    if !converged && e.r.amax() <= s.tolerance {
+        converged = true;
+    }
+    MidwaySolution {
+        x,
+        lambda: lam,
+        iterations: it,
+        converged,
+        residual: e.r.amax(),
+        f_a: e.fa,
+        f_b: e.fb,
+    }
+}
+
+/// Backtracking on the merit with the step limited to half a length scale and λ kept positive.
+#[inline]
+fn line_search<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    x: &Vec3,
+    lam: f64,
+    l: f64,
+    step: &Vector4<f64>,
+    e: &Eval,
+) -> Option<(Vec3, f64, Eval)> {
+    let dx = Vec3::new(step[0], step[1], step[2]);
+    let mut alpha: f64 = 1.0;
+    let dxn = dx.norm();
+    if dxn > 0.5 {
+        alpha = 0.5 / dxn;
+    }
+    if lam + alpha * step[3] <= 0.0 {
+        alpha = alpha.min(0.5 * lam / (-step[3]));
+    }
+    for _ in 0..12 {
+        let xn = x + dx * (alpha * l);
+        let ln = lam + alpha * step[3];
+        let ne = evaluate(a, b, &xn, ln, l);
+        if ne.merit.is_finite() && ne.merit < e.merit * (1.0 - 1e-4 * alpha) {
+            return Some((xn, ln, ne));
+        }
+        alpha *= 0.5;
+    }
+    None
+}

@@ -1,0 +1,53 @@
+//! Narrow-phase contact geometry.
+//!
+//! One shape pair per file. All functions return a [`ContactGeometry`] (or `None` when the
+//! bodies are apart) in the world frame, with the normal pointing from body A to body B.
+
+mod contact_ball_ball;
+mod contact_ball_plane;
+mod contact_convex_convex;
+mod contact_sq_plane;
+mod convex;
+mod curvature;
+mod line_surface;
+mod midway;
+
+pub use contact_ball_ball::contact_ball_ball;
+pub use contact_ball_plane::contact_ball_plane;
+pub use contact_convex_convex::{contact_convex_convex, ConvexContact, WarmStart};
+pub use contact_sq_plane::contact_sq_plane;
+pub use convex::{BallPose, ConvexGauge, SqPose};
+pub use curvature::{CurvatureMode, CurvatureRule};
+pub use line_surface::line_surface_distance;
+pub use midway::{solve_midway, MidwaySettings, MidwaySolution};
+
+use crate::math::Vec3;
+
+/// Geometry of one contact, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactGeometry {
+    /// Contact point: midway between the two surface points on the normal line.
+    pub point: Vec3,
+    /// Unit normal from A to B.
+    pub normal: Vec3,
+    /// Overlap depth (> 0 in contact).
+    pub overlap: f64,
+    /// Radii of curvature at the contact used by the force law (∞ for a flat wall).
+    pub radius_a: f64,
+    pub radius_b: f64,
+}
+
+impl ContactGeometry {
+    /// R* with 1/R* = 1/R_a + 1/R_b.
+    #[inline]
+    pub fn effective_radius(&self) -> f64 {
+        crate::force::reduced(self.radius_a, self.radius_b)
+    }
+    pub fn is_finite(&self) -> bool {
+        self.point.iter().all(|x| x.is_finite())
+            && self.normal.iter().all(|x| x.is_finite())
+            && self.overlap.is_finite()
+            && !self.radius_a.is_nan()
+            && !self.radius_b.is_nan()
+    }
+}

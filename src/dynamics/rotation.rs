@@ -1,0 +1,51 @@
+use crate::math::{Quat, Unit, Vec3};
+
+/// Per-particle degree-of-freedom locks: translation along each world axis, and all rotation.
+/// A locked component keeps its current (prescribed) velocity.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DofLocks(pub u8);
+
+impl DofLocks {
+    pub const X: u8 = 1;
+    pub const Y: u8 = 2;
+    pub const Z: u8 = 4;
+    pub const ROT: u8 = 8;
+    pub const ALL: u8 = 15;
+    #[inline]
+    pub fn translation(&self, axis: usize) -> bool {
+        self.0 & (1 << axis) != 0
+    }
+    #[inline]
+    pub fn rotation(&self) -> bool {
+        self.0 & Self::ROT != 0
+    }
+}
+
+/// Advance the orientation `q` (body→world) of a free rigid body with body-frame principal
+/// moments `inertia` and world angular momentum `l_world` over `h`. Returns the new
+/// orientation; `l_world` is unchanged by construction.
+pub fn free_rotation(q: &Quat, inertia: &Vec3, l_world: &Vec3, h: f64) -> Quat {
+    let iso = (inertia.x - inertia.y).abs() <= 1e-12 * inertia.x
+        && (inertia.y - inertia.z).abs() <= 1e-12 * inertia.x;
+    if iso {
+        // Isotropic body: ω = L / I is constant; exact rotation.
+        let w = l_world / inertia.x;
+        return Quat::from_scaled_axis(w * h) * q;
+    }
+    let mut q = *q;
+    let mut lb = q.inverse_transform_vector(l_world);
+    let seq: [(usize, f64); 5] = [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)];
+    for (axis, frac) in seq {
+        let theta = lb[axis] / inertia[axis] * h * frac;
+        let ax = match axis {
+            0 => Vec3::x_axis(),
+            1 => Vec3::y_axis(),
+            _ => Vec3::z_axis(),
+        };
+        let r = Quat::from_axis_angle(&ax, theta);
+        // The body turns by +θ about its own axis; its body-frame L turns by −θ.
+        q *= r;
+        lb = r.inverse_transform_vector(&lb);
+    }
+    Unit::new_normalize(q.into_inner())
+}

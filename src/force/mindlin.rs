@@ -1,0 +1,48 @@
+use crate::material::PairParams;
+use crate::math::Vec3;
+
+/// Rotate a tangential spring into the plane normal to `n`, keeping its length.
+#[inline]
+pub fn rotate_history(history: &Vec3, n: &Vec3) -> Vec3 {
+    let len = history.norm();
+    if len == 0.0 {
+        return *history;
+    }
+    let proj = history - n * n.dot(history);
+    let pl = proj.norm();
+    if pl <= 1e-300 {
+        Vec3::zeros()
+    } else {
+        proj * (len / pl)
+    }
+}
+
+/// Mindlin–Deresiewicz tangential spring with history (LIGGGHTS `tangential history`):
+/// k_t = 8 G* sqrt(R* δ), S_t = k_t, γ_t = −2 sqrt(5/6) β sqrt(S_t m*),
+/// F_t = −k_t ξ − γ_t v_t capped at μ |F_n|; when capped the spring is rescaled so that it
+/// reproduces the capped force. `history` (ξ) must already lie in the tangent plane; it is
+/// advanced by v_t dt here. Returns the tangential force on body B.
+#[inline]
+pub fn mindlin_tangential(
+    p: &PairParams,
+    sqrt_rd: f64,
+    m_eff: f64,
+    v_t: &Vec3,
+    fn_abs: f64,
+    dt: f64,
+    history: &mut Vec3,
+) -> Vec3 {
+    let k_t = 8.0 * p.g_eff * sqrt_rd;
+    let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * p.beta * (k_t * m_eff).sqrt();
+    *history += v_t * dt;
+    let mut f = -k_t * *history - gamma_t * v_t;
+    let cap = p.friction * fn_abs;
+    let fm = f.norm();
+    if fm > cap {
+        f *= cap / fm;
+        if k_t > 0.0 {
+            *history = -(f + gamma_t * v_t) / k_t;
+        }
+    }
+    f
+}

@@ -1,0 +1,168 @@
+//! The superquadric's scaled shape function ("gauge").
+//!
+//! Instead of f = (|x/a|^n2 + |y/b|^n2)^(n1/n2) + |z/c|^n1 − 1, whose powers overflow for large
+//! exponents, the engine works with the gauge g = f_+^(1/n1) − 1 where f_+ = f + 1, i.e.
+//! g(p) = ‖(‖(u, v)‖_n2, w)‖_n1 − 1 with u = |x|/a, v = |y/b|, w = |z|/c. Both vanish on the same
+//! surface and share the sign. g is convex and positively homogeneous of degree 1 (plus the −1),
+//! and is evaluated here as nested p-norms with the largest argument factored out, so every power
+//! is taken of a ratio in [0, 1]: nothing over- or underflows for any exponent.
+
+use crate::math::{Mat3, Power, Vec3};
+
+/// Value, gradient and Hessian of the gauge in the body frame.
+#[derive(Clone, Copy, Debug)]
+pub struct GaugeEval {
+    /// g(p) = ‖p‖_SQ − 1 (negative inside).
+    pub value: f64,
+    pub grad: Vec3,
+    pub hess: Mat3,
+}
+
+/// Exponent data of one nesting level of the gauge.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Level {
+    pub n: f64,
+    /// t ↦ t^n
+    pub p_n: Power,
+    /// t ↦ t^(n−1)
+    pub p_n1: Power,
+    /// t ↦ t^(n−2)
+    pub p_n2: Power,
+    /// s ↦ s^(1/n), s ∈ [1, 2]
+    pub inv_n: f64,
+}
+
+impl Level {
+    pub fn new(n: f64) -> Self {
+        Level {
+            n,
+            p_n: Power::new(n),
+            p_n1: Power::new(n - 1.0),
+            p_n2: Power::new(n - 2.0),
+            inv_n: 1.0 / n,
+        }
+    }
+    #[inline]
+    fn root(&self, s: f64) -> f64 {
+        if self.n == 2.0 {
+            s.sqrt()
+        } else {
+            s.powf(self.inv_n)
+        }
+    }
+}
+
+/// h = ‖(t1, t2)‖_n with d_i = ∂h/∂t_i = (t_i/h)^(n−1) and e_i = (t_i/h)^(n−2).
+#[derive(Clone, Copy, Debug, Default)]
+struct Norm2 {
+    h: f64,
+    d1: f64,
+    d2: f64,
+    e1: f64,
+    e2: f64,
+}
+
+#[inline]
+fn norm2(t1: f64, t2: f64, lv: &Level) -> Norm2 {
+    let m = t1.max(t2);
+    if m <= 0.0 {
+        return Norm2::default();
+    }
+    let (r1, r2) = (t1 / m, t2 / m);
+    let s = lv.p_n.pow(r1) + lv.p_n.pow(r2);
+    let root = lv.root(s);
+    let h = m * root;
+    let (q1, q2) = (r1 / root, r2 / root);
+    Norm2 {
+        h,
+        d1: lv.p_n1.pow(q1),
+        d2: lv.p_n1.pow(q2),
+        e1: lv.p_n2.pow(q1),
+        e2: lv.p_n2.pow(q2),
+    }
+}
+
+/// Value only (cheap path for line searches).
+#[inline]
+pub(crate) fn gauge_value(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> f64 {
+    let u = p.x.abs() * inv_half.x;
+    let v = p.y.abs() * inv_half.y;
+    let w = p.z.abs() * inv_half.z;
+    let q = norm2(u, v, l2).h;
+    norm2(q, w, l1).h - 1.0
+}
+
+/// Value and gradient.
+#[inline]
+pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (f64, Vec3) {
+    let u = p.x.abs() * inv_half.x;
+    let v = p.y.abs() * inv_half.y;
+    let w = p.z.abs() * inv_half.z;
+    let nq = norm2(u, v, l2);
+    let ng = norm2(nq.h, w, l1);
+    let gu = ng.d1 * nq.d1;
+    let gv = ng.d1 * nq.d2;
+    let gw = ng.d2;
+    let grad = Vec3::new(
+        p.x.signum() * gu * inv_half.x,
+        p.y.signum() * gv * inv_half.y,
+        p.z.signum() * gw * inv_half.z,
+    );
+    (ng.h - 1.0, grad)
+}
+
+/// Value, gradient and Hessian together (one pass).
+pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> GaugeEval {
+    let mut u = p.x.abs() * inv_half.x;
+    let mut v = p.y.abs() * inv_half.y;
+    let w = p.z.abs() * inv_half.z;
+    let scale = u.max(v).max(w);
+    if scale <= 0.0 {
+        // The centre: the gauge is not differentiable there; return a safe value.
+        return GaugeEval { value: -1.0, grad: Vec3::zeros(), hess: Mat3::zeros() };
+    }
+    // On the z axis the xy-level Hessian is a 0/0 limit; evaluate it along a diagonal instead
+    // (exact for n2 = 2, and a measure-zero set otherwise).
+    let tiny = 1e-13 * scale;
+    if u.max(v) < tiny {
+        u = tiny;
+        v = tiny;
+    }
+    let nq = norm2(u, v, l2);
+    let ng = norm2(nq.h, w, l1);
+    let (q, g) = (nq.h, ng.h);
+    let (qu, qv) = (nq.d1, nq.d2);
+    let (gq, gw) = (ng.d1, ng.d2);
+    let c1 = (l1.n - 1.0) / g;
+    let c2 = (l2.n - 1.0) / q;
+    let g_qq = c1 * (ng.e1 - gq * gq);
+    let g_ww = c1 * (ng.e2 - gw * gw);
+    let g_qw = -c1 * gq * gw;
+    let q_uu = c2 * (nq.e1 - qu * qu);
+    let q_vv = c2 * (nq.e2 - qv * qv);
+    let q_uv = -c2 * qu * qv;
+    let h_uu = g_qq * qu * qu + gq * q_uu;
+    let h_vv = g_qq * qv * qv + gq * q_vv;
+    let h_uv = g_qq * qu * qv + gq * q_uv;
+    let h_uw = g_qw * qu;
+    let h_vw = g_qw * qv;
+    let h_ww = g_ww;
+    let s = Vec3::new(
+        p.x.signum() * inv_half.x,
+        p.y.signum() * inv_half.y,
+        p.z.signum() * inv_half.z,
+    );
+    let grad = Vec3::new(s.x * gq * qu, s.y * gq * qv, s.z * gw);
+    let hess = Mat3::new(
+        s.x * s.x * h_uu,
+        s.x * s.y * h_uv,
+        s.x * s.z * h_uw,
+        s.y * s.x * h_uv,
+        s.y * s.y * h_vv,
+        s.y * s.z * h_vw,
+        s.z * s.x * h_uw,
+        s.z * s.y * h_vw,
+        s.z * s.z * h_ww,
+    );
+    GaugeEval { value: g - 1.0, grad, hess }
+}

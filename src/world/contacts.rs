@@ -1,0 +1,42 @@
+use crate::contact::{ContactGeometry, WarmStart};
+use crate::math::Vec3;
+
+/// Bit set in `ContactKey::b` when body B is a wall (the rest of `b` is the wall index).
+pub const WALL_FLAG: u32 = 1 << 31;
+
+/// Identifies one (sub-)contact across steps: particle a < particle b (or a wall), and the
+/// sub-sphere indices of multi-spheres (0 otherwise). Ordered, so contact lists sort
+/// deterministically.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ContactKey {
+    pub a: u32,
+    pub b: u32,
+    pub sub_a: u32,
+    pub sub_b: u32,
+}
+
+impl ContactKey {
+    pub fn is_wall(&self) -> bool {
+        self.b & WALL_FLAG != 0
+    }
+    pub fn wall_index(&self) -> usize {
+        (self.b & !WALL_FLAG) as usize
+    }
+}
+
+/// One live contact: geometry, the force on body B, and the history carried to the next step.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactRecord {
+    pub key: ContactKey,
+    pub geom: ContactGeometry,
+    /// Force on body B (body A gets the opposite).
+    pub force: Vec3,
+    /// Tangential spring ξ.
+    pub history: Vec3,
+    pub warm: WarmStart,
+    /// Newton iterations of the midway solve (0 for closed-form pairs).
+    pub iterations: u32,
+    pub fallback: bool,
+    /// Kind of pair: true when a midway solve was needed.
+    pub newton: bool,
+}

@@ -1,0 +1,18 @@
+//! The simulation world: structure-of-arrays particle state, shapes, materials, walls, contact
+//! history, and the Rayon-parallel step.
+
+mod broadphase;
+mod contacts;
+mod narrow;
+mod particles;
+mod settings;
+mod step;
+mod wall;
+#[allow(clippy::module_inception)]
+mod world;
+
+pub use contacts::{ContactKey, ContactRecord, WALL_FLAG};
+pub use particles::Particles;
+pub use settings::{ContactSettings, MsRule, StepStats};
+pub use wall::{Wall, WallKind};
+pub use world::{ShapeEntry, World};

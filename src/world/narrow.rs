@@ -1,0 +1,246 @@
+//! Narrow phase: turns a candidate pair into its (sub-)contacts with forces, dispatching on the
+//! two shapes. One function per pair family; each contact looks up its history by key in the
+//! previous step's sorted contact list.
+
+use super::contacts::{ContactKey, ContactRecord, WALL_FLAG};
+use super::settings::{MsRule, StepStats};
+use super::wall::WallKind;
+use super::World;
+use crate::contact::{
+    contact_ball_ball, contact_ball_plane, contact_convex_convex, contact_sq_plane, BallPose,
+    ContactGeometry, ConvexGauge, SqPose, WarmStart,
+};
+use crate::force::{hertz_normal, mindlin_tangential, reduced, rotate_history};
+use crate::math::{Mat3, Vec3};
+use crate::shape::{obb_overlap, Obb, Shape};
+
+/// A particle as the narrow phase sees it.
+enum Body<'a> {
+    Ball(BallPose),
+    Sq(SqPose<'a>),
+    Ms { centres: &'a [Vec3], radii: &'a [f64], pos: Vec3, rot: Mat3 },
+}
+
+fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
+    let p = &w.particles;
+    let pos = p.pos[i];
+    match &w.shapes[p.shape[i] as usize].shape {
+        Shape::Sphere(s) => Body::Ball(BallPose { centre: pos, radius: s.radius }),
+        Shape::Superquadric(sq) => {
+            Body::Sq(SqPose { shape: sq, pos, rot: *p.quat[i].to_rotation_matrix().matrix() })
+        }
+        Shape::MultiSphere(ms) => Body::Ms {
+            centres: &ms.centres,
+            radii: &ms.radii,
+            pos,
+            rot: *p.quat[i].to_rotation_matrix().matrix(),
+        },
+    }
+}
+
+fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactRecord> {
+    old.binary_search_by(|r| r.key.cmp(key)).ok().map(|k| &old[k])
+}
+
+/// Geometry stage output before forces.
+struct Sub {
+    key: ContactKey,
+    geom: ContactGeometry,
+    warm: WarmStart,
+    iterations: u32,
+    fallback: bool,
+    newton: bool,
+}
+
+fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
+    if let Some(geom) = g {
+        out.push(Sub { key, geom, warm: WarmStart::default(), iterations: 0, fallback: false, newton: false });
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
+    w: &World,
+    old: &[ContactRecord],
+    key: ContactKey,
+    a: &A,
+    b: &B,
+    frame_a: (&Vec3, &Mat3),
+    r_eq: (f64, f64),
+    out: &mut Vec<Sub>,
+    stats: &mut StepStats,
+) {
+    let warm = lookup(old, &key).map(|r| r.warm);
+    let c = contact_convex_convex(
+        a,
+        b,
+        frame_a,
+        warm.as_ref(),
+        &w.settings.midway,
+        &w.settings.curvature,
+        r_eq.0,
+        r_eq.1,
+    );
+    stats.newton_solves += 1;
+    stats.newton_iterations += c.iterations as usize;
+    stats.newton_max_iterations = stats.newton_max_iterations.max(c.iterations);
+    if c.fallback {
+        stats.newton_fallbacks += 1;
+    }
+    if let Some(geom) = c.geometry {
+        out.push(Sub { key, geom, warm: c.warm, iterations: c.iterations, fallback: c.fallback, newton: true });
+    }
+}
+
+fn sq_obb(sq: &SqPose) -> Obb {
+    Obb { centre: sq.pos, rot: sq.rot, half: sq.shape.half }
+}
+
+/// Particle–particle geometry for i < j.
+fn pair_geometry(w: &World, old: &[ContactRecord], i: usize, j: usize, out: &mut Vec<Sub>, st: &mut StepStats) {
+    let (bi, bj) = (body(w, i), body(w, j));
+    let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
+    let req_j = w.shapes[w.particles.shape[j] as usize].equivalent_radius;
+    let key = |sa: usize, sb: usize| ContactKey { a: i as u32, b: j as u32, sub_a: sa as u32, sub_b: sb as u32 };
+    let world_ball = |centres: &[Vec3], radii: &[f64], pos: &Vec3, rot: &Mat3, s: usize| BallPose {
+        centre: pos + rot * centres[s],
+        radius: radii[s],
+    };
+    match (&bi, &bj) {
+        (Body::Ball(a), Body::Ball(b)) => {
+            ball_sub(key(0, 0), contact_ball_ball(&a.centre, a.radius, &b.centre, b.radius), out)
+        }
+        (Body::Sq(a), Body::Sq(b)) => {
+            if obb_overlap(&sq_obb(a), &sq_obb(b)) {
+                convex_sub(w, old, key(0, 0), a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+            }
+        }
+        (Body::Ball(a), Body::Sq(b)) => {
+            let frame = Mat3::identity();
+            convex_sub(w, old, key(0, 0), a, b, (&a.centre, &frame), (req_i, req_j), out, st);
+        }
+        (Body::Sq(a), Body::Ball(b)) => {
+            convex_sub(w, old, key(0, 0), a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+        }
+        (Body::Ms { centres, radii, pos, rot }, other) => {
+            let (ro, co) = (w.shapes[w.particles.shape[j] as usize].bounding_radius, w.particles.pos[j]);
+            for s in 0..centres.len() {
+                let ba = world_ball(centres, radii, pos, rot, s);
+                if (ba.centre - co).norm() >= ba.radius + ro {
+                    continue;
+                }
+                match other {
+                    Body::Ball(b) => ball_sub(key(s, 0), contact_ball_ball(&ba.centre, ba.radius, &b.centre, b.radius), out),
+                    Body::Sq(b) => convex_sub(w, old, key(s, 0), &ba, b, (&ba.centre, rot), (req_i, req_j), out, st),
+                    Body::Ms { centres: c2, radii: r2, pos: p2, rot: q2 } => {
+                        for t in 0..c2.len() {
+                            let bb = world_ball(c2, r2, p2, q2, t);
+                            ball_sub(key(s, t), contact_ball_ball(&ba.centre, ba.radius, &bb.centre, bb.radius), out);
+                        }
+                    }
+                }
+            }
+        }
+        (first, Body::Ms { centres, radii, pos, rot }) => {
+            let (ro, co) = (w.shapes[w.particles.shape[i] as usize].bounding_radius, w.particles.pos[i]);
+            for t in 0..centres.len() {
+                let bb = world_ball(centres, radii, pos, rot, t);
+                if (bb.centre - co).norm() >= bb.radius + ro {
+                    continue;
+                }
+                match first {
+                    Body::Ball(a) => ball_sub(key(0, t), contact_ball_ball(&a.centre, a.radius, &bb.centre, bb.radius), out),
+                    Body::Sq(a) => convex_sub(w, old, key(0, t), a, &bb, (&a.pos, &a.rot), (req_i, req_j), out, st),
+                    Body::Ms { .. } => unreachable!("MS–MS is handled by the arm above"),
+                }
+            }
+        }
+    }
+}
+
+/// Particle–wall geometry.
+fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
+    let wall = &w.walls[wi];
+    let key = |s: usize| ContactKey { a: i as u32, b: WALL_FLAG | wi as u32, sub_a: s as u32, sub_b: 0 };
+    let req = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
+    let WallKind::Plane { point, normal, shape, pose } = &wall.kind;
+    match body(w, i) {
+        Body::Ball(b) => ball_sub(key(0), contact_ball_plane(&b.centre, b.radius, pose, shape), out),
+        Body::Sq(sq) => ball_sub(key(0), contact_sq_plane(&sq, point, normal, &w.settings.curvature, req), out),
+        Body::Ms { centres, radii, pos, rot } => {
+            for s in 0..centres.len() {
+                let c = pos + rot * centres[s];
+                if (c - point).dot(normal) >= radii[s] {
+                    continue;
+                }
+                ball_sub(key(s), contact_ball_plane(&c, radii[s], pose, shape), out);
+            }
+        }
+    }
+}
+
+/// Forces for the sub-contacts of one pair (particle i with particle j or wall).
+fn pair_forces(w: &World, old: &[ContactRecord], subs: Vec<Sub>, ms_pair: bool) -> Vec<ContactRecord> {
+    let n_sub = subs.len();
+    let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
+        1.0 / n_sub as f64
+    } else {
+        1.0
+    };
+    let p = &w.particles;
+    subs.into_iter()
+        .map(|s| {
+            let i = s.key.a as usize;
+            let g = &s.geom;
+            let (mat_b, m_b, v_b) = if s.key.is_wall() {
+                (w.walls[s.key.wall_index()].material, f64::INFINITY, Vec3::zeros())
+            } else {
+                let j = s.key.b as usize;
+                (p.material[j], p.mass[j], p.vel[j] + p.omega[j].cross(&(g.point - p.pos[j])))
+            };
+            let params = w.materials.params(p.material[i] as usize, mat_b as usize);
+            let m_eff = reduced(p.mass[i], m_b);
+            let v_a = p.vel[i] + p.omega[i].cross(&(g.point - p.pos[i]));
+            let v_rel = v_b - v_a;
+            let v_n = v_rel.dot(&g.normal);
+            let nf = hertz_normal(params, g.overlap, g.effective_radius(), m_eff, v_n);
+            let mut force = g.normal * nf.magnitude;
+            let mut history = Vec3::zeros();
+            if params.friction > 0.0 {
+                if let Some(prev) = lookup(old, &s.key) {
+                    history = rotate_history(&prev.history, &g.normal);
+                }
+                let v_t = v_rel - g.normal * v_n;
+                force += mindlin_tangential(params, nf.sqrt_rd, m_eff, &v_t, nf.magnitude.abs(), w.dt, &mut history);
+            }
+            ContactRecord {
+                key: s.key,
+                geom: s.geom,
+                force: force * scale,
+                history,
+                warm: s.warm,
+                iterations: s.iterations,
+                fallback: s.fallback,
+                newton: s.newton,
+            }
+        })
+        .collect()
+}
+
+fn is_ms(w: &World, i: usize) -> bool {
+    matches!(w.shapes[w.particles.shape[i] as usize].shape, Shape::MultiSphere(_))
+}
+
+pub(crate) fn particle_pair(w: &World, old: &[ContactRecord], i: usize, j: usize) -> (Vec<ContactRecord>, StepStats) {
+    let mut subs = Vec::new();
+    let mut st = StepStats::default();
+    pair_geometry(w, old, i, j, &mut subs, &mut st);
+    let ms = is_ms(w, i) || is_ms(w, j);
+    (pair_forces(w, old, subs, ms), st)
+}
+
+pub(crate) fn particle_wall(w: &World, old: &[ContactRecord], i: usize, wall: usize) -> Vec<ContactRecord> {
+    let mut subs = Vec::new();
+    wall_geometry(w, i, wall, &mut subs);
+    pair_forces(w, old, subs, is_ms(w, i))
+}

@@ -1,0 +1,32 @@
+use crate::contact::{CurvatureRule, MidwaySettings};
+
+/// How the sub-contacts of a multi-sphere pair combine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MsRule {
+    /// Sum of the sub-contact forces ("standard MS").
+    #[default]
+    Standard,
+    /// The sum divided by the number of simultaneous sub-contacts of the pair
+    /// (Kruggel-Emden et al. 2008, "advanced MS").
+    Advanced,
+}
+
+/// Contact-detection and force-law choices of a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ContactSettings {
+    pub midway: MidwaySettings,
+    pub curvature: CurvatureRule,
+    pub ms_rule: MsRule,
+}
+
+/// Counters of the last force evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    pub candidate_pairs: usize,
+    pub contacts: usize,
+    /// Midway Newton solves and their iterations.
+    pub newton_solves: usize,
+    pub newton_iterations: usize,
+    pub newton_max_iterations: u32,
+    pub newton_fallbacks: usize,
+}

@@ -1,0 +1,191 @@
+use super::contacts::ContactRecord;
+use super::particles::Particles;
+use super::settings::{ContactSettings, StepStats};
+use super::wall::Wall;
+use crate::dynamics::DofLocks;
+use crate::error::{check_finite_vec, check_positive, DemError, DemResult};
+use crate::material::{Material, MaterialTable, PairSpec};
+use crate::math::{Quat, Vec3};
+use crate::shape::Shape;
+
+/// A shape registered in a world, with what the loops need precomputed.
+#[derive(Clone, Debug)]
+pub struct ShapeEntry {
+    pub shape: Shape,
+    pub volume: f64,
+    pub inertia: crate::math::Vec3,
+    pub bounding_radius: f64,
+    pub equivalent_radius: f64,
+}
+
+/// The simulation world.
+#[derive(Clone, Debug)]
+pub struct World {
+    pub dt: f64,
+    pub time: f64,
+    pub steps: u64,
+    pub gravity: Vec3,
+    pub settings: ContactSettings,
+    pub shapes: Vec<ShapeEntry>,
+    pub materials: MaterialTable,
+    pub particles: Particles,
+    pub walls: Vec<Wall>,
+    /// Contacts of the last force evaluation, sorted by key.
+    pub contacts: Vec<ContactRecord>,
+    pub stats: StepStats,
+    pub(crate) forces_valid: bool,
+}
+
+impl World {
+    pub fn new(dt: f64, gravity: Vec3) -> DemResult<Self> {
+        check_positive("dt", dt)?;
+        check_finite_vec("gravity", gravity.as_slice())?;
+        Ok(World {
+            dt,
+            time: 0.0,
+            steps: 0,
+            gravity,
+            settings: ContactSettings::default(),
+            shapes: Vec::new(),
+            materials: MaterialTable::default(),
+            particles: Particles::default(),
+            walls: Vec::new(),
+            contacts: Vec::new(),
+            stats: StepStats::default(),
+            forces_valid: false,
+        })
+    }
+
+    pub fn set_dt(&mut self, dt: f64) -> DemResult<()> {
+        self.dt = check_positive("dt", dt)?;
+        Ok(())
+    }
+
+    pub fn add_material(&mut self, m: Material) -> usize {
+        self.forces_valid = false;
+        self.materials.add(m)
+    }
+
+    pub fn set_pair(&mut self, a: usize, b: usize, spec: PairSpec) -> DemResult<()> {
+        self.forces_valid = false;
+        self.materials.set_pair(a, b, spec)
+    }
+
+    pub fn add_shape(&mut self, shape: Shape) -> usize {
+        let entry = ShapeEntry {
+            volume: shape.volume(),
+            inertia: shape.principal_inertia(),
+            bounding_radius: shape.bounding_radius(),
+            equivalent_radius: shape.equivalent_radius(),
+            shape,
+        };
+        self.shapes.push(entry);
+        self.shapes.len() - 1
+    }
+
+    fn check_material(&self, name: &str, m: usize) -> DemResult<()> {
+        if m >= self.materials.len() {
+            return Err(DemError::invalid(
+                name,
+                m,
+                &format!("must be an existing material id in [0, {})", self.materials.len()),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Add one particle; returns its id.
+    pub fn add_particle(
+        &mut self,
+        shape: usize,
+        material: usize,
+        pos: Vec3,
+        quat: Quat,
+        vel: Vec3,
+        omega: Vec3,
+    ) -> DemResult<usize> {
+        if shape >= self.shapes.len() {
+            return Err(DemError::invalid(
+                "shape",
+                shape,
+                &format!("must be an existing shape id in [0, {})", self.shapes.len()),
+            ));
+        }
+        self.check_material("material", material)?;
+        check_finite_vec("position", pos.as_slice())?;
+        check_finite_vec("velocity", vel.as_slice())?;
+        check_finite_vec("angular_velocity", omega.as_slice())?;
+        check_finite_vec("orientation", quat.coords.as_slice())?;
+        let se = &self.shapes[shape];
+        let rho = self.materials.materials[material].density;
+        let p = &mut self.particles;
+        p.pos.push(pos);
+        p.quat.push(quat);
+        p.vel.push(vel);
+        p.omega.push(omega);
+        p.force.push(Vec3::zeros());
+        p.torque.push(Vec3::zeros());
+        p.shape.push(shape as u32);
+        p.material.push(material as u32);
+        p.mass.push(rho * se.volume);
+        p.inertia.push(se.inertia * rho);
+        p.locks.push(DofLocks::default());
+        self.forces_valid = false;
+        Ok(p.pos.len() - 1)
+    }
+
+    pub fn add_wall(&mut self, wall: Wall) -> DemResult<usize> {
+        self.check_material("material", wall.material as usize)?;
+        self.walls.push(wall);
+        self.forces_valid = false;
+        Ok(self.walls.len() - 1)
+    }
+
+    pub fn check_particle(&self, i: usize) -> DemResult<()> {
+        if i >= self.particles.len() {
+            return Err(DemError::invalid(
+                "index",
+                i,
+                &format!("must be an existing particle id in [0, {})", self.particles.len()),
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn set_locks(&mut self, i: usize, locks: DofLocks) -> DemResult<()> {
+        self.check_particle(i)?;
+        self.particles.locks[i] = locks;
+        Ok(())
+    }
+
+    /// Mark state as changed from outside (positions, velocities): forces are recomputed.
+    pub fn invalidate(&mut self) {
+        self.forces_valid = false;
+    }
+
+    /// The smallest Rayleigh time over the particles: π R sqrt(ρ/G) / (0.1631 ν + 0.8766), R the
+    /// volume-equivalent radius.
+    pub fn rayleigh_time(&self) -> f64 {
+        let mut t = f64::INFINITY;
+        for i in 0..self.particles.len() {
+            let m = &self.materials.materials[self.particles.material[i] as usize];
+            let r = self.shapes[self.particles.shape[i] as usize].equivalent_radius;
+            let tr = std::f64::consts::PI * r * (m.density / m.shear_modulus()).sqrt()
+                / (0.1631 * m.poisson + 0.8766);
+            t = t.min(tr);
+        }
+        t
+    }
+
+    /// Total kinetic energy (translational + rotational).
+    pub fn kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|i| {
+                let wb = p.quat[i].inverse_transform_vector(&p.omega[i]);
+                0.5 * p.mass[i] * p.vel[i].norm_squared()
+                    + 0.5 * wb.component_mul(&p.inertia[i]).dot(&wb)
+            })
+            .sum()
+    }
+}
