@@ -1,0 +1,28 @@
+"""dem_shapes: DEM for superquadric, multi-sphere and spherical particles.
+
+The engine (Rust, in ``dem_shapes._core``) owns the particle arrays, contact detection and the
+parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and analyses output.
+"""
+
+from . import errors, materials
+from ._core import MultiSphere, Sphere, Superquadric, __version__
+from .errors import DemShapesError, InvalidParameterError, NumericalError, UnknownIndexError
+from .shapes import equivalent_sphere, parse_label, study_shape
+from .world import World
+
+__all__ = [
+    "DemShapesError",
+    "InvalidParameterError",
+    "MultiSphere",
+    "NumericalError",
+    "Sphere",
+    "Superquadric",
+    "UnknownIndexError",
+    "World",
+    "__version__",
+    "equivalent_sphere",
+    "errors",
+    "materials",
+    "parse_label",
+    "study_shape",
+]

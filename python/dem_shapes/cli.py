@@ -1,0 +1,30 @@
+"""Command line: ``dem-shapes run SCENE [--quick] [--out DIR]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from .scenes import SCENES
+
+    parser = argparse.ArgumentParser(prog="dem-shapes", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a study scene, write SCENE.json and SCENE.png")
+    run.add_argument("scene", choices=sorted(SCENES))
+    run.add_argument("--quick", action="store_true", help="the small variant used by the tests")
+    run.add_argument("--out", default="results", help="output directory (default: results)")
+    run.add_argument("--no-progress", action="store_true")
+    args = parser.parse_args(argv)
+    if args.command == "run":
+        result = SCENES[args.scene](quick=args.quick, progress=not args.no_progress)
+        print(result.table())
+        j, p = result.save(args.out)
+        print(f"wrote {j} and {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

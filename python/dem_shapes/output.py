@@ -1,0 +1,39 @@
+"""The output convention of every scene: ``DIR/SCENE.json`` (``results`` keyed by shape label,
+``config``, ``timing``) and ``DIR/SCENE.png``."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _clean(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_clean(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _clean(x.tolist())
+    if isinstance(x, np.generic):
+        return _clean(x.item())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def write_json(path: Path, scene: str, results: dict[str, Any], config: dict[str, Any],
+               timing: dict[str, Any], extra: dict[str, Any] | None = None) -> Path:
+    doc = {"scene": scene, "results": results, "config": config, "timing": timing}
+    if extra:
+        doc.update(extra)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(_clean(doc), indent=2))
+    return path
+
+
+def read_json(path: Path) -> dict[str, Any]:
+    return json.loads(Path(path).read_text())

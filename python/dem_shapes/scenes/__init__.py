@@ -1,0 +1,8 @@
+"""The study's scenes. Each builds its world, runs it with progress, returns its measurements
+(numpy arrays and a per-shape table) and can draw the study's figure."""
+
+from .impact import IMPACT_LABELS, ImpactResult, impact
+
+SCENES = {"impact": impact}
+
+__all__ = ["IMPACT_LABELS", "SCENES", "ImpactResult", "impact"]

@@ -1,0 +1,107 @@
+"""The Python face of the engine's World: bulk numpy in and out, progress for long runs."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _core
+from .errors import InvalidParameterError
+
+
+def _rows(name: str, a: ArrayLike | None, n: int | None, width: int = 3) -> NDArray[np.float64] | None:
+    if a is None:
+        return None
+    arr = np.asarray(a, dtype=np.float64)
+    if arr.ndim == 1 and arr.shape[0] == width:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != width or (n is not None and arr.shape[0] != n):
+        want = f"({n if n is not None else 'n'}, {width})"
+        raise InvalidParameterError(f"{name} has shape {arr.shape}: must have shape {want}")
+    return np.ascontiguousarray(arr)
+
+
+def _ids(ids: ArrayLike) -> NDArray[np.int64]:
+    return np.ascontiguousarray(np.atleast_1d(np.asarray(ids, dtype=np.int64)))
+
+
+class World(_core.World):
+    """A DEM world. Units are SI. Quaternions are [w, x, y, z].
+
+    >>> w = World(dt=2e-6, gravity=(0, 0, -9.81))
+    """
+
+    def add_particles(  # type: ignore[override]
+        self,
+        shape: int,
+        material: int,
+        positions: ArrayLike,
+        quaternions: ArrayLike | None = None,
+        velocities: ArrayLike | None = None,
+        angular_velocities: ArrayLike | None = None,
+    ) -> NDArray[np.int64]:
+        pos = _rows("positions", positions, None)
+        assert pos is not None
+        n = pos.shape[0]
+        return super().add_particles(
+            shape,
+            material,
+            pos,
+            _rows("quaternions", quaternions, n, 4),
+            _rows("velocities", velocities, n),
+            _rows("angular_velocities", angular_velocities, n),
+        )
+
+    def set_locks(  # type: ignore[override]
+        self,
+        ids: ArrayLike,
+        translation: Sequence[bool] = (False, False, False),
+        rotation: bool = False,
+    ) -> None:
+        super().set_locks(_ids(ids), list(translation), rotation)
+
+    def set_positions(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        i = _ids(ids)
+        super().set_positions(i, _rows("positions", values, i.size))
+
+    def set_velocities(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        i = _ids(ids)
+        super().set_velocities(i, _rows("velocities", values, i.size))
+
+    def set_angular_velocities(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        i = _ids(ids)
+        super().set_angular_velocities(i, _rows("angular_velocities", values, i.size))
+
+    def set_quaternions(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        i = _ids(ids)
+        super().set_quaternions(i, _rows("quaternions", values, i.size, 4))
+
+    def run(self, n_steps: int, progress: bool | str = False, chunk: int = 1000) -> None:
+        """Advance ``n_steps`` steps (GIL released in each chunk), with a tqdm bar if asked."""
+        if n_steps < 0:
+            raise InvalidParameterError(f"n_steps = {n_steps} is out of range: must be >= 0")
+        if chunk < 1:
+            raise InvalidParameterError(f"chunk = {chunk} is out of range: must be >= 1")
+        bar = None
+        if progress:
+            from tqdm.auto import tqdm
+
+            desc = progress if isinstance(progress, str) else "steps"
+            bar = tqdm(total=n_steps, desc=desc, unit="step", leave=False)
+        done = 0
+        try:
+            while done < n_steps:
+                k = min(chunk, n_steps - done)
+                self.step(k)
+                done += k
+                if bar is not None:
+                    bar.update(k)
+        finally:
+            if bar is not None:
+                bar.close()
+
+    def suggested_dt(self, fraction: float = 0.2) -> float:
+        """``fraction`` × the smallest Rayleigh time (LIGGGHTS warns above 20 %)."""
+        return fraction * self.rayleigh_time()
