@@ -12,7 +12,7 @@ const EDGE: f64 = 2e-3;
 const V0: f64 = 0.01;
 
 /// Returns the rebound ratio of one impact.
-fn impact(shape: Shape, rule: MsRule) -> f64 {
+pub fn impact(shape: Shape, rule: MsRule) -> f64 {
     let mut w = World::new(2e-6, Vec3::zeros()).unwrap();
     w.settings.ms_rule = rule;
     let mp = w.add_material(Material::from_shear(4100.0, 1e7, 0.25).unwrap());
@@ -41,7 +41,8 @@ fn impact(shape: Shape, rule: MsRule) -> f64 {
     w.particles.vel[0].z / V0
 }
 
-fn main() {
+/// The rebound ratio of every shape of the study's impact test, in the order printed.
+pub fn run() -> Vec<(String, f64)> {
     let r = EDGE / 2.0;
     let cube = Superquadric::cube(r, 2.0).unwrap();
     let r_sphere = cube.volume().powf(1.0 / 3.0) * (3.0 / (4.0 * std::f64::consts::PI)).powf(1.0 / 3.0);
@@ -57,6 +58,11 @@ fn main() {
             rows.push((format!("MS({}){tag}", k * k * k), impact(Shape::MultiSphere(ms), rule)));
         }
     }
+    rows
+}
+
+fn main() {
+    let rows = run();
     for (label, e) in &rows {
         println!("{label:<12} rebound_ratio = {e:.4}");
     }

@@ -1,0 +1,43 @@
+//! Shared builders for the integration tests.
+#![allow(dead_code)]
+
+use dem_shapes::material::{Material, PairSpec};
+use dem_shapes::math::{Quat, Vec3};
+use dem_shapes::shape::Shape;
+use dem_shapes::world::{Wall, World};
+
+/// A world with the study's particle and wall materials (ids 0 and 1).
+pub fn study_world(dt: f64, gravity: Vec3, e_pw: f64, mu_pw: f64, e_pp: f64, mu_pp: f64) -> World {
+    let mut w = World::new(dt, gravity).unwrap();
+    let mp = w.add_material(Material::from_shear(4100.0, 1e7, 0.25).unwrap());
+    let mw = w.add_material(Material::from_shear(4100.0, 1e10, 0.25).unwrap());
+    w.set_pair(mp, mw, PairSpec::new(e_pw, mu_pw).unwrap()).unwrap();
+    w.set_pair(mp, mp, PairSpec::new(e_pp, mu_pp).unwrap()).unwrap();
+    w
+}
+
+pub fn add(w: &mut World, shape: Shape, pos: Vec3, q: Quat, v: Vec3) -> usize {
+    let s = w.add_shape(shape);
+    w.add_particle(s, 0, pos, q, v, Vec3::zeros()).unwrap()
+}
+
+pub fn floor(w: &mut World) -> usize {
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), 1)).unwrap()
+}
+
+/// Step until a contact has begun and ended (or `max` steps); returns (steps in contact,
+/// peak overlap).
+pub fn run_through_contact(w: &mut World, max: usize) -> (usize, f64) {
+    let (mut touched, mut n, mut peak) = (false, 0, 0.0f64);
+    for _ in 0..max {
+        w.step(1).unwrap();
+        if let Some(m) = w.contacts.iter().map(|c| c.geom.overlap).reduce(f64::max) {
+            touched = true;
+            n += 1;
+            peak = peak.max(m);
+        } else if touched {
+            break;
+        }
+    }
+    (n, peak)
+}

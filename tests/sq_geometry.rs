@@ -1,0 +1,143 @@
+//! Superquadric geometry against independent computations: finite differences of the classic
+//! shape function, analytic ellipsoid curvatures, and brute-force support points.
+
+use dem_shapes::math::Vec3;
+use dem_shapes::shape::Superquadric;
+use proptest::prelude::*;
+
+/// The textbook shape function evaluated directly (no scaling), for moderate exponents.
+fn f_direct(s: &Superquadric, p: &Vec3) -> f64 {
+    let (a, b, c) = (s.half.x, s.half.y, s.half.z);
+    ((p.x / a).abs().powf(s.n2) + (p.y / b).abs().powf(s.n2)).powf(s.n1 / s.n2) + (p.z / c).abs().powf(s.n1) - 1.0
+}
+
+#[test]
+fn gauge_has_the_same_zero_set_as_f_and_large_n_does_not_overflow() {
+    for &(n1, n2) in &[(2.0, 2.0), (4.0, 4.0), (3.0, 7.0), (10.0, 10.0), (20.0, 20.0)] {
+        let s = Superquadric::new(Vec3::new(1.0, 0.7, 0.4), n1, n2).unwrap();
+        for k in 0..50 {
+            let t = k as f64 * 0.37;
+            let d = Vec3::new(t.cos() * (1.3 * t).sin(), t.sin() * (1.3 * t).sin(), (1.3 * t).cos());
+            let x = s.radial_point(&d);
+            assert!(s.value(&x).abs() < 1e-14, "g on surface");
+            assert!(f_direct(&s, &x).abs() < 1e-11, "f on surface n=({n1},{n2})");
+            // Far outside, f overflows in double for large n, the gauge does not.
+            let far = x * 1e3;
+            let g = s.value(&far);
+            assert!(g.is_finite() && (g - 999.0).abs() < 1e-9);
+            let e = s.eval(&far);
+            assert!(e.grad.iter().chain(e.hess.iter()).all(|v| v.is_finite()));
+        }
+    }
+}
+
+#[test]
+fn n20_gauge_matches_direct_formula_near_the_surface() {
+    let s = Superquadric::cube(1.0, 20.0).unwrap();
+    for &p in &[Vec3::new(0.9, 0.3, 0.2), Vec3::new(0.95, 0.95, 0.1), Vec3::new(0.7, 0.7, 0.7)] {
+        let g = s.value(&p);
+        let f = f_direct(&s, &p);
+        assert!(((g + 1.0).powf(20.0) - 1.0 - f).abs() < 1e-12 * (1.0 + f.abs()));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
+    /// Gradient and Hessian of the gauge against central finite differences of the gauge.
+    #[test]
+    fn gradient_and_hessian_match_finite_differences(
+        x in -1.2f64..1.2, y in -1.2f64..1.2, z in -1.2f64..1.2,
+        n1 in 2.0f64..12.0, n2 in 2.0f64..12.0,
+    ) {
+        let p = Vec3::new(x, y, z);
+        prop_assume!(p.x.abs() > 0.05 && p.y.abs() > 0.05 && p.z.abs() > 0.05);
+        let s = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n1, n2).unwrap();
+        let e = s.eval(&p);
+        let h = 1e-6;
+        for k in 0..3 {
+            let mut dp = Vec3::zeros();
+            dp[k] = h;
+            let gfd = (s.value(&(p + dp)) - s.value(&(p - dp))) / (2.0 * h);
+            prop_assert!((gfd - e.grad[k]).abs() < 1e-6 * (1.0 + e.grad[k].abs()));
+            let (_, gp) = s.value_grad(&(p + dp));
+            let (_, gm) = s.value_grad(&(p - dp));
+            for l in 0..3 {
+                let hfd = (gp[l] - gm[l]) / (2.0 * h);
+                prop_assert!((hfd - e.hess[(l, k)]).abs() < 1e-4 * (1.0 + e.hess[(l, k)].abs()),
+                    "H[{l},{k}] fd {hfd} analytic {}", e.hess[(l, k)]);
+            }
+        }
+    }
+
+    /// The closed-form support point beats every sampled surface point in its direction.
+    #[test]
+    fn support_point_is_the_farthest(
+        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0, n in 2.0f64..10.0,
+    ) {
+        let d = Vec3::new(dx, dy, dz);
+        prop_assume!(d.norm() > 1e-3);
+        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n, 0.5 * n + 1.0).unwrap();
+        let sp = s.support_point(&d);
+        prop_assert!(s.value(&sp).abs() < 1e-12);
+        let best = d.dot(&sp);
+        for i in 0..40 {
+            for j in 0..80 {
+                let th = std::f64::consts::PI * (i as f64 + 0.5) / 40.0;
+                let ph = 2.0 * std::f64::consts::PI * j as f64 / 80.0;
+                let u = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                let x = s.radial_point(&u);
+                prop_assert!(d.dot(&x) <= best + 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn ellipsoid_curvatures_are_analytic() {
+    // At the tip (a, 0, 0) of an ellipsoid the principal curvatures are a/b² and a/c².
+    let (a, b, c) = (1.0, 0.6, 0.3);
+    let s = Superquadric::new(Vec3::new(a, b, c), 2.0, 2.0).unwrap();
+    let (k1, k2) = s.principal_curvatures(&Vec3::new(a, 0.0, 0.0));
+    assert!((k1 - a / (c * c)).abs() < 1e-9 * k1, "k1 {k1}");
+    assert!((k2 - a / (b * b)).abs() < 1e-9 * k2, "k2 {k2}");
+    // A sphere: 1/R everywhere, including the poles (the 0/0 limit of the nested form).
+    let sp = Superquadric::cube(2.0, 2.0).unwrap();
+    for p in [Vec3::new(0.0, 0.0, 2.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 2f64.sqrt())] {
+        let (k1, k2) = sp.principal_curvatures(&p);
+        assert!((k1 - 0.5).abs() < 1e-9 && (k2 - 0.5).abs() < 1e-9, "{p:?}: {k1} {k2}");
+    }
+}
+
+#[test]
+fn bounding_radius_is_the_farthest_surface_point() {
+    for &(h, n1, n2) in &[
+        (Vec3::repeat(1.0), 4.0, 4.0),
+        (Vec3::repeat(1.0), 10.0, 10.0),
+        (Vec3::new(1.0, 0.5, 0.3), 3.0, 6.0),
+        (Vec3::repeat(1.0), 3.0, 8.0),
+    ] {
+        let s = Superquadric::new(h, n1, n2).unwrap();
+        let mut far: f64 = 0.0;
+        for i in 0..=200 {
+            for j in 0..=200 {
+                let th = std::f64::consts::FRAC_PI_2 * i as f64 / 200.0;
+                let ph = std::f64::consts::FRAC_PI_2 * j as f64 / 200.0;
+                let u = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                far = far.max(s.radial_point(&u).norm());
+            }
+        }
+        let r = s.bounding_radius();
+        assert!(r >= far * (1.0 - 1e-12), "bounding radius {r} below sampled {far}");
+        assert!(r <= far * (1.0 + 1e-4), "bounding radius {r} far above sampled {far}");
+    }
+}
+
+#[test]
+fn bad_parameters_are_refused_with_their_names() {
+    let e = Superquadric::new(Vec3::new(1.0, -1.0, 1.0), 4.0, 4.0).unwrap_err();
+    assert!(e.to_string().contains("half_lengths[1]"));
+    let e = Superquadric::new(Vec3::repeat(1.0), 1.5, 4.0).unwrap_err();
+    assert!(e.to_string().contains("n1") && e.to_string().contains("[2, 50]"));
+    let e = Superquadric::new(Vec3::repeat(1.0), 4.0, f64::NAN).unwrap_err();
+    assert!(e.to_string().contains("n2"));
+}
