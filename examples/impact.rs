@@ -17,7 +17,8 @@ pub fn impact(shape: Shape, rule: MsRule) -> f64 {
     w.settings.ms_rule = rule;
     let mp = w.add_material(Material::from_shear(4100.0, 1e7, 0.25).unwrap());
     let mw = w.add_material(Material::from_shear(4100.0, 1e10, 0.25).unwrap());
-    w.set_pair(mp, mw, PairSpec::new(0.5, 0.0).unwrap()).unwrap();
+    w.set_pair(mp, mw, PairSpec::new(0.5, 0.0).unwrap())
+        .unwrap();
     let lowest = match &shape {
         Shape::Sphere(s) => s.radius,
         Shape::Superquadric(s) => s.half.z,
@@ -25,9 +26,17 @@ pub fn impact(shape: Shape, rule: MsRule) -> f64 {
     };
     let sid = w.add_shape(shape);
     let z0 = lowest + 1e-6;
-    w.add_particle(sid, mp, Vec3::new(0.0, 0.0, z0), Quat::identity(), Vec3::new(0.0, 0.0, -V0), Vec3::zeros())
+    w.add_particle(
+        sid,
+        mp,
+        Vec3::new(0.0, 0.0, z0),
+        Quat::identity(),
+        Vec3::new(0.0, 0.0, -V0),
+        Vec3::zeros(),
+    )
+    .unwrap();
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), mw as u32))
         .unwrap();
-    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), mw as u32)).unwrap();
     let mut touched = false;
     for _ in 0..200_000 {
         w.step(1).unwrap();
@@ -45,17 +54,30 @@ pub fn impact(shape: Shape, rule: MsRule) -> f64 {
 pub fn run() -> Vec<(String, f64)> {
     let r = EDGE / 2.0;
     let cube = Superquadric::cube(r, 2.0).unwrap();
-    let r_sphere = cube.volume().powf(1.0 / 3.0) * (3.0 / (4.0 * std::f64::consts::PI)).powf(1.0 / 3.0);
+    let r_sphere =
+        cube.volume().powf(1.0 / 3.0) * (3.0 / (4.0 * std::f64::consts::PI)).powf(1.0 / 3.0);
     let mut rows: Vec<(String, f64)> = Vec::new();
-    rows.push(("sphere".into(), impact(Shape::Sphere(Sphere::new(r_sphere).unwrap()), MsRule::Standard)));
+    rows.push((
+        "sphere".into(),
+        impact(
+            Shape::Sphere(Sphere::new(r_sphere).unwrap()),
+            MsRule::Standard,
+        ),
+    ));
     for n in [2, 4, 6, 8, 10] {
         let sq = Superquadric::cube(r, n as f64).unwrap();
-        rows.push((format!("SQ(N{n})"), impact(Shape::Superquadric(sq), MsRule::Standard)));
+        rows.push((
+            format!("SQ(N{n})"),
+            impact(Shape::Superquadric(sq), MsRule::Standard),
+        ));
     }
     for k in [2, 3, 4, 5] {
         for (rule, tag) in [(MsRule::Standard, ""), (MsRule::Advanced, " adv")] {
             let ms = MultiSphere::cube(k, EDGE, false).unwrap();
-            rows.push((format!("MS({}){tag}", k * k * k), impact(Shape::MultiSphere(ms), rule)));
+            rows.push((
+                format!("MS({}){tag}", k * k * k),
+                impact(Shape::MultiSphere(ms), rule),
+            ));
         }
     }
     rows

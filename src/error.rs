@@ -50,7 +50,11 @@ pub fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> DemResult<f64> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(value)
     } else {
-        Err(DemError::invalid(name, value, &format!("must lie in [{lo}, {hi}]")))
+        Err(DemError::invalid(
+            name,
+            value,
+            &format!("must lie in [{lo}, {hi}]"),
+        ))
     }
 }
 
@@ -59,6 +63,10 @@ pub fn check_finite_vec(name: &str, v: &[f64]) -> DemResult<()> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(DemError::invalid(name, format!("{v:?}"), "every component must be finite"))
+        Err(DemError::invalid(
+            name,
+            format!("{v:?}"),
+            "every component must be finite",
+        ))
     }
 }

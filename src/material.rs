@@ -16,7 +16,11 @@ impl Material {
         check_positive("density", density)?;
         check_positive("young", young)?;
         check_range("poisson", poisson, -0.99, 0.499)?;
-        Ok(Material { density, young, poisson })
+        Ok(Material {
+            density,
+            young,
+            poisson,
+        })
     }
     /// From the shear modulus: Y = 2G(1 + ν).
     pub fn from_shear(density: f64, shear: f64, poisson: f64) -> DemResult<Self> {
@@ -39,10 +43,17 @@ pub struct PairSpec {
 impl PairSpec {
     pub fn new(restitution: f64, friction: f64) -> DemResult<Self> {
         if !(restitution.is_finite() && restitution > 0.0 && restitution <= 1.0) {
-            return Err(DemError::invalid("restitution", restitution, "must lie in (0, 1]"));
+            return Err(DemError::invalid(
+                "restitution",
+                restitution,
+                "must lie in (0, 1]",
+            ));
         }
         check_range("friction", friction, 0.0, 1e3)?;
-        Ok(PairSpec { restitution, friction })
+        Ok(PairSpec {
+            restitution,
+            friction,
+        })
     }
 }
 
@@ -61,8 +72,8 @@ pub struct PairParams {
 
 impl PairParams {
     pub fn new(m1: &Material, m2: &Material, spec: &PairSpec) -> Self {
-        let inv_y = (1.0 - m1.poisson * m1.poisson) / m1.young
-            + (1.0 - m2.poisson * m2.poisson) / m2.young;
+        let inv_y =
+            (1.0 - m1.poisson * m1.poisson) / m1.young + (1.0 - m2.poisson * m2.poisson) / m2.young;
         let inv_g = 2.0 * (2.0 - m1.poisson) * (1.0 + m1.poisson) / m1.young
             + 2.0 * (2.0 - m2.poisson) * (1.0 + m2.poisson) / m2.young;
         let ln_e = spec.restitution.ln();
@@ -86,7 +97,10 @@ pub struct MaterialTable {
 }
 
 /// Default pair behaviour when none is set: the study's particle–particle values.
-pub const DEFAULT_PAIR: PairSpec = PairSpec { restitution: 0.15, friction: 0.56 };
+pub const DEFAULT_PAIR: PairSpec = PairSpec {
+    restitution: 0.15,
+    friction: 0.56,
+};
 
 impl MaterialTable {
     pub fn add(&mut self, m: Material) -> usize {
@@ -132,7 +146,11 @@ impl MaterialTable {
         for i in 0..n {
             for j in 0..n {
                 let spec = self.specs[i * n + j].unwrap_or(DEFAULT_PAIR);
-                self.params.push(PairParams::new(&self.materials[i], &self.materials[j], &spec));
+                self.params.push(PairParams::new(
+                    &self.materials[i],
+                    &self.materials[j],
+                    &spec,
+                ));
             }
         }
     }

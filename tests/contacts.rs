@@ -19,8 +19,20 @@ fn pair_forces(a: Shape, b: Shape) -> Vec<Vec3> {
     let d = Vec3::new(0.3, -0.5, 0.8).normalize();
     let r = 1e-3;
     let gap = 2.0 * r - 2e-5;
-    add(&mut w, a, Vec3::zeros(), rot(Vec3::new(1.0, 2.0, 3.0), 0.7), Vec3::zeros());
-    add(&mut w, b, d * gap, rot(Vec3::new(-1.0, 0.5, 2.0), 1.9), Vec3::new(0.01, 0.02, -0.03));
+    add(
+        &mut w,
+        a,
+        Vec3::zeros(),
+        rot(Vec3::new(1.0, 2.0, 3.0), 0.7),
+        Vec3::zeros(),
+    );
+    add(
+        &mut w,
+        b,
+        d * gap,
+        rot(Vec3::new(-1.0, 0.5, 2.0), 1.9),
+        Vec3::new(0.01, 0.02, -0.03),
+    );
     w.particles.omega[1] = Vec3::new(3.0, -1.0, 2.0);
     let mut out = Vec::new();
     w.compute_forces().unwrap();
@@ -43,7 +55,12 @@ fn sq_n2_gives_the_sphere_force() {
     assert!(scale > 0.0);
     for k in 0..f_sp.len() {
         let tol = 1e-6 * if k % 4 < 2 { scale } else { scale * 1e-3 };
-        assert!((f_sq[k] - f_sp[k]).norm() <= tol, "entry {k}: {:?} vs {:?}", f_sq[k], f_sp[k]);
+        assert!(
+            (f_sq[k] - f_sp[k]).norm() <= tol,
+            "entry {k}: {:?} vs {:?}",
+            f_sq[k],
+            f_sp[k]
+        );
         assert!((f_mixed[k] - f_sp[k]).norm() <= tol, "mixed entry {k}");
     }
 }
@@ -52,7 +69,13 @@ fn sq_n2_gives_the_sphere_force() {
 fn sq_n2_on_a_wall_gives_the_sphere_force() {
     let run = |s: Shape| {
         let mut w = study_world(2e-6, Vec3::zeros(), 0.5, 0.45, 0.15, 0.56);
-        add(&mut w, s, Vec3::new(0.0, 0.0, 1e-3 - 1e-5), rot(Vec3::new(1.0, 1.0, 0.0), 0.4), Vec3::new(0.01, 0.0, -0.01));
+        add(
+            &mut w,
+            s,
+            Vec3::new(0.0, 0.0, 1e-3 - 1e-5),
+            rot(Vec3::new(1.0, 1.0, 0.0), 0.4),
+            Vec3::new(0.01, 0.0, -0.01),
+        );
         floor(&mut w);
         w.step(5).unwrap();
         (w.particles.force[0], w.particles.torque[0])
@@ -60,7 +83,10 @@ fn sq_n2_on_a_wall_gives_the_sphere_force() {
     let (fs, ts) = run(Shape::Sphere(Sphere::new(1e-3).unwrap()));
     let (fq, tq) = run(Shape::Superquadric(Superquadric::cube(1e-3, 2.0).unwrap()));
     assert!((fs - fq).norm() < 1e-6 * fs.norm(), "{fs:?} vs {fq:?}");
-    assert!((ts - tq).norm() < 1e-6 * fs.norm() * 1e-3, "{ts:?} vs {tq:?}");
+    assert!(
+        (ts - tq).norm() < 1e-6 * fs.norm() * 1e-3,
+        "{ts:?} vs {tq:?}"
+    );
 }
 
 #[test]
@@ -74,17 +100,40 @@ fn mirror_symmetric_sqs_touch_on_the_mirror_plane() {
         let mut w = study_world(2e-6, Vec3::zeros(), 0.5, 0.45, 0.15, 0.56);
         let sq = Superquadric::new(Vec3::new(1e-3, 0.7e-3, 0.5e-3), n, n + 1.0).unwrap();
         let x = 0.5e-3;
-        add(&mut w, Shape::Superquadric(sq.clone()), Vec3::new(-x, 1e-4, 0.0), qa, Vec3::zeros());
-        add(&mut w, Shape::Superquadric(sq), Vec3::new(x, 1e-4, 0.0), qb, Vec3::zeros());
+        add(
+            &mut w,
+            Shape::Superquadric(sq.clone()),
+            Vec3::new(-x, 1e-4, 0.0),
+            qa,
+            Vec3::zeros(),
+        );
+        add(
+            &mut w,
+            Shape::Superquadric(sq),
+            Vec3::new(x, 1e-4, 0.0),
+            qb,
+            Vec3::zeros(),
+        );
         w.compute_forces().unwrap();
         assert_eq!(w.contacts.len(), 1, "N{n}: expected one contact");
         let c = &w.contacts[0];
-        assert!(c.point().x.abs() < 1e-12, "N{n}: contact point off the mirror plane: {:?}", c.geom.point);
-        assert!((c.geom.normal.x.abs() - 1.0).abs() < 1e-9, "normal {:?}", c.geom.normal);
+        assert!(
+            c.point().x.abs() < 1e-12,
+            "N{n}: contact point off the mirror plane: {:?}",
+            c.geom.point
+        );
+        assert!(
+            (c.geom.normal.x.abs() - 1.0).abs() < 1e-9,
+            "normal {:?}",
+            c.geom.normal
+        );
         // Equal and opposite forces, mirror images of each other.
         let (fa, fb) = (w.particles.force[0], w.particles.force[1]);
         assert!((fa + fb).norm() < 1e-12 * fa.norm());
-        assert!((m * fa - fb).norm() < 1e-9 * fa.norm() + 1e-15, "mirror of force {fa:?} {fb:?}");
+        assert!(
+            (m * fa - fb).norm() < 1e-9 * fa.norm() + 1e-15,
+            "mirror of force {fa:?} {fb:?}"
+        );
     }
 }
 
@@ -115,8 +164,19 @@ fn sq_plane_depth_equals_the_lowest_surface_point() {
         let sq = Superquadric::cube(1.0, n).unwrap();
         let q = rot(Vec3::new(1.0, 0.3, -0.2), 0.6);
         let r = *q.to_rotation_matrix().matrix();
-        let pose = SqPose { shape: &sq, pos: Vec3::new(0.0, 0.0, 0.9), rot: r };
-        let c = contact_sq_plane(&pose, &Vec3::zeros(), &Vec3::z(), &CurvatureRule::default(), 1.0).unwrap();
+        let pose = SqPose {
+            shape: &sq,
+            pos: Vec3::new(0.0, 0.0, 0.9),
+            rot: r,
+        };
+        let c = contact_sq_plane(
+            &pose,
+            &Vec3::zeros(),
+            &Vec3::z(),
+            &CurvatureRule::default(),
+            1.0,
+        )
+        .unwrap();
         // Independent: sample the surface, then refine around the lowest sample.
         let z_at = |th: f64, ph: f64| {
             let u = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
@@ -124,7 +184,10 @@ fn sq_plane_depth_equals_the_lowest_surface_point() {
         };
         let (mut low, mut bt, mut bp) = (f64::INFINITY, 0.0, 0.0);
         let (ni, nj) = (300, 600);
-        let (dth, dph) = (std::f64::consts::PI / ni as f64, 2.0 * std::f64::consts::PI / nj as f64);
+        let (dth, dph) = (
+            std::f64::consts::PI / ni as f64,
+            2.0 * std::f64::consts::PI / nj as f64,
+        );
         for i in 0..=ni {
             for j in 0..nj {
                 let (th, ph) = (i as f64 * dth, j as f64 * dph);
@@ -149,8 +212,16 @@ fn sq_plane_depth_equals_the_lowest_surface_point() {
                 }
             }
         }
-        assert!((c.overlap - (-low)).abs() < 1e-10, "N{n}: overlap {} vs sampled {}", c.overlap, -low);
-        assert!(c.overlap >= -low - 1e-12, "the support point must be at least as deep as any sample");
+        assert!(
+            (c.overlap - (-low)).abs() < 1e-10,
+            "N{n}: overlap {} vs sampled {}",
+            c.overlap,
+            -low
+        );
+        assert!(
+            c.overlap >= -low - 1e-12,
+            "the support point must be at least as deep as any sample"
+        );
     }
 }
 
@@ -159,15 +230,26 @@ fn ms8_face_on_face_has_four_sub_contacts() {
     let mut w = study_world(2e-6, Vec3::zeros(), 0.5, 0.45, 0.15, 0.56);
     let ms = || Shape::MultiSphere(MultiSphere::cube(2, 2e-3, false).unwrap());
     add(&mut w, ms(), Vec3::zeros(), Quat::identity(), Vec3::zeros());
-    add(&mut w, ms(), Vec3::new(2e-3 - 1e-5, 0.0, 0.0), Quat::identity(), Vec3::zeros());
+    add(
+        &mut w,
+        ms(),
+        Vec3::new(2e-3 - 1e-5, 0.0, 0.0),
+        Quat::identity(),
+        Vec3::zeros(),
+    );
     w.compute_forces().unwrap();
     assert_eq!(w.contacts.len(), 4);
     let f = w.particles.force[1];
     // Four equal sphere contacts of overlap 1e-5 between radius-0.5 mm spheres.
     let p = *w.materials.params(0, 0);
-    let r_eff = 0.25e-3;
-    let one = 4.0 / 3.0 * p.y_eff * (r_eff as f64).sqrt() * (1e-5f64).powf(1.5);
-    assert!((f.x - 4.0 * one).abs() < 1e-9 * one, "{} vs {}", f.x, 4.0 * one);
+    let r_eff: f64 = 0.25e-3;
+    let one = 4.0 / 3.0 * p.y_eff * r_eff.sqrt() * (1e-5f64).powf(1.5);
+    assert!(
+        (f.x - 4.0 * one).abs() < 1e-9 * one,
+        "{} vs {}",
+        f.x,
+        4.0 * one
+    );
     w.settings.ms_rule = dem_shapes::world::MsRule::Advanced;
     w.compute_forces().unwrap();
     assert!((w.particles.force[1].x - one).abs() < 1e-9 * one);

@@ -29,7 +29,13 @@ fn hertz_time_integral() -> f64 {
 fn undamped_sphere_wall_impact_matches_hertz() {
     let (r, v0, dt) = (1e-3, 0.01, 2e-7);
     let mut w = study_world(dt, Vec3::zeros(), 1.0, 0.0, 1.0, 0.0);
-    add(&mut w, Shape::Sphere(Sphere::new(r).unwrap()), Vec3::new(0.0, 0.0, r + 1e-8), Quat::identity(), Vec3::new(0.0, 0.0, -v0));
+    add(
+        &mut w,
+        Shape::Sphere(Sphere::new(r).unwrap()),
+        Vec3::new(0.0, 0.0, r + 1e-8),
+        Quat::identity(),
+        Vec3::new(0.0, 0.0, -v0),
+    );
     floor(&mut w);
     let m = w.particles.mass[0];
     let p = *w.materials.params(0, 1);
@@ -37,8 +43,14 @@ fn undamped_sphere_wall_impact_matches_hertz() {
     let delta_max = (15.0 * m * v0 * v0 / (16.0 * p.y_eff * r.sqrt())).powf(0.4);
     let t_c = 2.0 * delta_max / v0 * hertz_time_integral();
     let t_sim = steps as f64 * dt;
-    assert!((peak / delta_max - 1.0).abs() < 0.02, "peak overlap {peak:e} vs Hertz {delta_max:e}");
-    assert!((t_sim / t_c - 1.0).abs() < 0.02, "contact time {t_sim:e} vs Hertz {t_c:e}");
+    assert!(
+        (peak / delta_max - 1.0).abs() < 0.02,
+        "peak overlap {peak:e} vs Hertz {delta_max:e}"
+    );
+    assert!(
+        (t_sim / t_c - 1.0).abs() < 0.02,
+        "contact time {t_sim:e} vs Hertz {t_c:e}"
+    );
     // Elastic: all kinetic energy comes back.
     let e = w.particles.vel[0].z / v0;
     assert!((e - 1.0).abs() < 1e-3, "elastic rebound {e}");
@@ -49,7 +61,13 @@ fn rebound(shape: Shape, rule: MsRule) -> f64 {
     let mut w = study_world(2e-6, Vec3::zeros(), 0.5, 0.0, 0.15, 0.0);
     w.settings.ms_rule = rule;
     let low = shape.obb_half_extents().z;
-    add(&mut w, shape, Vec3::new(0.0, 0.0, low + 1e-7), Quat::identity(), Vec3::new(0.0, 0.0, -v0));
+    add(
+        &mut w,
+        shape,
+        Vec3::new(0.0, 0.0, low + 1e-7),
+        Quat::identity(),
+        Vec3::new(0.0, 0.0, -v0),
+    );
     floor(&mut w);
     run_through_contact(&mut w, 20_000);
     w.particles.vel[0].z / v0
@@ -64,7 +82,10 @@ fn sphere_wall_restitution_is_half() {
 #[test]
 fn sq_face_first_rebound_is_half_for_every_n() {
     for n in 2..=10 {
-        let e = rebound(Shape::Superquadric(Superquadric::cube(1e-3, n as f64).unwrap()), MsRule::Standard);
+        let e = rebound(
+            Shape::Superquadric(Superquadric::cube(1e-3, n as f64).unwrap()),
+            MsRule::Standard,
+        );
         assert!((e - 0.5).abs() < 0.005, "SQ(N{n}) rebound {e}");
     }
 }
@@ -76,9 +97,21 @@ fn standard_ms_rebound_falls_with_k_and_advanced_restores_it() {
         let ms = || Shape::MultiSphere(MultiSphere::cube(k, 2e-3, false).unwrap());
         let std = rebound(ms(), MsRule::Standard);
         let adv = rebound(ms(), MsRule::Advanced);
-        assert!(std < last, "standard MS({}) rebound {std} did not fall below {last}", k * k * k);
-        assert!(std < 0.45, "standard MS({}) rebound {std} should be well below e", k * k * k);
-        assert!((adv - 0.5).abs() < 0.015, "advanced MS({}) rebound {adv}", k * k * k);
+        assert!(
+            std < last,
+            "standard MS({}) rebound {std} did not fall below {last}",
+            k * k * k
+        );
+        assert!(
+            std < 0.45,
+            "standard MS({}) rebound {std} should be well below e",
+            k * k * k
+        );
+        assert!(
+            (adv - 0.5).abs() < 0.015,
+            "advanced MS({}) rebound {adv}",
+            k * k * k
+        );
         last = std;
     }
 }

@@ -8,16 +8,28 @@ use proptest::prelude::*;
 /// The textbook shape function evaluated directly (no scaling), for moderate exponents.
 fn f_direct(s: &Superquadric, p: &Vec3) -> f64 {
     let (a, b, c) = (s.half.x, s.half.y, s.half.z);
-    ((p.x / a).abs().powf(s.n2) + (p.y / b).abs().powf(s.n2)).powf(s.n1 / s.n2) + (p.z / c).abs().powf(s.n1) - 1.0
+    ((p.x / a).abs().powf(s.n2) + (p.y / b).abs().powf(s.n2)).powf(s.n1 / s.n2)
+        + (p.z / c).abs().powf(s.n1)
+        - 1.0
 }
 
 #[test]
 fn gauge_has_the_same_zero_set_as_f_and_large_n_does_not_overflow() {
-    for &(n1, n2) in &[(2.0, 2.0), (4.0, 4.0), (3.0, 7.0), (10.0, 10.0), (20.0, 20.0)] {
+    for &(n1, n2) in &[
+        (2.0, 2.0),
+        (4.0, 4.0),
+        (3.0, 7.0),
+        (10.0, 10.0),
+        (20.0, 20.0),
+    ] {
         let s = Superquadric::new(Vec3::new(1.0, 0.7, 0.4), n1, n2).unwrap();
         for k in 0..50 {
             let t = k as f64 * 0.37;
-            let d = Vec3::new(t.cos() * (1.3 * t).sin(), t.sin() * (1.3 * t).sin(), (1.3 * t).cos());
+            let d = Vec3::new(
+                t.cos() * (1.3 * t).sin(),
+                t.sin() * (1.3 * t).sin(),
+                (1.3 * t).cos(),
+            );
             let x = s.radial_point(&d);
             assert!(s.value(&x).abs() < 1e-14, "g on surface");
             assert!(f_direct(&s, &x).abs() < 1e-11, "f on surface n=({n1},{n2})");
@@ -34,7 +46,11 @@ fn gauge_has_the_same_zero_set_as_f_and_large_n_does_not_overflow() {
 #[test]
 fn n20_gauge_matches_direct_formula_near_the_surface() {
     let s = Superquadric::cube(1.0, 20.0).unwrap();
-    for &p in &[Vec3::new(0.9, 0.3, 0.2), Vec3::new(0.95, 0.95, 0.1), Vec3::new(0.7, 0.7, 0.7)] {
+    for &p in &[
+        Vec3::new(0.9, 0.3, 0.2),
+        Vec3::new(0.95, 0.95, 0.1),
+        Vec3::new(0.7, 0.7, 0.7),
+    ] {
         let g = s.value(&p);
         let f = f_direct(&s, &p);
         assert!(((g + 1.0).powf(20.0) - 1.0 - f).abs() < 1e-12 * (1.0 + f.abs()));
@@ -102,9 +118,16 @@ fn ellipsoid_curvatures_are_analytic() {
     assert!((k2 - a / (b * b)).abs() < 1e-9 * k2, "k2 {k2}");
     // A sphere: 1/R everywhere, including the poles (the 0/0 limit of the nested form).
     let sp = Superquadric::cube(2.0, 2.0).unwrap();
-    for p in [Vec3::new(0.0, 0.0, 2.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 2f64.sqrt())] {
+    for p in [
+        Vec3::new(0.0, 0.0, 2.0),
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(1.0, 1.0, 2f64.sqrt()),
+    ] {
         let (k1, k2) = sp.principal_curvatures(&p);
-        assert!((k1 - 0.5).abs() < 1e-9 && (k2 - 0.5).abs() < 1e-9, "{p:?}: {k1} {k2}");
+        assert!(
+            (k1 - 0.5).abs() < 1e-9 && (k2 - 0.5).abs() < 1e-9,
+            "{p:?}: {k1} {k2}"
+        );
     }
 }
 
@@ -127,8 +150,14 @@ fn bounding_radius_is_the_farthest_surface_point() {
             }
         }
         let r = s.bounding_radius();
-        assert!(r >= far * (1.0 - 1e-12), "bounding radius {r} below sampled {far}");
-        assert!(r <= far * (1.0 + 1e-4), "bounding radius {r} far above sampled {far}");
+        assert!(
+            r >= far * (1.0 - 1e-12),
+            "bounding radius {r} below sampled {far}"
+        );
+        assert!(
+            r <= far * (1.0 + 1e-4),
+            "bounding radius {r} far above sampled {far}"
+        );
     }
 }
 

@@ -26,7 +26,9 @@ class StudyMaterials:
 TABLE1 = StudyMaterials()
 
 
-def setup(world: World, m: StudyMaterials = TABLE1, density: float | None = None) -> tuple[int, int]:
+def setup(
+    world: World, m: StudyMaterials = TABLE1, density: float | None = None
+) -> tuple[int, int]:
     """Add the particle and wall materials and their pair parameters; returns their ids."""
     rho = m.density if density is None else density
     mp = world.add_material(density=rho, poisson=m.poisson, shear_modulus=m.shear_modulus_particle)

@@ -25,8 +25,14 @@ def _clean(x: Any) -> Any:
     return x
 
 
-def write_json(path: Path, scene: str, results: dict[str, Any], config: dict[str, Any],
-               timing: dict[str, Any], extra: dict[str, Any] | None = None) -> Path:
+def write_json(
+    path: Path,
+    scene: str,
+    results: dict[str, Any],
+    config: dict[str, Any],
+    timing: dict[str, Any],
+    extra: dict[str, Any] | None = None,
+) -> Path:
     doc = {"scene": scene, "results": results, "config": config, "timing": timing}
     if extra:
         doc.update(extra)

@@ -11,9 +11,7 @@ from . import _core
 from .errors import InvalidParameterError
 
 
-def _rows(name: str, a: ArrayLike | None, n: int | None, width: int = 3) -> NDArray[np.float64] | None:
-    if a is None:
-        return None
+def _rows(name: str, a: ArrayLike, n: int | None, width: int = 3) -> NDArray[np.float64]:
     arr = np.asarray(a, dtype=np.float64)
     if arr.ndim == 1 and arr.shape[0] == width:
         arr = arr[None, :]
@@ -21,6 +19,10 @@ def _rows(name: str, a: ArrayLike | None, n: int | None, width: int = 3) -> NDAr
         want = f"({n if n is not None else 'n'}, {width})"
         raise InvalidParameterError(f"{name} has shape {arr.shape}: must have shape {want}")
     return np.ascontiguousarray(arr)
+
+
+def _opt_rows(name: str, a: ArrayLike | None, n: int, width: int = 3) -> NDArray[np.float64] | None:
+    return None if a is None else _rows(name, a, n, width)
 
 
 def _ids(ids: ArrayLike) -> NDArray[np.int64]:
@@ -43,15 +45,14 @@ class World(_core.World):
         angular_velocities: ArrayLike | None = None,
     ) -> NDArray[np.int64]:
         pos = _rows("positions", positions, None)
-        assert pos is not None
         n = pos.shape[0]
         return super().add_particles(
             shape,
             material,
             pos,
-            _rows("quaternions", quaternions, n, 4),
-            _rows("velocities", velocities, n),
-            _rows("angular_velocities", angular_velocities, n),
+            _opt_rows("quaternions", quaternions, n, 4),
+            _opt_rows("velocities", velocities, n),
+            _opt_rows("angular_velocities", angular_velocities, n),
         )
 
     def set_locks(  # type: ignore[override]

@@ -16,5 +16,11 @@ pub fn contact_ball_ball(ca: &Vec3, ra: f64, cb: &Vec3, rb: f64) -> Option<Conta
     // Midway between the two surface points on the line of centres.
     let xa = ca + normal * ra;
     let xb = cb - normal * rb;
-    Some(ContactGeometry { point: 0.5 * (xa + xb), normal, overlap, radius_a: ra, radius_b: rb })
+    Some(ContactGeometry {
+        point: 0.5 * (xa + xb),
+        normal,
+        overlap,
+        radius_a: ra,
+        radius_b: rb,
+    })
 }

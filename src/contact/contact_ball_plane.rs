@@ -18,7 +18,9 @@ pub fn contact_ball_plane(
 ) -> Option<ContactGeometry> {
     let ball = Ball::new(radius);
     let pos = Isometry::translation(centre.x, centre.y, centre.z);
-    let c = query::contact(wall_pose, wall, &pos, &ball, 0.0).ok().flatten()?;
+    let c = query::contact(wall_pose, wall, &pos, &ball, 0.0)
+        .ok()
+        .flatten()?;
     if c.dist >= 0.0 {
         return None;
     }

@@ -49,42 +49,38 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     r_eq_b: f64,
 ) -> ConvexContact {
     let (pa, ra) = frame_a;
-    let cold_x = centre_line_guess(a, b);
-    let merit = |x: &Vec3, lam: f64| -> f64 {
-        let (fa, ga) = a.value_grad(x);
-        let (fb, gb) = b.value_grad(x);
-        let l = a.length_scale().min(b.length_scale());
-        ((ga + gb * lam) * l).norm_squared() + (fa - fb).powi(2)
+    let cold = || {
+        let x = centre_line_guess(a, b);
+        let (_, ga) = a.value_grad(&x);
+        let (_, gb) = b.value_grad(&x);
+        (x, lambda_guess(&ga, &gb))
     };
-    let cold_lam = {
-        let (_, ga) = a.value_grad(&cold_x);
-        let (_, gb) = b.value_grad(&cold_x);
-        lambda_guess(&ga, &gb)
-    };
-    let mut starts: [(Vec3, f64); 2] = [(cold_x, cold_lam), (cold_x, cold_lam)];
-    let mut n_starts = 1;
-    if let Some(w) = warm {
-        let wx = pa + ra * w.x_body_a;
-        if wx.iter().all(|v| v.is_finite()) && w.lambda > 0.0 {
-            if merit(&wx, w.lambda) <= merit(&cold_x, cold_lam) {
-                starts = [(wx, w.lambda), (cold_x, cold_lam)];
-            } else {
-                starts = [(cold_x, cold_lam), (wx, w.lambda)];
-            }
-            n_starts = 2;
-        }
-    }
+    // A persisting contact starts from last step's midway point (carried along with A); the
+    // sphere-like guess on the line of centres is the fallback, and the first guess of a new pair.
+    let warm_start = warm
+        .map(|w| (pa + ra * w.x_body_a, w.lambda))
+        .filter(|(x, lam)| x.iter().all(|v| v.is_finite()) && *lam > 0.0);
     let mut total_it = 0;
-    let mut sol = solve_midway(a, b, starts[0].0, starts[0].1, settings);
+    let mut sol = match warm_start {
+        Some((x, lam)) => solve_midway(a, b, x, lam, settings),
+        None => {
+            let (x, lam) = cold();
+            solve_midway(a, b, x, lam, settings)
+        }
+    };
     total_it += sol.iterations;
-    if !sol.converged && n_starts == 2 {
-        let s2 = solve_midway(a, b, starts[1].0, starts[1].1, settings);
+    if !sol.converged && warm_start.is_some() {
+        let (x, lam) = cold();
+        let s2 = solve_midway(a, b, x, lam, settings);
         total_it += s2.iterations;
         if s2.converged || s2.residual < sol.residual {
             sol = s2;
         }
     }
-    let warm_out = WarmStart { x_body_a: ra.tr_mul(&(sol.x - pa)), lambda: sol.lambda };
+    let warm_out = WarmStart {
+        x_body_a: ra.tr_mul(&(sol.x - pa)),
+        lambda: sol.lambda,
+    };
     let f = sol.f_a.max(sol.f_b);
     let mut out = ConvexContact {
         geometry: None,
@@ -93,17 +89,25 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         fallback: !sol.converged,
         warm: warm_out,
     };
-    if !(f < 0.0) {
+    if f.is_nan() || f >= 0.0 {
         return out;
     }
     let (_, ga) = a.value_grad(&sol.x);
     let (_, gb) = b.value_grad(&sol.x);
     let (na, nb) = (ga.normalize(), gb.normalize());
-    let mut n = if sol.converged { na } else { (na - nb).normalize() };
+    let mut n = if sol.converged {
+        na
+    } else {
+        (na - nb).normalize()
+    };
     if !n.iter().all(|v| v.is_finite()) {
         // Degenerate gradients (a point at a centre): fall back to the line of centres.
         let d = b.centre() - a.centre();
-        n = if d.norm() > 0.0 { d.normalize() } else { Vec3::z() };
+        n = if d.norm() > 0.0 {
+            d.normalize()
+        } else {
+            Vec3::z()
+        };
         out.fallback = true;
     }
     let (ta, _) = line_surface_distance(a, &sol.x, &n);

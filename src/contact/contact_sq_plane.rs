@@ -17,7 +17,7 @@ pub fn contact_sq_plane(
     let s_body = sq.shape.support_point(&d_body);
     let s = sq.pos + sq.rot * s_body;
     let overlap = (point - s).dot(n_wall);
-    if !(overlap > 0.0) {
+    if overlap.is_nan() || overlap <= 0.0 {
         return None;
     }
     Some(ContactGeometry {

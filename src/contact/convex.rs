@@ -59,7 +59,11 @@ impl ConvexGauge for SqPose<'_> {
     #[inline]
     fn eval(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
         let e = self.shape.eval(&self.to_body(x));
-        (e.value, self.rot * e.grad, self.rot * e.hess * self.rot.transpose())
+        (
+            e.value,
+            self.rot * e.grad,
+            self.rot * e.hess * self.rot.transpose(),
+        )
     }
     fn principal_curvatures(&self, x: &Vec3) -> (f64, f64) {
         self.shape.principal_curvatures(&self.to_body(x))

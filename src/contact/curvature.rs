@@ -19,7 +19,10 @@ pub struct CurvatureRule {
 
 impl Default for CurvatureRule {
     fn default() -> Self {
-        CurvatureRule { mode: CurvatureMode::Mean, limit_factor: 1.0 }
+        CurvatureRule {
+            mode: CurvatureMode::Mean,
+            limit_factor: 1.0,
+        }
     }
 }
 
@@ -33,7 +36,11 @@ impl CurvatureRule {
             CurvatureMode::Gaussian => (k1 * k2).max(0.0).sqrt(),
         };
         let cap = self.limit_factor * r_eq;
-        let r = if kappa > 0.0 && kappa.is_finite() { 1.0 / kappa } else { f64::INFINITY };
+        let r = if kappa > 0.0 && kappa.is_finite() {
+            1.0 / kappa
+        } else {
+            f64::INFINITY
+        };
         r.min(cap).max(1e-3 * r_eq)
     }
 }

@@ -15,7 +15,11 @@ pub fn line_surface_distance<B: ConvexGauge + ?Sized>(body: &B, x0: &Vec3, d: &V
     let scale = body.length_scale();
     let tol = 1e-14 * scale;
     let slope0 = g0.dot(d);
-    let mut t = if slope0 > 0.0 { (-f0 / slope0).min(hi) } else { 0.5 * hi };
+    let mut t = if slope0 > 0.0 {
+        (-f0 / slope0).min(hi)
+    } else {
+        0.5 * hi
+    };
     let mut it = 0;
     while it < 100 {
         it += 1;
@@ -30,7 +34,7 @@ pub fn line_surface_distance<B: ConvexGauge + ?Sized>(body: &B, x0: &Vec3, d: &V
         }
         let slope = g.dot(d);
         let mut next = if slope > 0.0 { t - f / slope } else { f64::NAN };
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if (next - t).abs() < tol || hi - lo < tol {

@@ -22,7 +22,10 @@ pub struct MidwaySettings {
 
 impl Default for MidwaySettings {
     fn default() -> Self {
-        MidwaySettings { tolerance: 1e-10, max_iterations: 60 }
+        MidwaySettings {
+            tolerance: 1e-10,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -60,7 +63,14 @@ fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     let (fb, gb) = b.value_grad(x);
     let r1 = (ga + gb * lam) * l;
     let r = Vector4::new(r1.x, r1.y, r1.z, fa - fb);
-    Eval { merit: 0.5 * r.norm_squared(), r, fa, fb, ga, gb }
+    Eval {
+        merit: 0.5 * r.norm_squared(),
+        r,
+        fa,
+        fb,
+        ga,
+        gb,
+    }
 }
 
 /// λ that best makes ∇F_A + λ∇F_B vanish at a point (least squares, kept positive).

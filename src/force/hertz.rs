@@ -18,5 +18,8 @@ pub fn hertz_normal(p: &PairParams, delta: f64, r_eff: f64, m_eff: f64, v_n: f64
     let k_n = 4.0 / 3.0 * p.y_eff * sqrt_rd;
     let s_n = 2.0 * p.y_eff * sqrt_rd;
     let gamma_n = -2.0 * (5.0f64 / 6.0).sqrt() * p.beta * (s_n * m_eff).sqrt();
-    NormalForce { magnitude: k_n * delta - gamma_n * v_n, sqrt_rd }
+    NormalForce {
+        magnitude: k_n * delta - gamma_n * v_n,
+        sqrt_rd,
+    }
 }

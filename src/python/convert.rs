@@ -8,10 +8,18 @@ use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 pub(crate) fn bad_shape(name: &str, got: &[usize], want: &str) -> PyErr {
-    to_py_err(DemError::invalid(name, format!("an array of shape {got:?}"), &format!("must have shape {want}")))
+    to_py_err(DemError::invalid(
+        name,
+        format!("an array of shape {got:?}"),
+        &format!("must have shape {want}"),
+    ))
 }
 
-pub(crate) fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: Option<usize>) -> PyResult<Vec<Vec3>> {
+pub(crate) fn rows3(
+    name: &str,
+    a: &PyReadonlyArray2<'_, f64>,
+    n: Option<usize>,
+) -> PyResult<Vec<Vec3>> {
     let v = a.as_array();
     let s = v.shape();
     if s[1] != 3 || n.is_some_and(|n| s[0] != n) {
@@ -21,9 +29,17 @@ pub(crate) fn rows3(name: &str, a: &PyReadonlyArray2<'_, f64>, n: Option<usize>)
         };
         return Err(bad_shape(name, s, &want));
     }
-    let out: Vec<Vec3> = v.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect();
+    let out: Vec<Vec3> = v
+        .rows()
+        .into_iter()
+        .map(|r| Vec3::new(r[0], r[1], r[2]))
+        .collect();
     if out.iter().any(|x| !x.iter().all(|c| c.is_finite())) {
-        return Err(to_py_err(DemError::invalid(name, "an array with NaN or Inf", "every entry must be finite")));
+        return Err(to_py_err(DemError::invalid(
+            name,
+            "an array with NaN or Inf",
+            "every entry must be finite",
+        )));
     }
     Ok(out)
 }
@@ -41,7 +57,11 @@ pub(crate) fn quats(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyRe
             let q = nalgebra::Quaternion::new(r[0], r[1], r[2], r[3]);
             let nrm = q.norm();
             if !(nrm.is_finite() && nrm > 1e-12) {
-                Err(to_py_err(DemError::invalid(name, format!("{:?}", [r[0], r[1], r[2], r[3]]), "each quaternion must be finite and non-zero")))
+                Err(to_py_err(DemError::invalid(
+                    name,
+                    format!("{:?}", [r[0], r[1], r[2], r[3]]),
+                    "each quaternion must be finite and non-zero",
+                )))
             } else {
                 Ok(nalgebra::Unit::new_normalize(q))
             }
@@ -51,12 +71,16 @@ pub(crate) fn quats(name: &str, a: &PyReadonlyArray2<'_, f64>, n: usize) -> PyRe
 
 pub(crate) fn vec3_array<'py>(py: Python<'py>, v: &[Vec3]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = v.iter().flat_map(|x| [x.x, x.y, x.z]).collect();
-    Array2::from_shape_vec((v.len(), 3), flat).expect("n x 3").into_pyarray(py)
+    Array2::from_shape_vec((v.len(), 3), flat)
+        .expect("n x 3")
+        .into_pyarray(py)
 }
 
 pub(crate) fn quat_array<'py>(py: Python<'py>, v: &[Quat]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = v.iter().flat_map(|q| [q.w, q.i, q.j, q.k]).collect();
-    Array2::from_shape_vec((v.len(), 4), flat).expect("n x 4").into_pyarray(py)
+    Array2::from_shape_vec((v.len(), 4), flat)
+        .expect("n x 4")
+        .into_pyarray(py)
 }
 
 pub(crate) fn vec3_arg(name: &str, v: [f64; 3]) -> PyResult<Vec3> {

@@ -21,7 +21,10 @@ pub(crate) fn to_py_err(e: DemError) -> PyErr {
             DemError::Numerical(_) => "NumericalError",
         };
         let msg = e.to_string();
-        match py.import("dem_shapes.errors").and_then(|m| m.getattr(class)) {
+        match py
+            .import("dem_shapes.errors")
+            .and_then(|m| m.getattr(class))
+        {
             Ok(cls) => match cls.call1((msg.clone(),)) {
                 Ok(inst) => PyErr::from_value(inst),
                 Err(err) => err,

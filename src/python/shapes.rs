@@ -7,7 +7,12 @@ use crate::shape::{MultiSphere, Shape, Sphere, Superquadric};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::prelude::*;
 
-#[pyclass(name = "Sphere", module = "dem_shapes._core", frozen, skip_from_py_object)]
+#[pyclass(
+    name = "Sphere",
+    module = "dem_shapes._core",
+    frozen,
+    skip_from_py_object
+)]
 #[derive(Clone)]
 pub struct PySphere(pub Sphere);
 
@@ -42,7 +47,12 @@ impl PySphere {
     }
 }
 
-#[pyclass(name = "Superquadric", module = "dem_shapes._core", frozen, skip_from_py_object)]
+#[pyclass(
+    name = "Superquadric",
+    module = "dem_shapes._core",
+    frozen,
+    skip_from_py_object
+)]
 #[derive(Clone)]
 pub struct PySuperquadric(pub Superquadric);
 
@@ -52,7 +62,9 @@ impl PySuperquadric {
     #[pyo3(signature = (half_lengths, blockiness))]
     fn new(half_lengths: [f64; 3], blockiness: [f64; 2]) -> PyResult<Self> {
         let h = Vec3::new(half_lengths[0], half_lengths[1], half_lengths[2]);
-        Ok(PySuperquadric(Superquadric::new(h, blockiness[0], blockiness[1]).map_err(to_py_err)?))
+        Ok(PySuperquadric(
+            Superquadric::new(h, blockiness[0], blockiness[1]).map_err(to_py_err)?,
+        ))
     }
     /// SQ(Nn) cube of half-edge `r`.
     #[staticmethod]
@@ -89,19 +101,31 @@ impl PySuperquadric {
         self.0.half.into()
     }
     /// Classic shape function f at body-frame points (n, 3).
-    fn shape_function<'py>(&self, py: Python<'py>, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn shape_function<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let p = rows3("points", &points, None)?;
         let v: Vec<f64> = p.iter().map(|x| self.0.shape_function(x)).collect();
         Ok(v.to_pyarray(py))
     }
     /// Outward unit normals at body-frame points (n, 3).
-    fn normal<'py>(&self, py: Python<'py>, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn normal<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let p = rows3("points", &points, None)?;
         let v: Vec<Vec3> = p.iter().map(|x| self.0.normal(x)).collect();
         Ok(vec3_array(py, &v))
     }
     /// Principal curvatures (κ1 ≥ κ2) at body-frame surface points; returns (n, 2).
-    fn principal_curvatures<'py>(&self, py: Python<'py>, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn principal_curvatures<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let p = rows3("points", &points, None)?;
         let v: Vec<Vec<f64>> = p
             .iter()
@@ -110,24 +134,42 @@ impl PySuperquadric {
                 vec![a, b]
             })
             .collect();
-        PyArray2::from_vec2(py, &v).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+        PyArray2::from_vec2(py, &v)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
     }
     /// Surface points along body-frame directions (n, 3).
-    fn radial_point<'py>(&self, py: Python<'py>, directions: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn radial_point<'py>(
+        &self,
+        py: Python<'py>,
+        directions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let d = rows3("directions", &directions, None)?;
         let v: Vec<Vec3> = d.iter().map(|x| self.0.radial_point(x)).collect();
         Ok(vec3_array(py, &v))
     }
     /// Support point in a body-frame direction.
     fn support_point(&self, direction: [f64; 3]) -> PyResult<[f64; 3]> {
-        Ok(self.0.support_point(&vec3_arg("direction", direction)?).into())
+        Ok(self
+            .0
+            .support_point(&vec3_arg("direction", direction)?)
+            .into())
     }
     fn __repr__(&self) -> String {
-        format!("Superquadric(half_lengths={:?}, blockiness=({}, {}))", <[f64; 3]>::from(self.0.half), self.0.n1, self.0.n2)
+        format!(
+            "Superquadric(half_lengths={:?}, blockiness=({}, {}))",
+            <[f64; 3]>::from(self.0.half),
+            self.0.n1,
+            self.0.n2
+        )
     }
 }
 
-#[pyclass(name = "MultiSphere", module = "dem_shapes._core", frozen, skip_from_py_object)]
+#[pyclass(
+    name = "MultiSphere",
+    module = "dem_shapes._core",
+    frozen,
+    skip_from_py_object
+)]
 #[derive(Clone)]
 pub struct PyMultiSphere(pub MultiSphere);
 
@@ -136,14 +178,19 @@ impl PyMultiSphere {
     #[new]
     fn new(centres: PyReadonlyArray2<'_, f64>, radii: PyReadonlyArray1<'_, f64>) -> PyResult<Self> {
         let c = rows3("centres", &centres, None)?;
-        let r = radii.as_slice().map(|s| s.to_vec()).unwrap_or_else(|_| radii.as_array().to_vec());
+        let r = radii
+            .as_slice()
+            .map(|s| s.to_vec())
+            .unwrap_or_else(|_| radii.as_array().to_vec());
         Ok(PyMultiSphere(MultiSphere::new(&c, &r).map_err(to_py_err)?))
     }
     /// MS(k³) cube of edge `edge`; `hollow` keeps only the outer layer of spheres.
     #[staticmethod]
     #[pyo3(signature = (k, edge, hollow = false))]
     fn cube(k: usize, edge: f64, hollow: bool) -> PyResult<Self> {
-        Ok(PyMultiSphere(MultiSphere::cube(k, edge, hollow).map_err(to_py_err)?))
+        Ok(PyMultiSphere(
+            MultiSphere::cube(k, edge, hollow).map_err(to_py_err)?,
+        ))
     }
     /// Body-frame sphere centres (principal axes, centre of mass at the origin).
     #[getter]
@@ -210,7 +257,10 @@ pub(crate) fn extract_shape(obj: &Bound<'_, PyAny>) -> PyResult<Shape> {
     }
     Err(to_py_err(crate::error::DemError::invalid(
         "shape",
-        obj.get_type().name().map(|n| n.to_string()).unwrap_or_default(),
+        obj.get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default(),
         "must be a Sphere, Superquadric or MultiSphere",
     )))
 }

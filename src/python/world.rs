@@ -23,7 +23,11 @@ fn check_ids(w: &World, name: &str, a: &PyReadonlyArray1<'_, i64>) -> PyResult<V
         .iter()
         .map(|&i| {
             if i < 0 || i as usize >= n {
-                Err(to_py_err(DemError::invalid(name, i, &format!("particle ids must lie in [0, {n})"))))
+                Err(to_py_err(DemError::invalid(
+                    name,
+                    i,
+                    &format!("particle ids must lie in [0, {n})"),
+                )))
             } else {
                 Ok(i as usize)
             }
@@ -37,7 +41,9 @@ impl PyWorld {
     #[pyo3(signature = (dt, gravity = [0.0, 0.0, 0.0]))]
     fn new(dt: f64, gravity: [f64; 3]) -> PyResult<Self> {
         let g = vec3_arg("gravity", gravity)?;
-        Ok(PyWorld { w: World::new(dt, g).map_err(to_py_err)? })
+        Ok(PyWorld {
+            w: World::new(dt, g).map_err(to_py_err)?,
+        })
     }
 
     #[getter]
@@ -67,20 +73,38 @@ impl PyWorld {
 
     /// Add a material; give either `young` or `shear_modulus`. Returns its id.
     #[pyo3(signature = (density, poisson, young = None, shear_modulus = None))]
-    fn add_material(&mut self, density: f64, poisson: f64, young: Option<f64>, shear_modulus: Option<f64>) -> PyResult<usize> {
+    fn add_material(
+        &mut self,
+        density: f64,
+        poisson: f64,
+        young: Option<f64>,
+        shear_modulus: Option<f64>,
+    ) -> PyResult<usize> {
         let m = match (young, shear_modulus) {
             (Some(y), None) => Material::new(density, y, poisson),
             (None, Some(g)) => Material::from_shear(density, g, poisson),
-            _ => Err(DemError::invalid("young/shear_modulus", "both or neither", "give exactly one of young, shear_modulus")),
+            _ => Err(DemError::invalid(
+                "young/shear_modulus",
+                "both or neither",
+                "give exactly one of young, shear_modulus",
+            )),
         }
         .map_err(to_py_err)?;
         Ok(self.w.add_material(m))
     }
 
     /// Restitution and sliding friction of a material pair.
-    fn set_pair(&mut self, material_a: usize, material_b: usize, restitution: f64, friction: f64) -> PyResult<()> {
+    fn set_pair(
+        &mut self,
+        material_a: usize,
+        material_b: usize,
+        restitution: f64,
+        friction: f64,
+    ) -> PyResult<()> {
         let spec = PairSpec::new(restitution, friction).map_err(to_py_err)?;
-        self.w.set_pair(material_a, material_b, spec).map_err(to_py_err)
+        self.w
+            .set_pair(material_a, material_b, spec)
+            .map_err(to_py_err)
     }
 
     fn add_shape(&mut self, shape: &Bound<'_, PyAny>) -> PyResult<usize> {
@@ -89,6 +113,7 @@ impl PyWorld {
 
     /// Add particles of one shape and material. Returns their ids.
     #[pyo3(signature = (shape, material, positions, quaternions = None, velocities = None, angular_velocities = None))]
+    #[allow(clippy::too_many_arguments)]
     fn add_particles<'py>(
         &mut self,
         py: Python<'py>,
@@ -115,7 +140,11 @@ impl PyWorld {
         };
         let mut out = Vec::with_capacity(n);
         for k in 0..n {
-            out.push(self.w.add_particle(shape, material, pos[k], q[k], v[k], om[k]).map_err(to_py_err)? as i64);
+            out.push(
+                self.w
+                    .add_particle(shape, material, pos[k], q[k], v[k], om[k])
+                    .map_err(to_py_err)? as i64,
+            );
         }
         Ok(out.to_pyarray(py))
     }
@@ -125,15 +154,26 @@ impl PyWorld {
         let p = vec3_arg("point", point)?;
         let n = vec3_arg("normal", normal)?;
         if n.norm() < 1e-300 {
-            return Err(to_py_err(DemError::invalid("normal", format!("{normal:?}"), "must be non-zero")));
+            return Err(to_py_err(DemError::invalid(
+                "normal",
+                format!("{normal:?}"),
+                "must be non-zero",
+            )));
         }
-        self.w.add_wall(Wall::plane(p, n, material as u32)).map_err(to_py_err)
+        self.w
+            .add_wall(Wall::plane(p, n, material as u32))
+            .map_err(to_py_err)
     }
 
     /// Lock degrees of freedom: `translation` flags per world axis, `rotation` for all rotation.
     /// A locked component keeps its current velocity (prescribed motion).
     #[pyo3(signature = (ids, translation = [false, false, false], rotation = false))]
-    fn set_locks(&mut self, ids: PyReadonlyArray1<'_, i64>, translation: [bool; 3], rotation: bool) -> PyResult<()> {
+    fn set_locks(
+        &mut self,
+        ids: PyReadonlyArray1<'_, i64>,
+        translation: [bool; 3],
+        rotation: bool,
+    ) -> PyResult<()> {
         let mut bits = 0u8;
         for (k, t) in translation.iter().enumerate() {
             if *t {
@@ -193,7 +233,11 @@ impl PyWorld {
         self.w.particles.shape.to_pyarray(py)
     }
 
-    fn set_positions(&mut self, ids: PyReadonlyArray1<'_, i64>, values: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn set_positions(
+        &mut self,
+        ids: PyReadonlyArray1<'_, i64>,
+        values: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let ix = check_ids(&self.w, "ids", &ids)?;
         let v = rows3("positions", &values, Some(ix.len()))?;
         for (k, i) in ix.into_iter().enumerate() {
@@ -202,7 +246,11 @@ impl PyWorld {
         self.w.invalidate();
         Ok(())
     }
-    fn set_velocities(&mut self, ids: PyReadonlyArray1<'_, i64>, values: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn set_velocities(
+        &mut self,
+        ids: PyReadonlyArray1<'_, i64>,
+        values: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let ix = check_ids(&self.w, "ids", &ids)?;
         let v = rows3("velocities", &values, Some(ix.len()))?;
         for (k, i) in ix.into_iter().enumerate() {
@@ -211,7 +259,11 @@ impl PyWorld {
         self.w.invalidate();
         Ok(())
     }
-    fn set_angular_velocities(&mut self, ids: PyReadonlyArray1<'_, i64>, values: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn set_angular_velocities(
+        &mut self,
+        ids: PyReadonlyArray1<'_, i64>,
+        values: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let ix = check_ids(&self.w, "ids", &ids)?;
         let v = rows3("angular_velocities", &values, Some(ix.len()))?;
         for (k, i) in ix.into_iter().enumerate() {
@@ -220,7 +272,11 @@ impl PyWorld {
         self.w.invalidate();
         Ok(())
     }
-    fn set_quaternions(&mut self, ids: PyReadonlyArray1<'_, i64>, values: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+    fn set_quaternions(
+        &mut self,
+        ids: PyReadonlyArray1<'_, i64>,
+        values: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
         let ix = check_ids(&self.w, "ids", &ids)?;
         let q = quats("quaternions", &values, ix.len())?;
         for (k, i) in ix.into_iter().enumerate() {
@@ -236,7 +292,13 @@ impl PyWorld {
         self.w.settings.ms_rule = match rule {
             "standard" => MsRule::Standard,
             "advanced" => MsRule::Advanced,
-            _ => return Err(to_py_err(DemError::invalid("ms_rule", rule, "must be 'standard' or 'advanced'"))),
+            _ => {
+                return Err(to_py_err(DemError::invalid(
+                    "ms_rule",
+                    rule,
+                    "must be 'standard' or 'advanced'",
+                )))
+            }
         };
         self.w.invalidate();
         Ok(())
@@ -255,7 +317,13 @@ impl PyWorld {
         let m = match mode {
             "mean" => CurvatureMode::Mean,
             "gaussian" => CurvatureMode::Gaussian,
-            _ => return Err(to_py_err(DemError::invalid("mode", mode, "must be 'mean' or 'gaussian'"))),
+            _ => {
+                return Err(to_py_err(DemError::invalid(
+                    "mode",
+                    mode,
+                    "must be 'mean' or 'gaussian'",
+                )))
+            }
         };
         crate::error::check_range("limit_factor", limit_factor, 0.0, 1e6).map_err(to_py_err)?;
         self.w.settings.curvature.mode = m;
@@ -269,7 +337,11 @@ impl PyWorld {
     fn set_newton(&mut self, tolerance: f64, max_iterations: u32) -> PyResult<()> {
         crate::error::check_range("tolerance", tolerance, 1e-15, 1e-2).map_err(to_py_err)?;
         if !(1..=10_000).contains(&max_iterations) {
-            return Err(to_py_err(DemError::invalid("max_iterations", max_iterations, "must lie in [1, 10000]")));
+            return Err(to_py_err(DemError::invalid(
+                "max_iterations",
+                max_iterations,
+                "must lie in [1, 10000]",
+            )));
         }
         self.w.settings.midway.tolerance = tolerance;
         self.w.settings.midway.max_iterations = max_iterations;
@@ -283,10 +355,13 @@ impl PyWorld {
         d.set_item("dt", self.w.dt)?;
         d.set_item("gravity", <[f64; 3]>::from(self.w.gravity))?;
         d.set_item("ms_rule", self.ms_rule())?;
-        d.set_item("curvature_mode", match s.curvature.mode {
-            CurvatureMode::Mean => "mean",
-            CurvatureMode::Gaussian => "gaussian",
-        })?;
+        d.set_item(
+            "curvature_mode",
+            match s.curvature.mode {
+                CurvatureMode::Mean => "mean",
+                CurvatureMode::Gaussian => "gaussian",
+            },
+        )?;
         d.set_item("curvature_limit_factor", s.curvature.limit_factor)?;
         d.set_item("newton_tolerance", s.midway.tolerance)?;
         d.set_item("newton_max_iterations", s.midway.max_iterations)?;
@@ -300,8 +375,20 @@ impl PyWorld {
         let c = &self.w.contacts;
         let d = PyDict::new(py);
         let i: Vec<i64> = c.iter().map(|r| r.key.a as i64).collect();
-        let j: Vec<i64> = c.iter().map(|r| if r.key.is_wall() { -1 } else { r.key.b as i64 }).collect();
-        let wall: Vec<i64> = c.iter().map(|r| if r.key.is_wall() { r.key.wall_index() as i64 } else { -1 }).collect();
+        let j: Vec<i64> = c
+            .iter()
+            .map(|r| if r.key.is_wall() { -1 } else { r.key.b as i64 })
+            .collect();
+        let wall: Vec<i64> = c
+            .iter()
+            .map(|r| {
+                if r.key.is_wall() {
+                    r.key.wall_index() as i64
+                } else {
+                    -1
+                }
+            })
+            .collect();
         let sa: Vec<i64> = c.iter().map(|r| r.key.sub_a as i64).collect();
         let sb: Vec<i64> = c.iter().map(|r| r.key.sub_b as i64).collect();
         let pt: Vec<_> = c.iter().map(|r| r.geom.point).collect();

@@ -30,7 +30,11 @@ pub struct MultiSphere {
 impl MultiSphere {
     pub fn new(centres: &[Vec3], radii: &[f64]) -> DemResult<Self> {
         if centres.is_empty() {
-            return Err(DemError::invalid("centres", "[]", "need at least one sphere"));
+            return Err(DemError::invalid(
+                "centres",
+                "[]",
+                "need at least one sphere",
+            ));
         }
         if centres.len() != radii.len() {
             return Err(DemError::invalid(
@@ -58,9 +62,15 @@ impl MultiSphere {
         } else if rot.determinant() < 0.0 {
             rot.column_mut(2).neg_mut();
         }
-        let body: Vec<Vec3> = centres.iter().map(|c| rot.transpose() * (c - props.centroid)).collect();
-        let bounding_radius =
-            body.iter().zip(radii).map(|(c, r)| c.norm() + r).fold(0.0, f64::max);
+        let body: Vec<Vec3> = centres
+            .iter()
+            .map(|c| rot.transpose() * (c - props.centroid))
+            .collect();
+        let bounding_radius = body
+            .iter()
+            .zip(radii)
+            .map(|(c, r)| c.norm() + r)
+            .fold(0.0, f64::max);
         let mut obb_half = Vec3::zeros();
         for (c, r) in body.iter().zip(radii) {
             for k in 0..3 {
@@ -91,7 +101,13 @@ impl MultiSphere {
         check_positive("edge", edge)?;
         let rs = edge / 4.0;
         let span = edge / 2.0 - rs;
-        let coord = |i: usize| if k == 1 { 0.0 } else { -span + 2.0 * span * i as f64 / (k - 1) as f64 };
+        let coord = |i: usize| {
+            if k == 1 {
+                0.0
+            } else {
+                -span + 2.0 * span * i as f64 / (k - 1) as f64
+            }
+        };
         let mut centres = Vec::new();
         for i in 0..k {
             for j in 0..k {

@@ -55,7 +55,11 @@ mod tests {
 
     #[test]
     fn separated_and_overlapping_boxes() {
-        let a = Obb { centre: Vec3::zeros(), rot: Mat3::identity(), half: Vec3::repeat(1.0) };
+        let a = Obb {
+            centre: Vec3::zeros(),
+            rot: Mat3::identity(),
+            half: Vec3::repeat(1.0),
+        };
         let mut b = a;
         b.centre = Vec3::new(2.1, 0.0, 0.0);
         assert!(!obb_overlap(&a, &b));
@@ -70,8 +74,16 @@ mod tests {
         // Edge-edge separation that only a cross axis detects.
         let r1 = Rotation3::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_4);
         let r2 = Rotation3::from_axis_angle(&Vec3::y_axis(), std::f64::consts::FRAC_PI_4);
-        let a2 = Obb { centre: Vec3::zeros(), rot: *r1.matrix(), half: Vec3::repeat(1.0) };
-        let b2 = Obb { centre: Vec3::new(2.0 * 2f64.sqrt() + 0.05, 0.0, 2.0 * 2f64.sqrt() + 0.05) / 1.2, rot: *r2.matrix(), half: Vec3::repeat(1.0) };
+        let a2 = Obb {
+            centre: Vec3::zeros(),
+            rot: *r1.matrix(),
+            half: Vec3::repeat(1.0),
+        };
+        let b2 = Obb {
+            centre: Vec3::new(2.0 * 2f64.sqrt() + 0.05, 0.0, 2.0 * 2f64.sqrt() + 0.05) / 1.2,
+            rot: *r2.matrix(),
+            half: Vec3::repeat(1.0),
+        };
         let sep_face_only = {
             // reference: fine sampling of points of a inside b is expensive; just check symmetry
             obb_overlap(&a2, &b2) == obb_overlap(&b2, &a2)

@@ -119,7 +119,11 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
     let scale = u.max(v).max(w);
     if scale <= 0.0 {
         // The centre: the gauge is not differentiable there; return a safe value.
-        return GaugeEval { value: -1.0, grad: Vec3::zeros(), hess: Mat3::zeros() };
+        return GaugeEval {
+            value: -1.0,
+            grad: Vec3::zeros(),
+            hess: Mat3::zeros(),
+        };
     }
     // On the z axis the xy-level Hessian is a 0/0 limit; evaluate it along a diagonal instead
     // (exact for n2 = 2, and a measure-zero set otherwise).
@@ -164,5 +168,9 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
         s.z * s.y * h_vw,
         s.z * s.z * h_ww,
     );
-    GaugeEval { value: g - 1.0, grad, hess }
+    GaugeEval {
+        value: g - 1.0,
+        grad,
+        hess,
+    }
 }

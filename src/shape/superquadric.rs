@@ -184,8 +184,16 @@ impl Superquadric {
         // Coordinate-wise golden-section refinement inside the best grid cell.
         let step = half_pi / m as f64;
         for _ in 0..6 {
-            bt = golden_max(|t| radius_at(t, bp), (bt - step).max(0.0), (bt + step).min(half_pi));
-            bp = golden_max(|p| radius_at(bt, p), (bp - step).max(0.0), (bp + step).min(half_pi));
+            bt = golden_max(
+                |t| radius_at(t, bp),
+                (bt - step).max(0.0),
+                (bt + step).min(half_pi),
+            );
+            bp = golden_max(
+                |p| radius_at(bt, p),
+                (bp - step).max(0.0),
+                (bp + step).min(half_pi),
+            );
         }
         best = best.max(radius_at(bt, bp));
         // Guard against the grid having missed a sharper maximum: never exceed the box.

@@ -19,13 +19,17 @@ pub(crate) fn candidate_pairs(world: &World) -> Vec<(u32, u32)> {
     if n < 2 {
         return Vec::new();
     }
-    let radius: Vec<f64> =
-        p.shape.iter().map(|&s| world.shapes[s as usize].bounding_radius).collect();
+    let radius: Vec<f64> = p
+        .shape
+        .iter()
+        .map(|&s| world.shapes[s as usize].bounding_radius)
+        .collect();
     let rmax = radius.iter().cloned().fold(0.0, f64::max);
     let h = 2.0 * rmax * (1.0 + 1e-9);
     let inv_h = 1.0 / h;
-    let mut cells: Vec<((i64, i64, i64), u32)> =
-        (0..n).map(|i| (cell_of(&p.pos[i], inv_h), i as u32)).collect();
+    let mut cells: Vec<((i64, i64, i64), u32)> = (0..n)
+        .map(|i| (cell_of(&p.pos[i], inv_h), i as u32))
+        .collect();
     cells.par_sort_unstable();
     let keys: Vec<(i64, i64, i64)> = cells.iter().map(|c| c.0).collect();
     let per: Vec<Vec<(u32, u32)>> = (0..n)

@@ -18,17 +18,27 @@ use crate::shape::{obb_overlap, Obb, Shape};
 enum Body<'a> {
     Ball(BallPose),
     Sq(SqPose<'a>),
-    Ms { centres: &'a [Vec3], radii: &'a [f64], pos: Vec3, rot: Mat3 },
+    Ms {
+        centres: &'a [Vec3],
+        radii: &'a [f64],
+        pos: Vec3,
+        rot: Mat3,
+    },
 }
 
 fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
     let p = &w.particles;
     let pos = p.pos[i];
     match &w.shapes[p.shape[i] as usize].shape {
-        Shape::Sphere(s) => Body::Ball(BallPose { centre: pos, radius: s.radius }),
-        Shape::Superquadric(sq) => {
-            Body::Sq(SqPose { shape: sq, pos, rot: *p.quat[i].to_rotation_matrix().matrix() })
-        }
+        Shape::Sphere(s) => Body::Ball(BallPose {
+            centre: pos,
+            radius: s.radius,
+        }),
+        Shape::Superquadric(sq) => Body::Sq(SqPose {
+            shape: sq,
+            pos,
+            rot: *p.quat[i].to_rotation_matrix().matrix(),
+        }),
         Shape::MultiSphere(ms) => Body::Ms {
             centres: &ms.centres,
             radii: &ms.radii,
@@ -39,7 +49,9 @@ fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
 }
 
 fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactRecord> {
-    old.binary_search_by(|r| r.key.cmp(key)).ok().map(|k| &old[k])
+    old.binary_search_by(|r| r.key.cmp(key))
+        .ok()
+        .map(|k| &old[k])
 }
 
 /// Geometry stage output before forces.
@@ -54,7 +66,14 @@ struct Sub {
 
 fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
     if let Some(geom) = g {
-        out.push(Sub { key, geom, warm: WarmStart::default(), iterations: 0, fallback: false, newton: false });
+        out.push(Sub {
+            key,
+            geom,
+            warm: WarmStart::default(),
+            iterations: 0,
+            fallback: false,
+            newton: false,
+        });
     }
 }
 
@@ -88,69 +107,183 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
         stats.newton_fallbacks += 1;
     }
     if let Some(geom) = c.geometry {
-        out.push(Sub { key, geom, warm: c.warm, iterations: c.iterations, fallback: c.fallback, newton: true });
+        out.push(Sub {
+            key,
+            geom,
+            warm: c.warm,
+            iterations: c.iterations,
+            fallback: c.fallback,
+            newton: true,
+        });
     }
 }
 
 fn sq_obb(sq: &SqPose) -> Obb {
-    Obb { centre: sq.pos, rot: sq.rot, half: sq.shape.half }
+    Obb {
+        centre: sq.pos,
+        rot: sq.rot,
+        half: sq.shape.half,
+    }
 }
 
 /// Particle–particle geometry for i < j.
-fn pair_geometry(w: &World, old: &[ContactRecord], i: usize, j: usize, out: &mut Vec<Sub>, st: &mut StepStats) {
+fn pair_geometry(
+    w: &World,
+    old: &[ContactRecord],
+    i: usize,
+    j: usize,
+    out: &mut Vec<Sub>,
+    st: &mut StepStats,
+) {
     let (bi, bj) = (body(w, i), body(w, j));
     let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
     let req_j = w.shapes[w.particles.shape[j] as usize].equivalent_radius;
-    let key = |sa: usize, sb: usize| ContactKey { a: i as u32, b: j as u32, sub_a: sa as u32, sub_b: sb as u32 };
+    let key = |sa: usize, sb: usize| ContactKey {
+        a: i as u32,
+        b: j as u32,
+        sub_a: sa as u32,
+        sub_b: sb as u32,
+    };
     let world_ball = |centres: &[Vec3], radii: &[f64], pos: &Vec3, rot: &Mat3, s: usize| BallPose {
         centre: pos + rot * centres[s],
         radius: radii[s],
     };
     match (&bi, &bj) {
-        (Body::Ball(a), Body::Ball(b)) => {
-            ball_sub(key(0, 0), contact_ball_ball(&a.centre, a.radius, &b.centre, b.radius), out)
-        }
+        (Body::Ball(a), Body::Ball(b)) => ball_sub(
+            key(0, 0),
+            contact_ball_ball(&a.centre, a.radius, &b.centre, b.radius),
+            out,
+        ),
         (Body::Sq(a), Body::Sq(b)) => {
             if obb_overlap(&sq_obb(a), &sq_obb(b)) {
-                convex_sub(w, old, key(0, 0), a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+                convex_sub(
+                    w,
+                    old,
+                    key(0, 0),
+                    a,
+                    b,
+                    (&a.pos, &a.rot),
+                    (req_i, req_j),
+                    out,
+                    st,
+                );
             }
         }
         (Body::Ball(a), Body::Sq(b)) => {
             let frame = Mat3::identity();
-            convex_sub(w, old, key(0, 0), a, b, (&a.centre, &frame), (req_i, req_j), out, st);
+            convex_sub(
+                w,
+                old,
+                key(0, 0),
+                a,
+                b,
+                (&a.centre, &frame),
+                (req_i, req_j),
+                out,
+                st,
+            );
         }
         (Body::Sq(a), Body::Ball(b)) => {
-            convex_sub(w, old, key(0, 0), a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+            convex_sub(
+                w,
+                old,
+                key(0, 0),
+                a,
+                b,
+                (&a.pos, &a.rot),
+                (req_i, req_j),
+                out,
+                st,
+            );
         }
-        (Body::Ms { centres, radii, pos, rot }, other) => {
-            let (ro, co) = (w.shapes[w.particles.shape[j] as usize].bounding_radius, w.particles.pos[j]);
+        (
+            Body::Ms {
+                centres,
+                radii,
+                pos,
+                rot,
+            },
+            other,
+        ) => {
+            let (ro, co) = (
+                w.shapes[w.particles.shape[j] as usize].bounding_radius,
+                w.particles.pos[j],
+            );
             for s in 0..centres.len() {
                 let ba = world_ball(centres, radii, pos, rot, s);
                 if (ba.centre - co).norm() >= ba.radius + ro {
                     continue;
                 }
                 match other {
-                    Body::Ball(b) => ball_sub(key(s, 0), contact_ball_ball(&ba.centre, ba.radius, &b.centre, b.radius), out),
-                    Body::Sq(b) => convex_sub(w, old, key(s, 0), &ba, b, (&ba.centre, rot), (req_i, req_j), out, st),
-                    Body::Ms { centres: c2, radii: r2, pos: p2, rot: q2 } => {
+                    Body::Ball(b) => ball_sub(
+                        key(s, 0),
+                        contact_ball_ball(&ba.centre, ba.radius, &b.centre, b.radius),
+                        out,
+                    ),
+                    Body::Sq(b) => convex_sub(
+                        w,
+                        old,
+                        key(s, 0),
+                        &ba,
+                        b,
+                        (&ba.centre, rot),
+                        (req_i, req_j),
+                        out,
+                        st,
+                    ),
+                    Body::Ms {
+                        centres: c2,
+                        radii: r2,
+                        pos: p2,
+                        rot: q2,
+                    } => {
                         for t in 0..c2.len() {
                             let bb = world_ball(c2, r2, p2, q2, t);
-                            ball_sub(key(s, t), contact_ball_ball(&ba.centre, ba.radius, &bb.centre, bb.radius), out);
+                            ball_sub(
+                                key(s, t),
+                                contact_ball_ball(&ba.centre, ba.radius, &bb.centre, bb.radius),
+                                out,
+                            );
                         }
                     }
                 }
             }
         }
-        (first, Body::Ms { centres, radii, pos, rot }) => {
-            let (ro, co) = (w.shapes[w.particles.shape[i] as usize].bounding_radius, w.particles.pos[i]);
+        (
+            first,
+            Body::Ms {
+                centres,
+                radii,
+                pos,
+                rot,
+            },
+        ) => {
+            let (ro, co) = (
+                w.shapes[w.particles.shape[i] as usize].bounding_radius,
+                w.particles.pos[i],
+            );
             for t in 0..centres.len() {
                 let bb = world_ball(centres, radii, pos, rot, t);
                 if (bb.centre - co).norm() >= bb.radius + ro {
                     continue;
                 }
                 match first {
-                    Body::Ball(a) => ball_sub(key(0, t), contact_ball_ball(&a.centre, a.radius, &bb.centre, bb.radius), out),
-                    Body::Sq(a) => convex_sub(w, old, key(0, t), a, &bb, (&a.pos, &a.rot), (req_i, req_j), out, st),
+                    Body::Ball(a) => ball_sub(
+                        key(0, t),
+                        contact_ball_ball(&a.centre, a.radius, &bb.centre, bb.radius),
+                        out,
+                    ),
+                    Body::Sq(a) => convex_sub(
+                        w,
+                        old,
+                        key(0, t),
+                        a,
+                        &bb,
+                        (&a.pos, &a.rot),
+                        (req_i, req_j),
+                        out,
+                        st,
+                    ),
                     Body::Ms { .. } => unreachable!("MS–MS is handled by the arm above"),
                 }
             }
@@ -161,13 +294,36 @@ fn pair_geometry(w: &World, old: &[ContactRecord], i: usize, j: usize, out: &mut
 /// Particle–wall geometry.
 fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
     let wall = &w.walls[wi];
-    let key = |s: usize| ContactKey { a: i as u32, b: WALL_FLAG | wi as u32, sub_a: s as u32, sub_b: 0 };
+    let key = |s: usize| ContactKey {
+        a: i as u32,
+        b: WALL_FLAG | wi as u32,
+        sub_a: s as u32,
+        sub_b: 0,
+    };
     let req = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
-    let WallKind::Plane { point, normal, shape, pose } = &wall.kind;
+    let WallKind::Plane {
+        point,
+        normal,
+        shape,
+        pose,
+    } = &wall.kind;
     match body(w, i) {
-        Body::Ball(b) => ball_sub(key(0), contact_ball_plane(&b.centre, b.radius, pose, shape), out),
-        Body::Sq(sq) => ball_sub(key(0), contact_sq_plane(&sq, point, normal, &w.settings.curvature, req), out),
-        Body::Ms { centres, radii, pos, rot } => {
+        Body::Ball(b) => ball_sub(
+            key(0),
+            contact_ball_plane(&b.centre, b.radius, pose, shape),
+            out,
+        ),
+        Body::Sq(sq) => ball_sub(
+            key(0),
+            contact_sq_plane(&sq, point, normal, &w.settings.curvature, req),
+            out,
+        ),
+        Body::Ms {
+            centres,
+            radii,
+            pos,
+            rot,
+        } => {
             for s in 0..centres.len() {
                 let c = pos + rot * centres[s];
                 if (c - point).dot(normal) >= radii[s] {
@@ -180,7 +336,12 @@ fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
 }
 
 /// Forces for the sub-contacts of one pair (particle i with particle j or wall).
-fn pair_forces(w: &World, old: &[ContactRecord], subs: Vec<Sub>, ms_pair: bool) -> Vec<ContactRecord> {
+fn pair_forces(
+    w: &World,
+    old: &[ContactRecord],
+    subs: Vec<Sub>,
+    ms_pair: bool,
+) -> Vec<ContactRecord> {
     let n_sub = subs.len();
     let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
         1.0 / n_sub as f64
@@ -193,10 +354,18 @@ fn pair_forces(w: &World, old: &[ContactRecord], subs: Vec<Sub>, ms_pair: bool) 
             let i = s.key.a as usize;
             let g = &s.geom;
             let (mat_b, m_b, v_b) = if s.key.is_wall() {
-                (w.walls[s.key.wall_index()].material, f64::INFINITY, Vec3::zeros())
+                (
+                    w.walls[s.key.wall_index()].material,
+                    f64::INFINITY,
+                    Vec3::zeros(),
+                )
             } else {
                 let j = s.key.b as usize;
-                (p.material[j], p.mass[j], p.vel[j] + p.omega[j].cross(&(g.point - p.pos[j])))
+                (
+                    p.material[j],
+                    p.mass[j],
+                    p.vel[j] + p.omega[j].cross(&(g.point - p.pos[j])),
+                )
             };
             let params = w.materials.params(p.material[i] as usize, mat_b as usize);
             let m_eff = reduced(p.mass[i], m_b);
@@ -211,7 +380,15 @@ fn pair_forces(w: &World, old: &[ContactRecord], subs: Vec<Sub>, ms_pair: bool) 
                     history = rotate_history(&prev.history, &g.normal);
                 }
                 let v_t = v_rel - g.normal * v_n;
-                force += mindlin_tangential(params, nf.sqrt_rd, m_eff, &v_t, nf.magnitude.abs(), w.dt, &mut history);
+                force += mindlin_tangential(
+                    params,
+                    nf.sqrt_rd,
+                    m_eff,
+                    &v_t,
+                    nf.magnitude.abs(),
+                    w.dt,
+                    &mut history,
+                );
             }
             ContactRecord {
                 key: s.key,
@@ -228,10 +405,18 @@ fn pair_forces(w: &World, old: &[ContactRecord], subs: Vec<Sub>, ms_pair: bool) 
 }
 
 fn is_ms(w: &World, i: usize) -> bool {
-    matches!(w.shapes[w.particles.shape[i] as usize].shape, Shape::MultiSphere(_))
+    matches!(
+        w.shapes[w.particles.shape[i] as usize].shape,
+        Shape::MultiSphere(_)
+    )
 }
 
-pub(crate) fn particle_pair(w: &World, old: &[ContactRecord], i: usize, j: usize) -> (Vec<ContactRecord>, StepStats) {
+pub(crate) fn particle_pair(
+    w: &World,
+    old: &[ContactRecord],
+    i: usize,
+    j: usize,
+) -> (Vec<ContactRecord>, StepStats) {
     let mut subs = Vec::new();
     let mut st = StepStats::default();
     pair_geometry(w, old, i, j, &mut subs, &mut st);
@@ -239,7 +424,12 @@ pub(crate) fn particle_pair(w: &World, old: &[ContactRecord], i: usize, j: usize
     (pair_forces(w, old, subs, ms), st)
 }
 
-pub(crate) fn particle_wall(w: &World, old: &[ContactRecord], i: usize, wall: usize) -> Vec<ContactRecord> {
+pub(crate) fn particle_wall(
+    w: &World,
+    old: &[ContactRecord],
+    i: usize,
+    wall: usize,
+) -> Vec<ContactRecord> {
     let mut subs = Vec::new();
     wall_geometry(w, i, wall, &mut subs);
     pair_forces(w, old, subs, is_ms(w, i))

@@ -37,7 +37,13 @@ impl World {
         let dt = self.dt;
         let g = self.gravity;
         let p = &mut self.particles;
-        (&mut p.pos, &mut p.quat, &mut p.vel, &mut p.omega, (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks))
+        (
+            &mut p.pos,
+            &mut p.quat,
+            &mut p.vel,
+            &mut p.omega,
+            (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks),
+        )
             .into_par_iter()
             .for_each(|(x, q, v, w, (f, t, m, inertia, locks))| {
                 for k in 0..3 {
@@ -58,7 +64,13 @@ impl World {
             });
         self.compute_forces()?;
         let p = &mut self.particles;
-        let bad = (&mut p.vel, &mut p.omega, (&p.pos, &p.quat, &p.force, &p.torque, &p.mass, &p.inertia, &p.locks))
+        let bad = (
+            &mut p.vel,
+            &mut p.omega,
+            (
+                &p.pos, &p.quat, &p.force, &p.torque, &p.mass, &p.inertia, &p.locks,
+            ),
+        )
             .into_par_iter()
             .map(|(v, w, (x, q, f, t, m, inertia, locks))| {
                 for k in 0..3 {
@@ -70,7 +82,9 @@ impl World {
                     let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
                     *w = omega_from_l(q, inertia, &l);
                 }
-                !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite()) && w.iter().all(|c| c.is_finite()))
+                !(x.iter().all(|c| c.is_finite())
+                    && v.iter().all(|c| c.is_finite())
+                    && w.iter().all(|c| c.is_finite()))
             })
             .any(|b| b);
         self.time += dt;
@@ -100,7 +114,10 @@ impl World {
             .par_iter()
             .map(|&(i, w)| particle_wall(this, &old, i as usize, w as usize))
             .collect();
-        let mut stats = StepStats { candidate_pairs: pairs.len() + wpairs.len(), ..Default::default() };
+        let mut stats = StepStats {
+            candidate_pairs: pairs.len() + wpairs.len(),
+            ..Default::default()
+        };
         let mut contacts = Vec::with_capacity(res.iter().map(|r| r.0.len()).sum::<usize>());
         for (c, s) in res {
             contacts.extend(c);
@@ -124,7 +141,10 @@ impl World {
         }
         for c in &contacts {
             if !(c.force.iter().all(|x| x.is_finite())) {
-                return Err(DemError::Numerical(format!("non-finite contact force for {:?}", c.key)));
+                return Err(DemError::Numerical(format!(
+                    "non-finite contact force for {:?}",
+                    c.key
+                )));
             }
             let a = c.key.a as usize;
             p.force[a] -= c.force;

@@ -6,7 +6,12 @@ use parry3d_f64::shape::HalfSpace;
 #[derive(Clone, Debug)]
 pub enum WallKind {
     /// The half-space behind `point` with unit `normal` pointing into the domain.
-    Plane { point: Vec3, normal: Vec3, shape: HalfSpace, pose: Isometry<f64> },
+    Plane {
+        point: Vec3,
+        normal: Vec3,
+        shape: HalfSpace,
+        pose: Isometry<f64>,
+    },
 }
 
 #[derive(Clone, Debug)]

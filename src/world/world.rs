@@ -88,7 +88,10 @@ impl World {
             return Err(DemError::invalid(
                 name,
                 m,
-                &format!("must be an existing material id in [0, {})", self.materials.len()),
+                &format!(
+                    "must be an existing material id in [0, {})",
+                    self.materials.len()
+                ),
             ));
         }
         Ok(())
@@ -146,7 +149,10 @@ impl World {
             return Err(DemError::invalid(
                 "index",
                 i,
-                &format!("must be an existing particle id in [0, {})", self.particles.len()),
+                &format!(
+                    "must be an existing particle id in [0, {})",
+                    self.particles.len()
+                ),
             ));
         }
         Ok(())

@@ -11,8 +11,10 @@ pub fn study_world(dt: f64, gravity: Vec3, e_pw: f64, mu_pw: f64, e_pp: f64, mu_
     let mut w = World::new(dt, gravity).unwrap();
     let mp = w.add_material(Material::from_shear(4100.0, 1e7, 0.25).unwrap());
     let mw = w.add_material(Material::from_shear(4100.0, 1e10, 0.25).unwrap());
-    w.set_pair(mp, mw, PairSpec::new(e_pw, mu_pw).unwrap()).unwrap();
-    w.set_pair(mp, mp, PairSpec::new(e_pp, mu_pp).unwrap()).unwrap();
+    w.set_pair(mp, mw, PairSpec::new(e_pw, mu_pw).unwrap())
+        .unwrap();
+    w.set_pair(mp, mp, PairSpec::new(e_pp, mu_pp).unwrap())
+        .unwrap();
     w
 }
 
@@ -22,7 +24,8 @@ pub fn add(w: &mut World, shape: Shape, pos: Vec3, q: Quat, v: Vec3) -> usize {
 }
 
 pub fn floor(w: &mut World) -> usize {
-    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), 1)).unwrap()
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), 1))
+        .unwrap()
 }
 
 /// Step until a contact has begun and ended (or `max` steps); returns (steps in contact,

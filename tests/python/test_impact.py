@@ -66,8 +66,21 @@ def test_undamped_impact_matches_hertz_closed_form():
 
 def test_cli_writes_the_output_convention(tmp_path):
     out = tmp_path / "res"
-    subprocess.run([sys.executable, "-m", "dem_shapes", "run", "impact", "--quick", "--out",
-                    str(out), "--no-progress"], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dem_shapes",
+            "run",
+            "impact",
+            "--quick",
+            "--out",
+            str(out),
+            "--no-progress",
+        ],
+        check=True,
+        capture_output=True,
+    )
     doc = json.loads((out / "impact.json").read_text())
     assert (out / "impact.png").stat().st_size > 10_000
     assert {"results", "config", "timing"} <= doc.keys()

@@ -20,12 +20,15 @@ def beta_inertia(a, b, c, n1, n2):
     k = 0.5 * a * b * c * e1 * e2
     bxy = special.beta(1.5 * e2, 0.5 * e2) * special.beta(0.5 * e1, 2 * e1 + 1)
     bz = 4 * special.beta(0.5 * e2, 0.5 * e2 + 1) * special.beta(1.5 * e1, e1 + 1)
-    return np.array([k * (b * b * bxy + c * c * bz), k * (a * a * bxy + c * c * bz),
-                     k * (a * a + b * b) * bxy])
+    return np.array(
+        [k * (b * b * bxy + c * c * bz), k * (a * a * bxy + c * c * bz), k * (a * a + b * b) * bxy]
+    )
 
 
 CASES = [(1.0, 1.0, 1.0, n, n) for n in range(2, 11)] + [
-    (1e-3, 1e-3, 1e-3, 20.0, 20.0), (1.0, 0.5, 0.3, 3.0, 7.0), (2.0, 1.0, 0.5, 8.0, 2.5),
+    (1e-3, 1e-3, 1e-3, 20.0, 20.0),
+    (1.0, 0.5, 0.3, 3.0, 7.0),
+    (2.0, 1.0, 0.5, 8.0, 2.5),
 ]
 
 
@@ -48,11 +51,23 @@ def test_sq_beta_forms_agree_with_direct_integration():
         return b * max(0.0, 1 - abs(x / a) ** n2) ** (1 / n2)
 
     opts = {"epsabs": 0, "epsrel": 1e-10, "limit": 200}
-    vol = 4 * integrate.quad(lambda x: integrate.quad(lambda y: 2 * zmax(y, x), 0, ymax(x), **opts)[0],
-                             0, a, **opts)[0]
-    izz = 4 * integrate.quad(
-        lambda x: integrate.quad(lambda y: (x * x + y * y) * 2 * zmax(y, x), 0, ymax(x), **opts)[0],
-        0, a, **opts)[0]
+    vol = (
+        4
+        * integrate.quad(
+            lambda x: integrate.quad(lambda y: 2 * zmax(y, x), 0, ymax(x), **opts)[0], 0, a, **opts
+        )[0]
+    )
+    izz = (
+        4
+        * integrate.quad(
+            lambda x: integrate.quad(
+                lambda y: (x * x + y * y) * 2 * zmax(y, x), 0, ymax(x), **opts
+            )[0],
+            0,
+            a,
+            **opts,
+        )[0]
+    )
     s = ds.Superquadric((a, b, c), (n1, n2))
     assert s.volume == pytest.approx(vol, rel=1e-7)
     assert s.principal_inertia[2] == pytest.approx(izz, rel=1e-7)
@@ -63,8 +78,11 @@ def test_ellipsoid_limit_is_exact():
     s = ds.Superquadric((a, b, c), (2, 2))
     v = 4 / 3 * math.pi * a * b * c
     assert s.volume == pytest.approx(v, rel=1e-13)
-    np.testing.assert_allclose(s.principal_inertia, [v / 5 * (b * b + c * c), v / 5 * (a * a + c * c),
-                                                     v / 5 * (a * a + b * b)], rtol=1e-13)
+    np.testing.assert_allclose(
+        s.principal_inertia,
+        [v / 5 * (b * b + c * c), v / 5 * (a * a + c * c), v / 5 * (a * a + b * b)],
+        rtol=1e-13,
+    )
 
 
 def test_large_exponent_shape_function_does_not_overflow():

@@ -29,8 +29,9 @@ def test_head_on_sq_collision_conserves_momentum_and_reports_contacts(study_worl
     w, mp, mw = study_world()
     w.set_pair(mp, mp, 1.0, 0.0)  # elastic, frictionless
     sid = w.add_shape(ds.Superquadric.cube(1e-3, 6))
-    w.add_particles(sid, mp, [[-1.001e-3, 0, 0], [1.001e-3, 0, 0]],
-                    velocities=[[0.05, 0, 0], [-0.05, 0, 0]])
+    w.add_particles(
+        sid, mp, [[-1.001e-3, 0, 0], [1.001e-3, 0, 0]], velocities=[[0.05, 0, 0], [-0.05, 0, 0]]
+    )
     p0 = (w.masses[:, None] * w.velocities).sum(axis=0)
     e0 = w.kinetic_energy()
     saw = False

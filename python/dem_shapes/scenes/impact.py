@@ -21,11 +21,31 @@ from ..shapes import EDGE, lowest_extent, study_shape
 from ..world import World
 
 IMPACT_LABELS = [
-    "sphere", "SQ(N2)", "SQ(N4)", "SQ(N6)", "SQ(N8)", "SQ(N10)",
-    "MS(8)", "MS(27)", "MS(64)", "MS(125)",
-    "MS(8) adv", "MS(27) adv", "MS(64) adv", "MS(125) adv",
+    "sphere",
+    "SQ(N2)",
+    "SQ(N4)",
+    "SQ(N6)",
+    "SQ(N8)",
+    "SQ(N10)",
+    "MS(8)",
+    "MS(27)",
+    "MS(64)",
+    "MS(125)",
+    "MS(8) adv",
+    "MS(27) adv",
+    "MS(64) adv",
+    "MS(125) adv",
 ]
-QUICK_LABELS = ["sphere", "SQ(N2)", "SQ(N6)", "SQ(N10)", "MS(8)", "MS(27)", "MS(8) adv", "MS(27) adv"]
+QUICK_LABELS = [
+    "sphere",
+    "SQ(N2)",
+    "SQ(N6)",
+    "SQ(N10)",
+    "MS(8)",
+    "MS(27)",
+    "MS(8) adv",
+    "MS(27) adv",
+]
 
 
 @dataclass
@@ -64,8 +84,10 @@ class ImpactResult:
     def table(self) -> str:
         lines = [f"{'shape':<13}{'rebound':>9}{'t_contact [s]':>15}{'max overlap [m]':>17}"]
         for k, c in self.cases.items():
-            lines.append(f"{k:<13}{c.rebound_ratio:>9.4f}{c.contact_duration_s:>15.3e}"
-                         f"{c.peak_overlap_m:>17.3e}")
+            lines.append(
+                f"{k:<13}{c.rebound_ratio:>9.4f}{c.contact_duration_s:>15.3e}"
+                f"{c.peak_overlap_m:>17.3e}"
+            )
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
@@ -99,19 +121,32 @@ class ImpactResult:
         out.mkdir(parents=True, exist_ok=True)
         results = {k: c.summary() for k, c in self.cases.items()}
         steps = sum(c.steps for c in self.cases.values())
-        timing = {"wall_seconds": self.wall_seconds, "steps": steps, "particles": 1,
-                  "per_shape_wall_seconds": {k: c.wall_seconds for k, c in self.cases.items()}}
-        series = {k: {"time_s": c.time_s, "velocity_ratio": c.velocity_ratio}
-                  for k, c in self.cases.items()}
-        j = write_json(out / "impact.json", "impact", results, self.config, timing,
-                       {"series": series})
+        timing = {
+            "wall_seconds": self.wall_seconds,
+            "steps": steps,
+            "particles": 1,
+            "per_shape_wall_seconds": {k: c.wall_seconds for k, c in self.cases.items()},
+        }
+        series = {
+            k: {"time_s": c.time_s, "velocity_ratio": c.velocity_ratio}
+            for k, c in self.cases.items()
+        }
+        j = write_json(
+            out / "impact.json", "impact", results, self.config, timing, {"series": series}
+        )
         p = out / "impact.png"
         self.plot(p)
         return j, p
 
 
-def impact_case(label: str, speed: float = 0.01, dt: float = 2e-6, gap: float = 1e-6,
-                edge: float = EDGE, m: materials.StudyMaterials = materials.TABLE1) -> ImpactCase:
+def impact_case(
+    label: str,
+    speed: float = 0.01,
+    dt: float = 2e-6,
+    gap: float = 1e-6,
+    edge: float = EDGE,
+    m: materials.StudyMaterials = materials.TABLE1,
+) -> ImpactCase:
     """One impact. ``gap``: initial distance between the particle's lowest point and the wall.
     The velocity series is v_z / |v_pre| (−1 before contact, the rebound ratio after)."""
     if not speed > 0:
@@ -176,8 +211,13 @@ def impact_case(label: str, speed: float = 0.01, dt: float = 2e-6, gap: float = 
     )
 
 
-def impact(labels: list[str] | None = None, quick: bool = False, speed: float = 0.01,
-           dt: float = 2e-6, progress: bool = True) -> ImpactResult:
+def impact(
+    labels: list[str] | None = None,
+    quick: bool = False,
+    speed: float = 0.01,
+    dt: float = 2e-6,
+    progress: bool = True,
+) -> ImpactResult:
     """Run the impact test for each shape label (default: all of IMPACT_LABELS; quick: a subset)."""
     if labels is None:
         labels = QUICK_LABELS if quick else IMPACT_LABELS
@@ -190,8 +230,16 @@ def impact(labels: list[str] | None = None, quick: bool = False, speed: float = 
         it = tqdm(labels, desc="impact", unit="shape")
     for label in it:
         cases[label] = impact_case(label, speed=speed, dt=dt)
-    config = {"speed_m_s": speed, "dt": dt, "gravity": [0.0, 0.0, 0.0], "friction": 0.0,
-              "restitution_pw": materials.TABLE1.restitution_pw, "edge_m": EDGE,
-              "materials": materials.TABLE1.as_dict(), "orientation": "face first",
-              "labels": labels, "quick": quick}
+    config = {
+        "speed_m_s": speed,
+        "dt": dt,
+        "gravity": [0.0, 0.0, 0.0],
+        "friction": 0.0,
+        "restitution_pw": materials.TABLE1.restitution_pw,
+        "edge_m": EDGE,
+        "materials": materials.TABLE1.as_dict(),
+        "orientation": "face first",
+        "labels": labels,
+        "quick": quick,
+    }
     return ImpactResult(cases=cases, config=config, wall_seconds=time.perf_counter() - t0)
