@@ -1,6 +1,8 @@
 //! The midway-point Newton solve between two convex bodies A and B (Podlozhnyuk et al. 2017):
 //!
-//!     ∇F_A(X) + λ ∇F_B(X) = 0,   F_A(X) − F_B(X) = 0,   λ = μ² > 0.
+//! ```text
+//! ∇F_A(X) + λ ∇F_B(X) = 0,   F_A(X) − F_B(X) = 0,   λ = μ² > 0.
+//! ```
 //!
 //! With convex gauges the solution is the minimiser of max(F_A, F_B): it exists and is unique
 //! for strictly convex bodies, and max(F_A, F_B) < 0 there iff the bodies overlap.
