@@ -38,6 +38,8 @@ impl Material {
 pub struct PairSpec {
     pub restitution: f64,
     pub friction: f64,
+    /// Rolling friction coefficient μ_r (used only when a rolling model is on).
+    pub rolling_friction: f64,
 }
 
 impl PairSpec {
@@ -53,7 +55,12 @@ impl PairSpec {
         Ok(PairSpec {
             restitution,
             friction,
+            rolling_friction: 0.0,
         })
+    }
+    pub fn with_rolling(mut self, rolling_friction: f64) -> DemResult<Self> {
+        self.rolling_friction = check_range("rolling_friction", rolling_friction, 0.0, 10.0)?;
+        Ok(self)
     }
 }
 
@@ -68,6 +75,7 @@ pub struct PairParams {
     pub beta: f64,
     pub friction: f64,
     pub restitution: f64,
+    pub rolling_friction: f64,
 }
 
 impl PairParams {
@@ -84,6 +92,7 @@ impl PairParams {
             beta,
             friction: spec.friction,
             restitution: spec.restitution,
+            rolling_friction: spec.rolling_friction,
         }
     }
 }
@@ -100,6 +109,7 @@ pub struct MaterialTable {
 pub const DEFAULT_PAIR: PairSpec = PairSpec {
     restitution: 0.15,
     friction: 0.56,
+    rolling_friction: 0.0,
 };
 
 impl MaterialTable {
@@ -162,6 +172,13 @@ impl MaterialTable {
 
     pub fn len(&self) -> usize {
         self.materials.len()
+    }
+    /// Largest rolling friction coefficient set on any pair.
+    pub fn max_rolling_friction(&self) -> f64 {
+        self.params
+            .iter()
+            .map(|p| p.rolling_friction)
+            .fold(0.0, f64::max)
     }
     pub fn is_empty(&self) -> bool {
         self.materials.is_empty()

@@ -98,8 +98,23 @@ class World:
         shear_modulus: float | None = None,
     ) -> int: ...
     def set_pair(
-        self, material_a: int, material_b: int, restitution: float, friction: float
+        self,
+        material_a: int,
+        material_b: int,
+        restitution: float,
+        friction: float,
+        rolling_friction: float = 0.0,
     ) -> None: ...
+    def set_effects(
+        self,
+        tangential: str = "history",
+        rolling: str = "none",
+        rolling_damping: float = 0.3,
+        rotation: bool = True,
+    ) -> None: ...
+    def effects(self) -> dict[str, Any]: ...
+    def max_pair_friction(self) -> tuple[float, float]: ...
+    def history_sizes(self) -> tuple[int, int]: ...
     def add_shape(self, shape: Sphere | Superquadric | MultiSphere) -> int: ...
     def add_particles(
         self,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -78,6 +79,44 @@ class World(_core.World):
     def set_quaternions(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
         i = _ids(ids)
         super().set_quaternions(i, _rows("quaternions", values, i.size, 4))
+
+    def set_pair(  # type: ignore[override]
+        self,
+        material_a: int,
+        material_b: int,
+        restitution: float,
+        friction: float,
+        rolling_friction: float = 0.0,
+    ) -> None:
+        super().set_pair(material_a, material_b, restitution, friction, rolling_friction)
+        eff = self.effects()
+        if rolling_friction > 0 and eff["rolling"] == "none":
+            warnings.warn(
+                f"rolling_friction = {rolling_friction} has no effect: the scene's rolling model "
+                "is 'none' (set_effects(rolling='cdt' or 'epsd'))",
+                stacklevel=2,
+            )
+        if friction > 0 and eff["tangential"] == "none":
+            warnings.warn(
+                f"friction = {friction} has no effect: the scene's tangential model is 'none'",
+                stacklevel=2,
+            )
+
+    def set_effects(  # type: ignore[override]
+        self,
+        tangential: str = "history",
+        rolling: str = "none",
+        rolling_damping: float = 0.3,
+        rotation: bool = True,
+    ) -> None:
+        """Choose the physics the scene needs; the engine runs a kernel specialised to it."""
+        super().set_effects(tangential, rolling, rolling_damping, rotation)
+        mu, mu_r = self.max_pair_friction()
+        if rolling == "none" and mu_r > 0:
+            warnings.warn(
+                f"rolling friction {mu_r} is set on a material pair but rolling = 'none'",
+                stacklevel=2,
+            )
 
     def run(self, n_steps: int, progress: bool | str = False, chunk: int = 1000) -> None:
         """Advance ``n_steps`` steps (GIL released in each chunk), with a tqdm bar if asked."""

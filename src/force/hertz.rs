@@ -7,6 +7,8 @@ pub struct NormalForce {
     pub magnitude: f64,
     /// sqrt(R* δ)
     pub sqrt_rd: f64,
+    /// k_n = 4/3 Y* sqrt(R* δ) (the rolling-resistance spring is scaled from it).
+    pub k_n: f64,
 }
 
 /// Hertz with viscous damping (LIGGGHTS `model hertz`):
@@ -21,5 +23,6 @@ pub fn hertz_normal(p: &PairParams, delta: f64, r_eff: f64, m_eff: f64, v_n: f64
     NormalForce {
         magnitude: k_n * delta - gamma_n * v_n,
         sqrt_rd,
+        k_n,
     }
 }

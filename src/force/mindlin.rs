@@ -46,3 +46,24 @@ pub fn mindlin_tangential(
     }
     f
 }
+
+/// Viscous tangential force without a spring (LIGGGHTS `tangential no_history`):
+/// F_t = −γ_t v_t with γ_t as in the history model, capped at μ |F_n|.
+#[inline]
+pub fn tangential_no_history(
+    p: &PairParams,
+    sqrt_rd: f64,
+    m_eff: f64,
+    v_t: &Vec3,
+    fn_abs: f64,
+) -> Vec3 {
+    let k_t = 8.0 * p.g_eff * sqrt_rd;
+    let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * p.beta * (k_t * m_eff).sqrt();
+    let mut f = -gamma_t * v_t;
+    let cap = p.friction * fn_abs;
+    let fm = f.norm();
+    if fm > cap {
+        f *= cap / fm;
+    }
+    f
+}

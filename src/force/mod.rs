@@ -4,9 +4,11 @@
 
 mod hertz;
 mod mindlin;
+mod rolling;
 
 pub use hertz::{hertz_normal, NormalForce};
-pub use mindlin::{mindlin_tangential, rotate_history};
+pub use mindlin::{mindlin_tangential, rotate_history, tangential_no_history};
+pub use rolling::{cdt_torque, epsd_torque, EpsdInput};
 
 /// Reduced mass 1/m* = 1/m1 + 1/m2 (a wall: m2 = ∞).
 #[inline]

@@ -7,7 +7,7 @@ use crate::contact::CurvatureMode;
 use crate::dynamics::DofLocks;
 use crate::error::DemError;
 use crate::material::{Material, PairSpec};
-use crate::world::{MsRule, Wall, World};
+use crate::world::{Effects, MsRule, Rolling, Tangential, Wall, World};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -93,18 +93,118 @@ impl PyWorld {
         Ok(self.w.add_material(m))
     }
 
-    /// Restitution and sliding friction of a material pair.
+    /// Restitution, sliding friction and rolling friction of a material pair.
+    #[pyo3(signature = (material_a, material_b, restitution, friction, rolling_friction = 0.0))]
     fn set_pair(
         &mut self,
         material_a: usize,
         material_b: usize,
         restitution: f64,
         friction: f64,
+        rolling_friction: f64,
     ) -> PyResult<()> {
-        let spec = PairSpec::new(restitution, friction).map_err(to_py_err)?;
+        let spec = PairSpec::new(restitution, friction)
+            .and_then(|s| s.with_rolling(rolling_friction))
+            .map_err(to_py_err)?;
         self.w
             .set_pair(material_a, material_b, spec)
             .map_err(to_py_err)
+    }
+
+    /// Choose the physics of the scene: `tangential` "history" | "no_history" | "none";
+    /// `rolling` "none" | "cdt" | "epsd" (with `rolling_damping` η_r); `rotation` False locks
+    /// rotation everywhere (no torque work at all).
+    #[pyo3(signature = (tangential = "history", rolling = "none", rolling_damping = 0.3, rotation = true))]
+    fn set_effects(
+        &mut self,
+        tangential: &str,
+        rolling: &str,
+        rolling_damping: f64,
+        rotation: bool,
+    ) -> PyResult<()> {
+        let t = match tangential {
+            "history" => Tangential::History,
+            "no_history" => Tangential::NoHistory,
+            "none" => Tangential::None,
+            _ => {
+                return Err(to_py_err(DemError::invalid(
+                    "tangential",
+                    tangential,
+                    "must be 'history', 'no_history' or 'none'",
+                )))
+            }
+        };
+        let r = match rolling {
+            "none" => Rolling::None,
+            "cdt" => Rolling::Cdt,
+            "epsd" => Rolling::Epsd {
+                damping: rolling_damping,
+            },
+            _ => {
+                return Err(to_py_err(DemError::invalid(
+                    "rolling",
+                    rolling,
+                    "must be 'none', 'cdt' or 'epsd'",
+                )))
+            }
+        };
+        self.w
+            .set_effects(Effects {
+                tangential: t,
+                rolling: r,
+                rotation,
+            })
+            .map_err(to_py_err)
+    }
+
+    /// The scene's effects as a dict (recorded in every run's config).
+    fn effects<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = &self.w.effects;
+        let d = PyDict::new(py);
+        let g = self.w.gravity;
+        if g.norm() > 0.0 {
+            d.set_item("gravity", <[f64; 3]>::from(g))?;
+        } else {
+            d.set_item("gravity", py.None())?;
+        }
+        let t = match e.tangential {
+            Tangential::History => "history",
+            Tangential::NoHistory => "no_history",
+            Tangential::None => "none",
+        };
+        d.set_item("tangential", t)?;
+        match e.rolling {
+            Rolling::None => d.set_item("rolling", "none")?,
+            Rolling::Cdt => d.set_item("rolling", "cdt")?,
+            Rolling::Epsd { damping } => {
+                d.set_item("rolling", "epsd")?;
+                d.set_item("rolling_damping", damping)?;
+            }
+        }
+        d.set_item("rotation", e.rotation)?;
+        d.set_item("ms_rule", self.ms_rule())?;
+        Ok(d)
+    }
+
+    /// Largest sliding and rolling friction set on any material pair (for effect checks).
+    fn max_pair_friction(&self) -> (f64, f64) {
+        let m = &self.w.materials;
+        let n = m.len();
+        let mut mu: f64 = 0.0;
+        for a in 0..n {
+            for b in 0..n {
+                mu = mu.max(m.params(a, b).friction);
+            }
+        }
+        (mu, m.max_rolling_friction())
+    }
+
+    /// Number of stored tangential and rolling springs (zero for models without history).
+    fn history_sizes(&self) -> (usize, usize) {
+        (
+            self.w.history.tangential.len(),
+            self.w.history.rolling.len(),
+        )
     }
 
     fn add_shape(&mut self, shape: &Bound<'_, PyAny>) -> PyResult<usize> {
@@ -397,7 +497,13 @@ impl PyWorld {
         let ov: Vec<f64> = c.iter().map(|r| r.geom.overlap).collect();
         let it: Vec<u32> = c.iter().map(|r| r.iterations).collect();
         let fb: Vec<bool> = c.iter().map(|r| r.fallback).collect();
-        let hist: Vec<_> = c.iter().map(|r| r.history).collect();
+        let has_hist = self.w.effects.tangential_history();
+        let hist: Vec<_> = c
+            .iter()
+            .map(|r| {
+                crate::world::find_history(&self.w.history.tangential, &r.key).unwrap_or_default()
+            })
+            .collect();
         d.set_item("i", i.to_pyarray(py))?;
         d.set_item("j", j.to_pyarray(py))?;
         d.set_item("wall", wall.to_pyarray(py))?;
@@ -407,7 +513,9 @@ impl PyWorld {
         d.set_item("normal", vec3_array(py, &nrm))?;
         d.set_item("overlap", ov.to_pyarray(py))?;
         d.set_item("force", vec3_array(py, &f))?;
-        d.set_item("tangential_history", vec3_array(py, &hist))?;
+        if has_hist {
+            d.set_item("tangential_history", vec3_array(py, &hist))?;
+        }
         d.set_item("iterations", it.to_pyarray(py))?;
         d.set_item("fallback", fb.to_pyarray(py))?;
         Ok(d)

@@ -24,19 +24,36 @@ impl ContactKey {
     }
 }
 
-/// One live contact: geometry, the force on body B, and the history carried to the next step.
+/// One live contact: geometry, the force on body B, and the SQ warm start carried to the next
+/// step. (Spring histories live in [`HistoryStore`], only when the effect needs them.)
 #[derive(Clone, Copy, Debug)]
 pub struct ContactRecord {
     pub key: ContactKey,
     pub geom: ContactGeometry,
     /// Force on body B (body A gets the opposite).
     pub force: Vec3,
-    /// Tangential spring ξ.
-    pub history: Vec3,
+    /// Rolling-resistance couple on body A (body B gets the opposite); zero without rolling.
+    pub couple: Vec3,
     pub warm: WarmStart,
     /// Newton iterations of the midway solve (0 for closed-form pairs).
     pub iterations: u32,
     pub fallback: bool,
     /// Kind of pair: true when a midway solve was needed.
     pub newton: bool,
+}
+
+/// Per-contact springs, sorted by key, stored only for the models that have them: the tangential
+/// spring ξ (Mindlin with history) and the elastic rolling torque (EPSD).
+#[derive(Clone, Debug, Default)]
+pub struct HistoryStore {
+    pub tangential: Vec<(ContactKey, Vec3)>,
+    pub rolling: Vec<(ContactKey, Vec3)>,
+}
+
+/// Find the value stored for `key` in a sorted list.
+#[inline]
+pub fn find(list: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<Vec3> {
+    list.binary_search_by(|(k, _)| k.cmp(key))
+        .ok()
+        .map(|i| list[i].1)
 }

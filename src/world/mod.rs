@@ -3,6 +3,8 @@
 
 mod broadphase;
 mod contacts;
+mod effects;
+mod kernel;
 mod narrow;
 mod particles;
 mod settings;
@@ -11,7 +13,8 @@ mod wall;
 #[allow(clippy::module_inception)]
 mod world;
 
-pub use contacts::{ContactKey, ContactRecord, WALL_FLAG};
+pub use contacts::{find as find_history, ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
+pub use effects::{Effects, Rolling, Tangential};
 pub use particles::Particles;
 pub use settings::{ContactSettings, MsRule, StepStats};
 pub use wall::{Wall, WallKind};

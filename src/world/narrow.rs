@@ -2,15 +2,15 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted contact list.
 
-use super::contacts::{ContactKey, ContactRecord, WALL_FLAG};
-use super::settings::{MsRule, StepStats};
+use super::contacts::{ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
+use super::kernel::{pair_forces, NewHistory, RollingModel, Sub, TangentialModel};
+use super::settings::StepStats;
 use super::wall::WallKind;
 use super::World;
 use crate::contact::{
     contact_ball_ball, contact_ball_plane, contact_convex_convex, contact_sq_plane, BallPose,
     ContactGeometry, ConvexGauge, SqPose, WarmStart,
 };
-use crate::force::{hertz_normal, mindlin_tangential, reduced, rotate_history};
 use crate::math::{Mat3, Vec3};
 use crate::shape::{obb_overlap, Obb, Shape};
 
@@ -52,16 +52,6 @@ fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactR
     old.binary_search_by(|r| r.key.cmp(key))
         .ok()
         .map(|k| &old[k])
-}
-
-/// Geometry stage output before forces.
-struct Sub {
-    key: ContactKey,
-    geom: ContactGeometry,
-    warm: WarmStart,
-    iterations: u32,
-    fallback: bool,
-    newton: bool,
 }
 
 fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
@@ -335,75 +325,6 @@ fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
     }
 }
 
-/// Forces for the sub-contacts of one pair (particle i with particle j or wall).
-fn pair_forces(
-    w: &World,
-    old: &[ContactRecord],
-    subs: Vec<Sub>,
-    ms_pair: bool,
-) -> Vec<ContactRecord> {
-    let n_sub = subs.len();
-    let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
-        1.0 / n_sub as f64
-    } else {
-        1.0
-    };
-    let p = &w.particles;
-    subs.into_iter()
-        .map(|s| {
-            let i = s.key.a as usize;
-            let g = &s.geom;
-            let (mat_b, m_b, v_b) = if s.key.is_wall() {
-                (
-                    w.walls[s.key.wall_index()].material,
-                    f64::INFINITY,
-                    Vec3::zeros(),
-                )
-            } else {
-                let j = s.key.b as usize;
-                (
-                    p.material[j],
-                    p.mass[j],
-                    p.vel[j] + p.omega[j].cross(&(g.point - p.pos[j])),
-                )
-            };
-            let params = w.materials.params(p.material[i] as usize, mat_b as usize);
-            let m_eff = reduced(p.mass[i], m_b);
-            let v_a = p.vel[i] + p.omega[i].cross(&(g.point - p.pos[i]));
-            let v_rel = v_b - v_a;
-            let v_n = v_rel.dot(&g.normal);
-            let nf = hertz_normal(params, g.overlap, g.effective_radius(), m_eff, v_n);
-            let mut force = g.normal * nf.magnitude;
-            let mut history = Vec3::zeros();
-            if params.friction > 0.0 {
-                if let Some(prev) = lookup(old, &s.key) {
-                    history = rotate_history(&prev.history, &g.normal);
-                }
-                let v_t = v_rel - g.normal * v_n;
-                force += mindlin_tangential(
-                    params,
-                    nf.sqrt_rd,
-                    m_eff,
-                    &v_t,
-                    nf.magnitude.abs(),
-                    w.dt,
-                    &mut history,
-                );
-            }
-            ContactRecord {
-                key: s.key,
-                geom: s.geom,
-                force: force * scale,
-                history,
-                warm: s.warm,
-                iterations: s.iterations,
-                fallback: s.fallback,
-                newton: s.newton,
-            }
-        })
-        .collect()
-}
-
 fn is_ms(w: &World, i: usize) -> bool {
     matches!(
         w.shapes[w.particles.shape[i] as usize].shape,
@@ -411,26 +332,33 @@ fn is_ms(w: &World, i: usize) -> bool {
     )
 }
 
-pub(crate) fn particle_pair(
+pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &[ContactRecord],
+    hist: &HistoryStore,
+    rolling: &R,
     i: usize,
     j: usize,
-) -> (Vec<ContactRecord>, StepStats) {
+) -> (Vec<ContactRecord>, NewHistory, StepStats) {
     let mut subs = Vec::new();
     let mut st = StepStats::default();
     pair_geometry(w, old, i, j, &mut subs, &mut st);
     let ms = is_ms(w, i) || is_ms(w, j);
-    (pair_forces(w, old, subs, ms), st)
+    let mut nh = NewHistory::default();
+    let recs = pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, &mut nh);
+    (recs, nh, st)
 }
 
-pub(crate) fn particle_wall(
+pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    old: &[ContactRecord],
+    hist: &HistoryStore,
+    rolling: &R,
     i: usize,
     wall: usize,
-) -> Vec<ContactRecord> {
+) -> (Vec<ContactRecord>, NewHistory) {
     let mut subs = Vec::new();
     wall_geometry(w, i, wall, &mut subs);
-    pair_forces(w, old, subs, is_ms(w, i))
+    let mut nh = NewHistory::default();
+    let recs = pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &mut nh);
+    (recs, nh)
 }

@@ -3,6 +3,12 @@
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
 use super::broadphase::{candidate_pairs, wall_candidates};
+use super::contacts::{ContactRecord, HistoryStore};
+use super::effects::{Rolling, Tangential};
+use super::kernel::{
+    CdtRolling, EpsdRolling, NewHistory, NoRolling, NoTangential, RollingModel, SpringTangential,
+    TangentialModel, ViscousTangential,
+};
 use super::narrow::{particle_pair, particle_wall};
 use super::settings::StepStats;
 use super::World;
@@ -28,12 +34,16 @@ impl World {
             self.compute_forces()?;
         }
         for _ in 0..n {
-            self.step_once()?;
+            if self.effects.rotation {
+                self.step_once::<true>()?;
+            } else {
+                self.step_once::<false>()?;
+            }
         }
         Ok(())
     }
 
-    fn step_once(&mut self) -> DemResult<()> {
+    fn step_once<const ROT: bool>(&mut self) -> DemResult<()> {
         let dt = self.dt;
         let g = self.gravity;
         let p = &mut self.particles;
@@ -52,14 +62,16 @@ impl World {
                     }
                 }
                 *x += *v * dt;
-                if locks.rotation() {
-                    if w.norm_squared() > 0.0 {
-                        *q = Quat::from_scaled_axis(*w * dt) * *q;
+                if ROT {
+                    if locks.rotation() {
+                        if w.norm_squared() > 0.0 {
+                            *q = Quat::from_scaled_axis(*w * dt) * *q;
+                        }
+                    } else {
+                        let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
+                        *q = free_rotation(q, inertia, &l, dt);
+                        *w = omega_from_l(q, inertia, &l);
                     }
-                } else {
-                    let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
-                    *q = free_rotation(q, inertia, &l, dt);
-                    *w = omega_from_l(q, inertia, &l);
                 }
             });
         self.compute_forces()?;
@@ -78,7 +90,7 @@ impl World {
                         v[k] += (f[k] / m + g[k]) * 0.5 * dt;
                     }
                 }
-                if !locks.rotation() {
+                if ROT && !locks.rotation() {
                     let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
                     *w = omega_from_l(q, inertia, &l);
                 }
@@ -100,36 +112,78 @@ impl World {
         Ok(())
     }
 
-    /// Detect contacts and compute all forces and torques at the current state.
+    /// Detect contacts and compute all forces and torques at the current state, with the kernel
+    /// specialised to the scene's effects.
     pub fn compute_forces(&mut self) -> DemResult<()> {
+        macro_rules! with_rot {
+            ($t:ty, $r:expr) => {
+                if self.effects.rotation {
+                    self.compute_forces_with::<$t, _, true>(&$r)
+                } else {
+                    self.compute_forces_with::<$t, _, false>(&$r)
+                }
+            };
+        }
+        macro_rules! with_rolling {
+            ($t:ty) => {
+                match self.effects.rolling {
+                    Rolling::None => with_rot!($t, NoRolling),
+                    Rolling::Cdt => with_rot!($t, CdtRolling),
+                    Rolling::Epsd { damping } => with_rot!($t, EpsdRolling { damping }),
+                }
+            };
+        }
+        match self.effects.tangential {
+            Tangential::None => with_rolling!(NoTangential),
+            Tangential::NoHistory => with_rolling!(ViscousTangential),
+            Tangential::History => with_rolling!(SpringTangential),
+        }
+    }
+
+    fn compute_forces_with<T: TangentialModel, R: RollingModel, const ROT: bool>(
+        &mut self,
+        rolling: &R,
+    ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
+        let old_hist = std::mem::take(&mut self.history);
         let pairs = candidate_pairs(self);
         let wpairs = wall_candidates(self);
         let this: &World = self;
-        let res: Vec<(Vec<super::ContactRecord>, StepStats)> = pairs
+        let res: Vec<(Vec<ContactRecord>, NewHistory, StepStats)> = pairs
             .par_iter()
-            .map(|&(i, j)| particle_pair(this, &old, i as usize, j as usize))
+            .map(|&(i, j)| {
+                particle_pair::<T, R, ROT>(this, &old, &old_hist, rolling, i as usize, j as usize)
+            })
             .collect();
-        let wres: Vec<Vec<super::ContactRecord>> = wpairs
+        let wres: Vec<(Vec<ContactRecord>, NewHistory)> = wpairs
             .par_iter()
-            .map(|&(i, w)| particle_wall(this, &old, i as usize, w as usize))
+            .map(|&(i, w)| {
+                particle_wall::<T, R, ROT>(this, &old_hist, rolling, i as usize, w as usize)
+            })
             .collect();
         let mut stats = StepStats {
             candidate_pairs: pairs.len() + wpairs.len(),
             ..Default::default()
         };
         let mut contacts = Vec::with_capacity(res.iter().map(|r| r.0.len()).sum::<usize>());
-        for (c, s) in res {
+        let mut hist = HistoryStore::default();
+        for (c, h, s) in res {
             contacts.extend(c);
+            hist.tangential.extend(h.tangential);
+            hist.rolling.extend(h.rolling);
             stats.newton_solves += s.newton_solves;
             stats.newton_iterations += s.newton_iterations;
             stats.newton_max_iterations = stats.newton_max_iterations.max(s.newton_max_iterations);
             stats.newton_fallbacks += s.newton_fallbacks;
         }
-        for c in wres {
+        for (c, h) in wres {
             contacts.extend(c);
+            hist.tangential.extend(h.tangential);
+            hist.rolling.extend(h.rolling);
         }
         contacts.sort_unstable_by_key(|c| c.key);
+        hist.tangential.sort_unstable_by_key(|h| h.0);
+        hist.rolling.sort_unstable_by_key(|h| h.0);
         stats.contacts = contacts.len();
         // Fixed-order reduction.
         let p = &mut self.particles;
@@ -140,7 +194,7 @@ impl World {
             w.torque = Vec3::zeros();
         }
         for c in &contacts {
-            if !(c.force.iter().all(|x| x.is_finite())) {
+            if !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite())) {
                 return Err(DemError::Numerical(format!(
                     "non-finite contact force for {:?}",
                     c.key
@@ -148,18 +202,23 @@ impl World {
             }
             let a = c.key.a as usize;
             p.force[a] -= c.force;
-            p.torque[a] -= (c.geom.point - p.pos[a]).cross(&c.force);
+            if ROT {
+                p.torque[a] += c.couple - (c.geom.point - p.pos[a]).cross(&c.force);
+            }
             if c.key.is_wall() {
                 let w = &mut self.walls[c.key.wall_index()];
                 w.force += c.force;
-                w.torque += c.geom.point.cross(&c.force);
+                w.torque += c.geom.point.cross(&c.force) - c.couple;
             } else {
                 let b = c.key.b as usize;
                 p.force[b] += c.force;
-                p.torque[b] += (c.geom.point - p.pos[b]).cross(&c.force);
+                if ROT {
+                    p.torque[b] += (c.geom.point - p.pos[b]).cross(&c.force) - c.couple;
+                }
             }
         }
         self.contacts = contacts;
+        self.history = hist;
         self.stats = stats;
         self.forces_valid = true;
         Ok(())

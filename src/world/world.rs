@@ -1,4 +1,5 @@
-use super::contacts::ContactRecord;
+use super::contacts::{ContactRecord, HistoryStore};
+use super::effects::Effects;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
 use super::wall::Wall;
@@ -26,12 +27,15 @@ pub struct World {
     pub steps: u64,
     pub gravity: Vec3,
     pub settings: ContactSettings,
+    pub effects: Effects,
     pub shapes: Vec<ShapeEntry>,
     pub materials: MaterialTable,
     pub particles: Particles,
     pub walls: Vec<Wall>,
     /// Contacts of the last force evaluation, sorted by key.
     pub contacts: Vec<ContactRecord>,
+    /// Spring histories of the last force evaluation (only for models that have them).
+    pub history: HistoryStore,
     pub stats: StepStats,
     pub(crate) forces_valid: bool,
 }
@@ -46,14 +50,24 @@ impl World {
             steps: 0,
             gravity,
             settings: ContactSettings::default(),
+            effects: Effects::default(),
             shapes: Vec::new(),
             materials: MaterialTable::default(),
             particles: Particles::default(),
             walls: Vec::new(),
             contacts: Vec::new(),
+            history: HistoryStore::default(),
             stats: StepStats::default(),
             forces_valid: false,
         })
+    }
+
+    /// Choose the physics of the scene (see [`Effects`]).
+    pub fn set_effects(&mut self, effects: Effects) -> DemResult<()> {
+        effects.validate()?;
+        self.effects = effects;
+        self.forces_valid = false;
+        Ok(())
     }
 
     pub fn set_dt(&mut self, dt: f64) -> DemResult<()> {

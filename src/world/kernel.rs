@@ -1,0 +1,251 @@
+//! The force kernel, specialised per effect set. `TangentialModel`, `RollingModel` and the const
+//! `ROT` (rotation on) are compile-time parameters: every combination is its own monomorphised
+//! loop, with no per-contact branch for a disabled effect, no history for a model without one,
+//! and no angular-velocity or torque work when rotation is off.
+
+use super::contacts::{find, ContactKey, ContactRecord, HistoryStore};
+use super::settings::MsRule;
+use super::World;
+use crate::contact::{ContactGeometry, WarmStart};
+use crate::force::{
+    cdt_torque, epsd_torque, hertz_normal, mindlin_tangential, reduced, rotate_history,
+    tangential_no_history, EpsdInput, NormalForce,
+};
+use crate::material::PairParams;
+use crate::math::Vec3;
+
+/// Geometry-stage output of one (sub-)contact, before forces.
+pub(crate) struct Sub {
+    pub key: ContactKey,
+    pub geom: ContactGeometry,
+    pub warm: WarmStart,
+    pub iterations: u32,
+    pub fallback: bool,
+    pub newton: bool,
+}
+
+pub(crate) trait TangentialModel: Sync {
+    const HISTORY: bool;
+    fn force(
+        p: &PairParams,
+        nf: &NormalForce,
+        m_eff: f64,
+        v_t: &Vec3,
+        dt: f64,
+        spring: &mut Vec3,
+    ) -> Vec3;
+}
+
+pub(crate) struct NoTangential;
+impl TangentialModel for NoTangential {
+    const HISTORY: bool = false;
+    #[inline(always)]
+    fn force(_: &PairParams, _: &NormalForce, _: f64, _: &Vec3, _: f64, _: &mut Vec3) -> Vec3 {
+        Vec3::zeros()
+    }
+}
+
+pub(crate) struct ViscousTangential;
+impl TangentialModel for ViscousTangential {
+    const HISTORY: bool = false;
+    #[inline(always)]
+    fn force(
+        p: &PairParams,
+        nf: &NormalForce,
+        m_eff: f64,
+        v_t: &Vec3,
+        _: f64,
+        _: &mut Vec3,
+    ) -> Vec3 {
+        tangential_no_history(p, nf.sqrt_rd, m_eff, v_t, nf.magnitude.abs())
+    }
+}
+
+pub(crate) struct SpringTangential;
+impl TangentialModel for SpringTangential {
+    const HISTORY: bool = true;
+    #[inline(always)]
+    fn force(
+        p: &PairParams,
+        nf: &NormalForce,
+        m_eff: f64,
+        v_t: &Vec3,
+        dt: f64,
+        spring: &mut Vec3,
+    ) -> Vec3 {
+        mindlin_tangential(p, nf.sqrt_rd, m_eff, v_t, nf.magnitude.abs(), dt, spring)
+    }
+}
+
+/// What the rolling models need of a contact.
+pub(crate) struct RollingCtx<'a> {
+    pub p: &'a PairParams,
+    pub nf: &'a NormalForce,
+    pub r_r: f64,
+    pub omega_r: Vec3,
+    pub inertia: f64,
+    pub dt: f64,
+}
+
+pub(crate) trait RollingModel: Sync {
+    const ON: bool;
+    const HISTORY: bool;
+    fn torque(&self, c: &RollingCtx, spring: &mut Vec3) -> Vec3;
+}
+
+pub(crate) struct NoRolling;
+impl RollingModel for NoRolling {
+    const ON: bool = false;
+    const HISTORY: bool = false;
+    #[inline(always)]
+    fn torque(&self, _: &RollingCtx, _: &mut Vec3) -> Vec3 {
+        Vec3::zeros()
+    }
+}
+
+pub(crate) struct CdtRolling;
+impl RollingModel for CdtRolling {
+    const ON: bool = true;
+    const HISTORY: bool = false;
+    #[inline(always)]
+    fn torque(&self, c: &RollingCtx, _: &mut Vec3) -> Vec3 {
+        cdt_torque(
+            c.p.rolling_friction,
+            c.r_r,
+            c.nf.magnitude.abs(),
+            &c.omega_r,
+        )
+    }
+}
+
+pub(crate) struct EpsdRolling {
+    pub damping: f64,
+}
+impl RollingModel for EpsdRolling {
+    const ON: bool = true;
+    const HISTORY: bool = true;
+    #[inline(always)]
+    fn torque(&self, c: &RollingCtx, spring: &mut Vec3) -> Vec3 {
+        let input = EpsdInput {
+            mu_r: c.p.rolling_friction,
+            r_r: c.r_r,
+            fn_abs: c.nf.magnitude.abs(),
+            k_n: c.nf.k_n,
+            inertia: c.inertia,
+            damping: self.damping,
+            dt: c.dt,
+        };
+        epsd_torque(&input, &c.omega_r, spring)
+    }
+}
+
+/// Springs produced by one pair this step.
+#[derive(Default)]
+pub(crate) struct NewHistory {
+    pub tangential: Vec<(ContactKey, Vec3)>,
+    pub rolling: Vec<(ContactKey, Vec3)>,
+}
+
+/// Forces for the sub-contacts of one pair (particle a with particle b or a wall).
+pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
+    w: &World,
+    old: &HistoryStore,
+    rolling: &R,
+    subs: Vec<Sub>,
+    ms_pair: bool,
+    hist: &mut NewHistory,
+) -> Vec<ContactRecord> {
+    let n_sub = subs.len();
+    let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
+        1.0 / n_sub as f64
+    } else {
+        1.0
+    };
+    let p = &w.particles;
+    subs.into_iter()
+        .map(|s| {
+            let i = s.key.a as usize;
+            let g = &s.geom;
+            let ra = g.point - p.pos[i];
+            let wall = s.key.is_wall();
+            let j = s.key.b as usize;
+            let (mat_b, m_b) = if wall {
+                (w.walls[s.key.wall_index()].material, f64::INFINITY)
+            } else {
+                (p.material[j], p.mass[j])
+            };
+            let rb = if wall {
+                Vec3::zeros()
+            } else {
+                g.point - p.pos[j]
+            };
+            let mut v_a = p.vel[i];
+            let mut v_b = if wall { Vec3::zeros() } else { p.vel[j] };
+            if ROT {
+                v_a += p.omega[i].cross(&ra);
+                if !wall {
+                    v_b += p.omega[j].cross(&rb);
+                }
+            }
+            let params = w.materials.params(p.material[i] as usize, mat_b as usize);
+            let m_eff = reduced(p.mass[i], m_b);
+            let v_rel = v_b - v_a;
+            let n = g.normal;
+            let v_n = v_rel.dot(&n);
+            let nf = hertz_normal(params, g.overlap, g.effective_radius(), m_eff, v_n);
+            let mut force = n * nf.magnitude;
+            let mut spring = Vec3::zeros();
+            if T::HISTORY {
+                if let Some(prev) = find(&old.tangential, &s.key) {
+                    spring = rotate_history(&prev, &n);
+                }
+            }
+            let v_t = v_rel - n * v_n;
+            force += T::force(params, &nf, m_eff, &v_t, w.dt, &mut spring);
+            if T::HISTORY {
+                hist.tangential.push((s.key, spring));
+            }
+            let mut couple = Vec3::zeros();
+            if R::ON && ROT {
+                let om_b = if wall { Vec3::zeros() } else { p.omega[j] };
+                let om = p.omega[i] - om_b;
+                let omega_r = om - n * om.dot(&n);
+                // Equivalent inertia of the relative rotation about the contact point.
+                let ia = p.inertia[i].max() + p.mass[i] * ra.norm_squared();
+                let inertia = if wall {
+                    ia
+                } else {
+                    reduced(ia, p.inertia[j].max() + p.mass[j] * rb.norm_squared())
+                };
+                let mut rs = Vec3::zeros();
+                if R::HISTORY {
+                    if let Some(prev) = find(&old.rolling, &s.key) {
+                        rs = rotate_history(&prev, &n);
+                    }
+                }
+                let ctx = RollingCtx {
+                    p: params,
+                    nf: &nf,
+                    r_r: g.effective_radius(),
+                    omega_r,
+                    inertia,
+                    dt: w.dt,
+                };
+                couple = rolling.torque(&ctx, &mut rs);
+                if R::HISTORY {
+                    hist.rolling.push((s.key, rs));
+                }
+            }
+            ContactRecord {
+                key: s.key,
+                geom: s.geom,
+                force: force * scale,
+                couple: couple * scale,
+                warm: s.warm,
+                iterations: s.iterations,
+                fallback: s.fallback,
+                newton: s.newton,
+            }
+        })
+        .collect()
+}

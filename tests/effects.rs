@@ -1,0 +1,210 @@
+//! Effects chosen per scene: rolling resistance against analytic motion, and "on but zero"
+//! equal to "off".
+
+mod common;
+use common::*;
+use dem_shapes::material::PairSpec;
+use dem_shapes::math::{Quat, Vec3};
+use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
+use dem_shapes::world::{Effects, Rolling, Tangential, World};
+
+const R: f64 = 1e-3;
+
+fn rolling_world(rolling: Rolling, mu_r: f64, gravity: Vec3) -> World {
+    let mut w = study_world(2e-6, gravity, 0.5, 0.9, 0.15, 0.56);
+    w.set_pair(
+        0,
+        1,
+        PairSpec::new(0.5, 0.9).unwrap().with_rolling(mu_r).unwrap(),
+    )
+    .unwrap();
+    w.set_effects(Effects {
+        tangential: Tangential::History,
+        rolling,
+        rotation: true,
+    })
+    .unwrap();
+    w
+}
+
+/// Settle a sphere on the floor (its static overlap), then return the world.
+fn settled_sphere(w: &mut World) {
+    let m_g = 4100.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3) * 9.81;
+    // Start at the Hertz static overlap so it barely oscillates.
+    let p = *w.materials.params(0, 1);
+    let delta = (m_g / (4.0 / 3.0 * p.y_eff * R.sqrt())).powf(2.0 / 3.0);
+    add(
+        w,
+        Shape::Sphere(Sphere::new(R).unwrap()),
+        Vec3::new(0.0, 0.0, R - delta),
+        Quat::identity(),
+        Vec3::zeros(),
+    );
+    floor(w);
+    w.step(20_000).unwrap();
+}
+
+#[test]
+fn cdt_rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
+    let (mu_r, v0, g) = (0.05, 0.05, 9.81);
+    let mut w = rolling_world(Rolling::Cdt, mu_r, Vec3::new(0.0, 0.0, -g));
+    settled_sphere(&mut w);
+    w.particles.vel[0] = Vec3::new(v0, 0.0, 0.0);
+    w.particles.omega[0] = Vec3::new(0.0, v0 / R, 0.0);
+    w.invalidate();
+    // Let the contact transient pass, then fit v(t) over 20 ms.
+    w.step(2_000).unwrap();
+    let (mut ts, mut vs) = (Vec::new(), Vec::new());
+    for _ in 0..100 {
+        w.step(100).unwrap();
+        ts.push(w.time);
+        vs.push(w.particles.vel[0].x);
+    }
+    let n = ts.len() as f64;
+    let (mt, mv) = (ts.iter().sum::<f64>() / n, vs.iter().sum::<f64>() / n);
+    let slope = ts
+        .iter()
+        .zip(&vs)
+        .map(|(t, v)| (t - mt) * (v - mv))
+        .sum::<f64>()
+        / ts.iter().map(|t| (t - mt).powi(2)).sum::<f64>();
+    let expected = -5.0 / 7.0 * mu_r * g;
+    assert!(
+        (slope / expected - 1.0).abs() < 0.02,
+        "deceleration {slope} vs {expected}"
+    );
+    // Still rolling without slip.
+    assert!((w.particles.omega[0].y * R - w.particles.vel[0].x).abs() < 1e-3 * v0);
+}
+
+fn incline_drift(rolling: Rolling, mu_r: f64, angle_deg: f64) -> f64 {
+    let a = angle_deg.to_radians();
+    let g = Vec3::new(9.81 * a.sin(), 0.0, -9.81 * a.cos());
+    let mut w = rolling_world(rolling, mu_r, g);
+    settled_sphere(&mut w);
+    let x0 = w.particles.pos[0].x;
+    w.step(50_000).unwrap(); // 0.1 s more
+    (w.particles.pos[0].x - x0).abs()
+}
+
+#[test]
+fn epsd_holds_a_sphere_on_an_incline_below_its_rolling_angle() {
+    let mu_r = 0.1; // rolling resistance angle atan(0.1) = 5.7°
+    let held = incline_drift(Rolling::Epsd { damping: 0.3 }, mu_r, 3.0);
+    let rolls = incline_drift(Rolling::Epsd { damping: 0.3 }, mu_r, 9.0);
+    let free = incline_drift(Rolling::None, mu_r, 3.0);
+    assert!(
+        held < 1e-7,
+        "EPSD below the rolling angle drifted {held:e} m"
+    );
+    assert!(
+        rolls > 1e-4,
+        "EPSD above the rolling angle should roll, moved {rolls:e} m"
+    );
+    assert!(
+        free > 1e-4,
+        "without rolling resistance the sphere rolls, moved {free:e} m"
+    );
+}
+
+/// A small mixed bed; returns the final state bits.
+fn bed(effects: Effects, mu: f64, mu_r: f64) -> (Vec<Vec3>, Vec<Vec3>, usize) {
+    let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, mu, 0.15, mu);
+    w.set_pair(
+        0,
+        0,
+        PairSpec::new(0.15, mu).unwrap().with_rolling(mu_r).unwrap(),
+    )
+    .unwrap();
+    w.set_pair(
+        0,
+        1,
+        PairSpec::new(0.5, mu).unwrap().with_rolling(mu_r).unwrap(),
+    )
+    .unwrap();
+    w.set_effects(effects).unwrap();
+    let s = [
+        w.add_shape(Shape::Superquadric(Superquadric::cube(R, 6.0).unwrap())),
+        w.add_shape(Shape::MultiSphere(
+            MultiSphere::cube(2, 2.0 * R, false).unwrap(),
+        )),
+        w.add_shape(Shape::Sphere(Sphere::new(R).unwrap())),
+    ];
+    for k in 0..12 {
+        let pos = Vec3::new(
+            (k % 4) as f64 * 1.9 * R,
+            (k / 4) as f64 * 1.9 * R,
+            1.2 * R + (k % 3) as f64 * 1e-5,
+        );
+        let q = Quat::from_scaled_axis(Vec3::new(0.1 * k as f64, 0.2, -0.1));
+        w.add_particle(
+            s[k % 3],
+            0,
+            pos,
+            q,
+            Vec3::new(0.01, -0.02, 0.0),
+            Vec3::new(1.0, 2.0, 3.0),
+        )
+        .unwrap();
+    }
+    floor(&mut w);
+    w.step(300).unwrap();
+    (
+        w.particles.pos.clone(),
+        w.particles.omega.clone(),
+        w.history.tangential.len(),
+    )
+}
+
+#[test]
+fn effects_on_but_zero_equal_effects_off() {
+    let full = Effects::default();
+    let no_t = Effects {
+        tangential: Tangential::None,
+        ..full
+    };
+    let (a, wa, ha) = bed(full, 0.0, 0.0);
+    let (b, wb, hb) = bed(no_t, 0.0, 0.0);
+    assert!(ha > 0, "history stored when the model has it");
+    assert_eq!(hb, 0, "no history without a tangential model");
+    assert_eq!(
+        (a, wa),
+        (b, wb),
+        "μ = 0 with history equals no tangential model, bit for bit"
+    );
+    let cdt = Effects {
+        rolling: Rolling::Cdt,
+        ..full
+    };
+    let epsd = Effects {
+        rolling: Rolling::Epsd { damping: 0.3 },
+        ..full
+    };
+    let base = bed(full, 0.5, 0.0);
+    assert_eq!(
+        bed(cdt, 0.5, 0.0),
+        base,
+        "CDT with μ_r = 0 equals no rolling model"
+    );
+    assert_eq!(
+        bed(epsd, 0.5, 0.0),
+        base,
+        "EPSD with μ_r = 0 equals no rolling model"
+    );
+    assert_ne!(
+        bed(cdt, 0.5, 0.05),
+        base,
+        "a non-zero μ_r changes the motion"
+    );
+}
+
+#[test]
+fn rotation_off_integrates_no_rotation() {
+    let off = Effects {
+        rotation: false,
+        ..Effects::default()
+    };
+    let (_, w_off, _) = bed(off, 0.5, 0.0);
+    // Angular velocities are never integrated: they stay at their initial values.
+    assert!(w_off.iter().all(|w| *w == Vec3::new(1.0, 2.0, 3.0)));
+}
