@@ -17,7 +17,36 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("--quick", action="store_true", help="the small variant used by the tests")
     run.add_argument("--out", default="results", help="output directory (default: results)")
     run.add_argument("--no-progress", action="store_true")
+    bench = sub.add_parser("bench", help="benchmarks: cost (the study's Fig. 15)")
+    bench.add_argument("which", choices=["cost"])
+    bench.add_argument("--out", default="results")
+    bench.add_argument("--quick", action="store_true")
+    bench.add_argument(
+        "--size",
+        default="small",
+        choices=["small", "large"],
+        help="small: 2025 particles; large: 20480",
+    )
+    bench.add_argument("--labels", nargs="*", default=None)
+    bench.add_argument("--settle-steps", type=int, default=30_000)
+    bench.add_argument("--timed-steps", type=int, default=20_000)
+    bench.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
+    if args.command == "bench":
+        from .bench import cost
+
+        res = cost(
+            labels=args.labels,
+            size=args.size,
+            settle_steps=args.settle_steps,
+            timed_steps=args.timed_steps,
+            quick=args.quick,
+            progress=not args.no_progress,
+        )
+        print(res.table())
+        j, p = res.save(args.out)
+        print(f"wrote {j} and {p}")
+        return 0
     if args.command == "run":
         result = SCENES[args.scene](quick=args.quick, progress=not args.no_progress)
         print(result.table())

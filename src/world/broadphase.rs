@@ -1,5 +1,6 @@
-//! Broad phase: a uniform cell grid sized by the largest bounding radius, rebuilt every force
-//! evaluation. Returns candidate pairs (i < j) whose bounding spheres overlap, sorted.
+//! Broad phase: a uniform cell grid sized by the largest bounding radius plus the skin. Returns
+//! the pairs (i < j) whose bounding spheres come within `skin` of each other, sorted; the
+//! neighbour list (`neighbours.rs`) keeps them until a particle has moved more than skin / 2.
 
 use super::World;
 use crate::math::Vec3;
@@ -13,7 +14,7 @@ fn cell_of(p: &Vec3, inv_h: f64) -> (i64, i64, i64) {
     )
 }
 
-pub(crate) fn candidate_pairs(world: &World) -> Vec<(u32, u32)> {
+pub(crate) fn candidate_pairs(world: &World, skin: f64) -> Vec<(u32, u32)> {
     let p = &world.particles;
     let n = p.len();
     if n < 2 {
@@ -25,7 +26,7 @@ pub(crate) fn candidate_pairs(world: &World) -> Vec<(u32, u32)> {
         .map(|&s| world.shapes[s as usize].bounding_radius)
         .collect();
     let rmax = radius.iter().cloned().fold(0.0, f64::max);
-    let h = 2.0 * rmax * (1.0 + 1e-9);
+    let h = (2.0 * rmax + skin) * (1.0 + 1e-9);
     let inv_h = 1.0 / h;
     let mut cells: Vec<((i64, i64, i64), u32)> = (0..n)
         .map(|i| (cell_of(&p.pos[i], inv_h), i as u32))
@@ -46,7 +47,7 @@ pub(crate) fn candidate_pairs(world: &World) -> Vec<(u32, u32)> {
                         while s < n && keys[s] == key {
                             let j = cells[s].1 as usize;
                             if j > i {
-                                let rr = radius[i] + radius[j];
+                                let rr = radius[i] + radius[j] + skin;
                                 if (p.pos[j] - p.pos[i]).norm_squared() < rr * rr {
                                     out.push((i as u32, j as u32));
                                 }

@@ -139,11 +139,14 @@ impl RollingModel for EpsdRolling {
     }
 }
 
-/// Springs produced by one pair this step.
+/// What a chunk of candidate pairs produces: contact records and springs in key order, and
+/// counters. One per chunk, so the per-pair work allocates nothing.
 #[derive(Default)]
-pub(crate) struct NewHistory {
+pub(crate) struct Out {
+    pub recs: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
+    pub stats: super::settings::StepStats,
 }
 
 /// Forces for the sub-contacts of one pair (particle a with particle b or a wall).
@@ -151,10 +154,10 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &HistoryStore,
     rolling: &R,
-    subs: Vec<Sub>,
+    subs: &mut Vec<Sub>,
     ms_pair: bool,
-    hist: &mut NewHistory,
-) -> Vec<ContactRecord> {
+    out: &mut Out,
+) {
     let n_sub = subs.len();
     let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
         1.0 / n_sub as f64
@@ -162,8 +165,8 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
         1.0
     };
     let p = &w.particles;
-    subs.into_iter()
-        .map(|s| {
+    for s in subs.drain(..) {
+        {
             let i = s.key.a as usize;
             let g = &s.geom;
             let ra = g.point - p.pos[i];
@@ -203,7 +206,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let v_t = v_rel - n * v_n;
             force += T::force(params, &nf, m_eff, &v_t, w.dt, &mut spring);
             if T::HISTORY {
-                hist.tangential.push((s.key, spring));
+                out.tangential.push((s.key, spring));
             }
             let mut couple = Vec3::zeros();
             if R::ON && ROT {
@@ -233,10 +236,10 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 };
                 couple = rolling.torque(&ctx, &mut rs);
                 if R::HISTORY {
-                    hist.rolling.push((s.key, rs));
+                    out.rolling.push((s.key, rs));
                 }
             }
-            ContactRecord {
+            out.recs.push(ContactRecord {
                 key: s.key,
                 geom: s.geom,
                 force: force * scale,
@@ -245,7 +248,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 iterations: s.iterations,
                 fallback: s.fallback,
                 newton: s.newton,
-            }
-        })
-        .collect()
+            });
+        }
+    }
 }

@@ -6,7 +6,9 @@ mod contacts;
 mod effects;
 mod kernel;
 mod narrow;
+mod neighbours;
 mod particles;
+mod reduce;
 mod settings;
 mod step;
 mod wall;
@@ -15,6 +17,7 @@ mod world;
 
 pub use contacts::{find as find_history, ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
 pub use effects::{Effects, Rolling, Tangential};
+pub use neighbours::NeighbourList;
 pub use particles::Particles;
 pub use settings::{ContactSettings, MsRule, StepStats};
 pub use wall::{Wall, WallKind};

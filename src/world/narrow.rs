@@ -3,7 +3,7 @@
 //! previous step's sorted contact list.
 
 use super::contacts::{ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
-use super::kernel::{pair_forces, NewHistory, RollingModel, Sub, TangentialModel};
+use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::settings::StepStats;
 use super::wall::WallKind;
 use super::World;
@@ -332,6 +332,8 @@ fn is_ms(w: &World, i: usize) -> bool {
     )
 }
 
+/// All (sub-)contacts and forces of the candidate pair i < j, appended to `out`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &[ContactRecord],
@@ -339,26 +341,37 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     rolling: &R,
     i: usize,
     j: usize,
-) -> (Vec<ContactRecord>, NewHistory, StepStats) {
-    let mut subs = Vec::new();
-    let mut st = StepStats::default();
-    pair_geometry(w, old, i, j, &mut subs, &mut st);
+    subs: &mut Vec<Sub>,
+    out: &mut Out,
+) {
+    // The neighbour list carries a skin: check the bounding spheres now.
+    let p = &w.particles;
+    let rr = w.shapes[p.shape[i] as usize].bounding_radius
+        + w.shapes[p.shape[j] as usize].bounding_radius;
+    if (p.pos[j] - p.pos[i]).norm_squared() >= rr * rr {
+        return;
+    }
+    pair_geometry(w, old, i, j, subs, &mut out.stats);
+    if subs.is_empty() {
+        return;
+    }
     let ms = is_ms(w, i) || is_ms(w, j);
-    let mut nh = NewHistory::default();
-    let recs = pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, &mut nh);
-    (recs, nh, st)
+    pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, out);
 }
 
+/// All contacts and forces of particle i with wall `wall`, appended to `out`.
 pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     hist: &HistoryStore,
     rolling: &R,
     i: usize,
     wall: usize,
-) -> (Vec<ContactRecord>, NewHistory) {
-    let mut subs = Vec::new();
-    wall_geometry(w, i, wall, &mut subs);
-    let mut nh = NewHistory::default();
-    let recs = pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &mut nh);
-    (recs, nh)
+    subs: &mut Vec<Sub>,
+    out: &mut Out,
+) {
+    wall_geometry(w, i, wall, subs);
+    if subs.is_empty() {
+        return;
+    }
+    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), out);
 }

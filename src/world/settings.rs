@@ -12,11 +12,24 @@ pub enum MsRule {
 }
 
 /// Contact-detection and force-law choices of a scene.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactSettings {
     pub midway: MidwaySettings,
     pub curvature: CurvatureRule,
     pub ms_rule: MsRule,
+    /// Neighbour-list skin as a fraction of the largest bounding radius.
+    pub skin_factor: f64,
+}
+
+impl Default for ContactSettings {
+    fn default() -> Self {
+        ContactSettings {
+            midway: MidwaySettings::default(),
+            curvature: CurvatureRule::default(),
+            ms_rule: MsRule::default(),
+            skin_factor: 0.3,
+        }
+    }
 }
 
 /// Counters of the last force evaluation.
@@ -29,4 +42,6 @@ pub struct StepStats {
     pub newton_iterations: usize,
     pub newton_max_iterations: u32,
     pub newton_fallbacks: usize,
+    /// Whether the neighbour list was rebuilt in this evaluation.
+    pub neighbour_rebuild: bool,
 }

@@ -2,14 +2,15 @@
 //! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
-use super::broadphase::{candidate_pairs, wall_candidates};
-use super::contacts::{ContactRecord, HistoryStore};
+use super::broadphase::wall_candidates;
+use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::effects::{Rolling, Tangential};
 use super::kernel::{
-    CdtRolling, EpsdRolling, NewHistory, NoRolling, NoTangential, RollingModel, SpringTangential,
+    CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
     TangentialModel, ViscousTangential,
 };
 use super::narrow::{particle_pair, particle_wall};
+use super::reduce::reduce_forces;
 use super::settings::StepStats;
 use super::World;
 use crate::dynamics::free_rotation;
@@ -146,81 +147,116 @@ impl World {
     ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
         let old_hist = std::mem::take(&mut self.history);
-        let pairs = candidate_pairs(self);
+        let mut nl = std::mem::take(&mut self.neighbours);
+        let rebuilt = nl.update(self);
         let wpairs = wall_candidates(self);
         let this: &World = self;
-        let res: Vec<(Vec<ContactRecord>, NewHistory, StepStats)> = pairs
-            .par_iter()
-            .map(|&(i, j)| {
-                particle_pair::<T, R, ROT>(this, &old, &old_hist, rolling, i as usize, j as usize)
+        let pair_chunks: Vec<Out> = nl
+            .pairs
+            .par_chunks(CHUNK)
+            .map(|chunk| {
+                let (mut out, mut subs) = (Out::default(), Vec::new());
+                for &(i, j) in chunk {
+                    particle_pair::<T, R, ROT>(
+                        this, &old, &old_hist, rolling, i as usize, j as usize, &mut subs, &mut out,
+                    );
+                }
+                out
             })
             .collect();
-        let wres: Vec<(Vec<ContactRecord>, NewHistory)> = wpairs
-            .par_iter()
-            .map(|&(i, w)| {
-                particle_wall::<T, R, ROT>(this, &old_hist, rolling, i as usize, w as usize)
+        let wall_chunks: Vec<Out> = wpairs
+            .par_chunks(CHUNK)
+            .map(|chunk| {
+                let (mut out, mut subs) = (Out::default(), Vec::new());
+                for &(i, w) in chunk {
+                    particle_wall::<T, R, ROT>(
+                        this, &old_hist, rolling, i as usize, w as usize, &mut subs, &mut out,
+                    );
+                }
+                out
             })
             .collect();
         let mut stats = StepStats {
-            candidate_pairs: pairs.len() + wpairs.len(),
+            candidate_pairs: nl.pairs.len() + wpairs.len(),
+            neighbour_rebuild: rebuilt,
             ..Default::default()
         };
-        let mut contacts = Vec::with_capacity(res.iter().map(|r| r.0.len()).sum::<usize>());
-        let mut hist = HistoryStore::default();
-        for (c, h, s) in res {
-            contacts.extend(c);
-            hist.tangential.extend(h.tangential);
-            hist.rolling.extend(h.rolling);
-            stats.newton_solves += s.newton_solves;
-            stats.newton_iterations += s.newton_iterations;
-            stats.newton_max_iterations = stats.newton_max_iterations.max(s.newton_max_iterations);
-            stats.newton_fallbacks += s.newton_fallbacks;
-        }
-        for (c, h) in wres {
-            contacts.extend(c);
-            hist.tangential.extend(h.tangential);
-            hist.rolling.extend(h.rolling);
-        }
-        contacts.sort_unstable_by_key(|c| c.key);
-        hist.tangential.sort_unstable_by_key(|h| h.0);
-        hist.rolling.sort_unstable_by_key(|h| h.0);
+        let (pairs, pt, pr) = concat(pair_chunks, &mut stats);
+        let (walls, wt, wr) = concat(wall_chunks, &mut stats);
+        // Both lists are in key order; wall keys sort after particle keys of the same body A.
+        let contacts = merge_by(pairs, walls, |c| c.key);
+        let hist = HistoryStore {
+            tangential: merge_by(pt, wt, |h| h.0),
+            rolling: merge_by(pr, wr, |h| h.0),
+        };
         stats.contacts = contacts.len();
-        // Fixed-order reduction.
-        let p = &mut self.particles;
-        p.force.iter_mut().for_each(|f| *f = Vec3::zeros());
-        p.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
-        for w in self.walls.iter_mut() {
-            w.force = Vec3::zeros();
-            w.torque = Vec3::zeros();
+        if let Some(c) = contacts.iter().find(|c| {
+            !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite()))
+        }) {
+            return Err(DemError::Numerical(format!(
+                "non-finite contact force for {:?}",
+                c.key
+            )));
         }
-        for c in &contacts {
-            if !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite())) {
-                return Err(DemError::Numerical(format!(
-                    "non-finite contact force for {:?}",
-                    c.key
-                )));
-            }
-            let a = c.key.a as usize;
-            p.force[a] -= c.force;
-            if ROT {
-                p.torque[a] += c.couple - (c.geom.point - p.pos[a]).cross(&c.force);
-            }
-            if c.key.is_wall() {
-                let w = &mut self.walls[c.key.wall_index()];
-                w.force += c.force;
-                w.torque += c.geom.point.cross(&c.force) - c.couple;
-            } else {
-                let b = c.key.b as usize;
-                p.force[b] += c.force;
-                if ROT {
-                    p.torque[b] += (c.geom.point - p.pos[b]).cross(&c.force) - c.couple;
-                }
-            }
-        }
+        reduce_forces(&mut self.particles, &mut self.walls, &contacts, ROT);
+        self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
         self.stats = stats;
         self.forces_valid = true;
         Ok(())
     }
+}
+
+/// Candidate pairs per parallel task: large enough to amortise the task's buffers.
+const CHUNK: usize = 256;
+
+type Concat = (
+    Vec<ContactRecord>,
+    Vec<(ContactKey, Vec3)>,
+    Vec<(ContactKey, Vec3)>,
+);
+
+fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
+    let mut recs = Vec::with_capacity(chunks.iter().map(|c| c.recs.len()).sum());
+    let (mut t, mut r) = (Vec::new(), Vec::new());
+    for c in chunks {
+        recs.extend(c.recs);
+        t.extend(c.tangential);
+        r.extend(c.rolling);
+        stats.newton_solves += c.stats.newton_solves;
+        stats.newton_iterations += c.stats.newton_iterations;
+        stats.newton_max_iterations = stats
+            .newton_max_iterations
+            .max(c.stats.newton_max_iterations);
+        stats.newton_fallbacks += c.stats.newton_fallbacks;
+    }
+    (recs, t, r)
+}
+
+/// Merge two lists sorted by `key` (linear; stable).
+fn merge_by<T, K: Ord>(a: Vec<T>, b: Vec<T>, key: impl Fn(&T) -> K) -> Vec<T> {
+    if b.is_empty() {
+        return a;
+    }
+    if a.is_empty() {
+        return b;
+    }
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut ia, mut ib) = (a.into_iter().peekable(), b.into_iter().peekable());
+    loop {
+        match (ia.peek(), ib.peek()) {
+            (Some(x), Some(y)) => {
+                if key(x) <= key(y) {
+                    out.push(ia.next().unwrap());
+                } else {
+                    out.push(ib.next().unwrap());
+                }
+            }
+            (Some(_), None) => out.extend(ia.by_ref()),
+            (None, Some(_)) => out.extend(ib.by_ref()),
+            (None, None) => break,
+        }
+    }
+    out
 }

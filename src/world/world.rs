@@ -37,6 +37,7 @@ pub struct World {
     /// Spring histories of the last force evaluation (only for models that have them).
     pub history: HistoryStore,
     pub stats: StepStats,
+    pub neighbours: super::neighbours::NeighbourList,
     pub(crate) forces_valid: bool,
 }
 
@@ -58,6 +59,7 @@ impl World {
             contacts: Vec::new(),
             history: HistoryStore::default(),
             stats: StepStats::default(),
+            neighbours: Default::default(),
             forces_valid: false,
         })
     }
@@ -181,6 +183,7 @@ impl World {
     /// Mark state as changed from outside (positions, velocities): forces are recomputed.
     pub fn invalidate(&mut self) {
         self.forces_valid = false;
+        self.neighbours.invalidate();
     }
 
     /// The smallest Rayleigh time over the particles: π R sqrt(ρ/G) / (0.1631 ν + 0.8766), R the

@@ -1,0 +1,293 @@
+"""The cost study (the study's Fig. 15) on a bed that other codes can run side by side.
+
+15 × 15 × 9 = 2025 particles on a simple cubic lattice of spacing 2.08 × the particle's bounding
+radius, each displaced at random by up to ±0.035 bounding radii and randomly oriented (seeded), in
+an open-topped box of five plane walls of side 15 lattice spacings; particle Y = 2.5e7 Pa, wall
+Y = 2.5e10 Pa, Poisson 0.25, density 4100, e = 0.5 and friction 0.5 for every pair, gravity 9.81,
+dt = 2e-6 s; settle, then time. The sphere baseline has the volume of the cube (edge 2 mm).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidParameterError
+from ..output import write_json
+from ..shapes import EDGE, parse_label, study_shape
+from ..world import World
+from .._core import Sphere
+
+COST_LABELS = [
+    "sphere",
+    "SQ(N2)",
+    "SQ(N3)",
+    "SQ(N4)",
+    "SQ(N5)",
+    "SQ(N6)",
+    "SQ(N7)",
+    "SQ(N8)",
+    "SQ(N9)",
+    "SQ(N10)",
+    "MS(8)",
+    "MS(27)",
+    "MS(64)",
+    "MS(125)",
+    "MS(64) hollow",
+    "MS(125) hollow",
+]
+SIZES = {"small": (15, 15, 9), "large": (32, 32, 20)}
+
+
+def _shape(label: str) -> Any:
+    if label == "sphere":
+        return Sphere(EDGE * (3 / (4 * math.pi)) ** (1 / 3))
+    return study_shape(label)
+
+
+def _random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def cost_bed(label: str, dims: tuple[int, int, int] = SIZES["small"], seed: int = 1) -> World:
+    """Build the bed for one shape (not yet settled)."""
+    shape = _shape(label)
+    rb = shape.bounding_radius
+    s = 2.08 * rb
+    nx, ny, nz = dims
+    w = World(dt=2e-6, gravity=(0.0, 0.0, -9.81))
+    mp = w.add_material(density=4100.0, poisson=0.25, young=2.5e7)
+    mw = w.add_material(density=4100.0, poisson=0.25, young=2.5e10)
+    for a, b in ((mp, mp), (mp, mw), (mw, mw)):
+        w.set_pair(a, b, 0.5, 0.5)
+    w.ms_rule = "standard"
+    rng = np.random.default_rng(seed)
+    ii, jj, kk = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
+    pos = (np.stack([ii, jj, kk], -1).reshape(-1, 3) + 0.5) * s
+    pos += rng.uniform(-0.035 * rb, 0.035 * rb, size=pos.shape)
+    sid = w.add_shape(shape)
+    w.add_particles(sid, mp, pos, quaternions=_random_quaternions(rng, pos.shape[0]))
+    side = 15 * s if dims == SIZES["small"] else max(nx, ny) * s
+    w.add_plane((0, 0, 0), (0, 0, 1), mw)
+    w.add_plane((0, 0, 0), (1, 0, 0), mw)
+    w.add_plane((0, 0, 0), (0, 1, 0), mw)
+    w.add_plane((side, side, 0), (-1, 0, 0), mw)
+    w.add_plane((side, side, 0), (0, -1, 0), mw)
+    return w
+
+
+@dataclass
+class CostCase:
+    label: str
+    particles: int
+    us_per_particle_step: float
+    us_per_particle_step_runs: list[float]
+    contacts_per_particle: float
+    newton_iterations_mean: float
+    newton_iterations_max: int
+    newton_fallbacks: int
+    sub_spheres: int
+    blockiness: float
+    settle_seconds: float
+
+
+@dataclass
+class CostResult:
+    cases: dict[str, CostCase]
+    config: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float = 0.0
+
+    def relative(self) -> dict[str, float]:
+        base = self.cases.get("sphere")
+        if base is None:
+            return {}
+        return {
+            k: c.us_per_particle_step / base.us_per_particle_step for k, c in self.cases.items()
+        }
+
+    def table(self) -> str:
+        rel = self.relative()
+        lines = [
+            f"{'shape':<16}{'us/particle-step':>17}{'x sphere':>10}{'contacts/p':>12}"
+            f"{'newton it':>11}"
+        ]
+        for k, c in self.cases.items():
+            lines.append(
+                f"{k:<16}{c.us_per_particle_step:>17.3f}{rel.get(k, float('nan')):>10.2f}"
+                f"{c.contacts_per_particle:>12.2f}{c.newton_iterations_mean:>11.2f}"
+            )
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        rel = self.relative()
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        ms = [
+            (c.sub_spheres, rel[k], k)
+            for k, c in self.cases.items()
+            if k.startswith("MS") and k in rel
+        ]
+        for hollow, marker in ((False, "o-"), (True, "s--")):
+            pts = sorted((n, r) for n, r, k in ms if ("hollow" in k) == hollow)
+            if pts:
+                a1.plot(*zip(*pts, strict=True), marker, label="hollow" if hollow else "full")
+        a1.set_xlabel("sub-spheres per particle")
+        a1.set_ylabel("cost / sphere cost")
+        a1.set_title("multi-sphere")
+        a1.legend()
+        sq = sorted(
+            (c.blockiness, rel[k]) for k, c in self.cases.items() if k.startswith("SQ") and k in rel
+        )
+        if sq:
+            a2.plot(*zip(*sq, strict=True), "o-")
+        a2.set_xlabel("blockiness N")
+        a2.set_title("superquadric")
+        for ax in (a1, a2):
+            ax.grid(alpha=0.3)
+            ax.set_ylim(bottom=0)
+        fig.suptitle(
+            f"Cost per particle-step relative to spheres "
+            f"({next(iter(self.cases.values())).particles} particles)"
+        )
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=130)
+            plt.close(fig)
+        return fig
+
+    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        out = Path(out_dir)
+        rel = self.relative()
+        results = {
+            k: {
+                "us_per_particle_step": c.us_per_particle_step,
+                "us_per_particle_step_runs": c.us_per_particle_step_runs,
+                "contacts_per_particle": c.contacts_per_particle,
+                "relative_to_sphere": rel.get(k),
+                "newton_iterations_mean": c.newton_iterations_mean,
+                "newton_iterations_max": c.newton_iterations_max,
+                "newton_fallbacks": c.newton_fallbacks,
+                "sub_spheres": c.sub_spheres,
+                "blockiness": c.blockiness,
+            }
+            for k, c in self.cases.items()
+        }
+        n = next(iter(self.cases.values())).particles if self.cases else 0
+        timing = {
+            "wall_seconds": self.wall_seconds,
+            "particles": n,
+            "steps": self.config.get("settle_steps", 0) + self.config.get("timed_steps", 0),
+        }
+        j = write_json(out / "cost.json", "cost", results, self.config, timing)
+        p = out / "cost.png"
+        self.plot(p)
+        return j, p
+
+
+def cost_case(
+    label: str,
+    dims: tuple[int, int, int],
+    settle_steps: int,
+    timed_steps: int,
+    repeats: int = 3,
+    seed: int = 1,
+    progress: bool = False,
+) -> CostCase:
+    kind, par, _ = parse_label(label)
+    t0 = time.perf_counter()
+    w = cost_bed(label, dims, seed)
+    w.run(settle_steps, progress=f"settle {label}" if progress else False)
+    settle_s = time.perf_counter() - t0
+    n = w.n_particles
+    chunk = max(1, timed_steps // (10 * repeats))
+    runs, contacts, it_sum, solves, it_max, fallbacks = [], [], 0, 0, 0, 0
+    per_run = timed_steps // repeats
+    for _ in range(repeats):
+        elapsed, done = 0.0, 0
+        while done < per_run:
+            k = min(chunk, per_run - done)
+            t = time.perf_counter()
+            w.step(k)
+            elapsed += time.perf_counter() - t
+            done += k
+            st = w.stats()
+            contacts.append(st["contacts"] / n)
+            it_sum += st["newton_iterations"]
+            solves += st["newton_solves"]
+            it_max = max(it_max, st["newton_max_iterations"])
+            fallbacks += st["newton_fallbacks"]
+        runs.append(elapsed / (n * per_run) * 1e6)
+    shape = _shape(label)
+    return CostCase(
+        label=label,
+        particles=n,
+        us_per_particle_step=float(np.median(runs)),
+        us_per_particle_step_runs=runs,
+        contacts_per_particle=float(np.mean(contacts)),
+        newton_iterations_mean=it_sum / solves if solves else 0.0,
+        newton_iterations_max=it_max,
+        newton_fallbacks=fallbacks,
+        sub_spheres=getattr(shape, "n_spheres", 1),
+        blockiness=par if kind == "sq" else 0.0,
+        settle_seconds=settle_s,
+    )
+
+
+def cost(
+    labels: list[str] | None = None,
+    size: str = "small",
+    settle_steps: int = 30_000,
+    timed_steps: int = 20_000,
+    repeats: int = 3,
+    quick: bool = False,
+    progress: bool = True,
+) -> CostResult:
+    """Run the cost bed for each shape; timings are medians of ``repeats`` timed runs."""
+    if size not in SIZES:
+        raise InvalidParameterError(
+            f"size = {size!r} is out of range: must be one of {list(SIZES)}"
+        )
+    dims = SIZES[size]
+    if quick:
+        dims, settle_steps, timed_steps = (4, 4, 3), 3000, 300
+        labels = labels or ["sphere", "SQ(N4)", "MS(8)"]
+    labels = labels or COST_LABELS
+    for lb in labels:
+        parse_label(lb)
+    t0 = time.perf_counter()
+    cases: dict[str, CostCase] = {}
+    it: Any = labels
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(labels, desc="cost", unit="shape")
+    for lb in it:
+        cases[lb] = cost_case(lb, dims, settle_steps, timed_steps, repeats, progress=progress)
+    config = {
+        "dims": list(dims),
+        "settle_steps": settle_steps,
+        "timed_steps": timed_steps,
+        "repeats": repeats,
+        "dt": 2e-6,
+        "young_particle": 2.5e7,
+        "young_wall": 2.5e10,
+        "poisson": 0.25,
+        "density": 4100.0,
+        "restitution": 0.5,
+        "friction": 0.5,
+        "spacing_over_bounding_radius": 2.08,
+        "jitter_over_bounding_radius": 0.035,
+        "labels": labels,
+        "quick": quick,
+    }
+    return CostResult(cases=cases, config=config, wall_seconds=time.perf_counter() - t0)

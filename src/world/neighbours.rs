@@ -1,0 +1,59 @@
+//! Verlet neighbour list with a skin: the candidate pairs are kept until some particle has moved
+//! more than skin / 2 since the list was built (then no pair can have come into contact unseen),
+//! or particles were added. Contact history is keyed by particle ids, so it survives rebuilds.
+
+use super::broadphase::candidate_pairs;
+use super::World;
+use crate::math::Vec3;
+use rayon::prelude::*;
+
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    pub pairs: Vec<(u32, u32)>,
+    ref_pos: Vec<Vec3>,
+    skin: f64,
+    /// How many times the list was built.
+    pub builds: u64,
+}
+
+impl NeighbourList {
+    /// The skin used for the current list.
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    fn stale(&self, w: &World, skin: f64) -> bool {
+        let p = &w.particles.pos;
+        if self.ref_pos.len() != p.len() || self.skin != skin {
+            return true;
+        }
+        let lim2 = (0.5 * skin) * (0.5 * skin);
+        p.par_iter()
+            .zip(self.ref_pos.par_iter())
+            .any(|(a, b)| (a - b).norm_squared() > lim2)
+    }
+
+    /// Rebuild if stale; returns whether it was rebuilt.
+    pub(crate) fn update(&mut self, w: &World) -> bool {
+        let rmax = w
+            .particles
+            .shape
+            .iter()
+            .map(|&s| w.shapes[s as usize].bounding_radius)
+            .fold(0.0, f64::max);
+        let skin = w.settings.skin_factor * rmax;
+        if !self.stale(w, skin) {
+            return false;
+        }
+        self.pairs = candidate_pairs(w, skin);
+        self.ref_pos.clone_from(&w.particles.pos);
+        self.skin = skin;
+        self.builds += 1;
+        true
+    }
+
+    /// Force a rebuild at the next update (positions were set from outside).
+    pub fn invalidate(&mut self) {
+        self.ref_pos.clear();
+    }
+}

@@ -1,0 +1,62 @@
+//! The Verlet list with skin never misses a contact: at every step of a fast, dense, random
+//! sphere flow the contacts found equal an all-pairs check.
+
+mod common;
+use common::*;
+use dem_shapes::math::{Quat, Vec3};
+use dem_shapes::shape::{Shape, Sphere};
+
+#[test]
+fn neighbour_list_finds_every_contact_and_rebuilds_rarely() {
+    let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.3, 0.9, 0.3);
+    let s = w.add_shape(Shape::Sphere(Sphere::new(1e-3).unwrap()));
+    let mut k = 0u64;
+    let mut rnd = || {
+        k = k
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (k >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for i in 0..6 {
+        for j in 0..6 {
+            for l in 0..6 {
+                let p = Vec3::new(i as f64, j as f64, l as f64) * 2.05e-3 + Vec3::repeat(1.5e-3);
+                let v = Vec3::new(rnd(), rnd(), rnd()) * 2.0; // up to 1 m/s
+                w.add_particle(s, 0, p, Quat::identity(), v, Vec3::zeros())
+                    .unwrap();
+            }
+        }
+    }
+    floor(&mut w);
+    let n = w.particles.len();
+    let mut rebuilds = 0;
+    let mut max_contacts = 0;
+    for _ in 0..1500 {
+        w.step(1).unwrap();
+        rebuilds += w.stats.neighbour_rebuild as usize;
+        let pos = &w.particles.pos;
+        let mut brute = 0;
+        for a in 0..n {
+            for b in a + 1..n {
+                if (pos[a] - pos[b]).norm() < 2e-3 {
+                    brute += 1;
+                }
+            }
+        }
+        let found = w.contacts.iter().filter(|c| !c.key.is_wall()).count();
+        assert_eq!(
+            found, brute,
+            "step {}: list found {found}, all-pairs {brute}",
+            w.steps
+        );
+        max_contacts = max_contacts.max(found);
+    }
+    assert!(
+        max_contacts > 20,
+        "the flow must be dense enough to test ({max_contacts})"
+    );
+    assert!(
+        rebuilds > 1 && rebuilds < 500,
+        "rebuilt {rebuilds} times in 1500 steps"
+    );
+}
