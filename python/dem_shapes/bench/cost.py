@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
+from .._core import Sphere
 from ..errors import InvalidParameterError
 from ..output import write_json
 from ..shapes import EDGE, parse_label, study_shape
 from ..world import World
-from .._core import Sphere
 
 COST_LABELS = [
     "sphere",
