@@ -23,7 +23,7 @@ fn bench_sq_pair(c: &mut Criterion) {
     let mut g = c.benchmark_group("sq_sq_contact");
     let settings = MidwaySettings::default();
     let rule = CurvatureRule::default();
-    for n in [2.0, 4.0, 6.0, 8.0, 10.0] {
+    for n in [2.0, 4.0, 6.0, 8.0, 10.0, 16.0, 20.0] {
         let sq = Superquadric::cube(1e-3, n).unwrap();
         let qa = Quat::from_scaled_axis(Vec3::new(0.3, -0.2, 0.5));
         let qb = Quat::from_scaled_axis(Vec3::new(-0.4, 0.6, 0.1));
@@ -70,6 +70,38 @@ fn bench_sq_pair(c: &mut Criterion) {
                     1e-3,
                 )
             })
+        });
+    }
+    g.finish();
+    // One MS(k³)–MS(k³) pair through the world's narrow phase (all sub-sphere pairs).
+    let mut g = c.benchmark_group("ms_ms_pair");
+    for k in 2..=5usize {
+        let mut w = dem_shapes::world::World::new(2e-6, Vec3::zeros()).unwrap();
+        let m = w.add_material(dem_shapes::material::Material::new(4100.0, 2.5e7, 0.25).unwrap());
+        let s = w.add_shape(dem_shapes::shape::Shape::MultiSphere(
+            dem_shapes::shape::MultiSphere::cube(k, 2e-3, false).unwrap(),
+        ));
+        w.add_particle(
+            s,
+            m,
+            Vec3::zeros(),
+            Quat::identity(),
+            Vec3::zeros(),
+            Vec3::zeros(),
+        )
+        .unwrap();
+        let q = Quat::from_scaled_axis(Vec3::new(0.2, 0.3, 0.1));
+        w.add_particle(
+            s,
+            m,
+            Vec3::new(1.99e-3, 0.1e-3, 0.0),
+            q,
+            Vec3::zeros(),
+            Vec3::zeros(),
+        )
+        .unwrap();
+        g.bench_function(format!("MS({})", k * k * k), |bench| {
+            bench.iter(|| w.compute_forces().unwrap())
         });
     }
     g.finish();

@@ -1,0 +1,92 @@
+//! The cost bed of `dem-shapes bench cost`, built natively for the criterion benches.
+#![allow(dead_code)]
+
+use dem_shapes::material::{Material, PairSpec};
+use dem_shapes::math::{Quat, Vec3};
+use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
+use dem_shapes::world::{Wall, World};
+
+pub fn shape(label: &str) -> Shape {
+    let r = 1e-3;
+    match label {
+        "sphere" => {
+            Shape::Sphere(Sphere::new(2e-3 * (3.0 / (4.0 * std::f64::consts::PI)).cbrt()).unwrap())
+        }
+        l if l.starts_with("SQ(N") => {
+            let n: f64 = l[4..l.len() - 1].parse().unwrap();
+            Shape::Superquadric(Superquadric::cube(r, n).unwrap())
+        }
+        l if l.starts_with("MS(") => {
+            let n: usize = l[3..l.len() - 1].parse().unwrap();
+            let k = (n as f64).cbrt().round() as usize;
+            Shape::MultiSphere(MultiSphere::cube(k, 2.0 * r, false).unwrap())
+        }
+        _ => panic!("unknown label {label}"),
+    }
+}
+
+/// nx × ny × nz lattice of spacing 2.08 bounding radii, jitter ±0.035, random orientations
+/// (a fixed LCG, seeded), five plane walls, the cost study's materials.
+pub fn bed(label: &str, dims: (usize, usize, usize)) -> World {
+    let sh = shape(label);
+    let rb = sh.bounding_radius();
+    let s = 2.08 * rb;
+    let mut w = World::new(2e-6, Vec3::new(0.0, 0.0, -9.81)).unwrap();
+    let mp = w.add_material(Material::new(4100.0, 2.5e7, 0.25).unwrap());
+    let mw = w.add_material(Material::new(4100.0, 2.5e10, 0.25).unwrap());
+    let spec = PairSpec::new(0.5, 0.5).unwrap();
+    w.set_pair(mp, mp, spec).unwrap();
+    w.set_pair(mp, mw, spec).unwrap();
+    let sid = w.add_shape(sh);
+    let mut state = 12345u64;
+    let mut rnd = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for i in 0..dims.0 {
+        for j in 0..dims.1 {
+            for k in 0..dims.2 {
+                let jit = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * (0.07 * rb);
+                let p = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * s + jit;
+                let q = Quat::from_quaternion(nalgebra::Quaternion::new(
+                    rnd() - 0.5,
+                    rnd() - 0.5,
+                    rnd() - 0.5,
+                    rnd() - 0.5,
+                ));
+                w.add_particle(sid, mp, p, q, Vec3::zeros(), Vec3::zeros())
+                    .unwrap();
+            }
+        }
+    }
+    let side = dims.0.max(dims.1) as f64 * s;
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), mw as u32))
+        .unwrap();
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::x(), mw as u32))
+        .unwrap();
+    w.add_wall(Wall::plane(Vec3::zeros(), Vec3::y(), mw as u32))
+        .unwrap();
+    w.add_wall(Wall::plane(
+        Vec3::new(side, side, 0.0),
+        -Vec3::x(),
+        mw as u32,
+    ))
+    .unwrap();
+    w.add_wall(Wall::plane(
+        Vec3::new(side, side, 0.0),
+        -Vec3::y(),
+        mw as u32,
+    ))
+    .unwrap();
+    w
+}
+
+/// Settling steps before timing (DEM_BENCH_SETTLE, default 6000: the lowest layers have landed).
+pub fn settle_steps() -> u64 {
+    std::env::var("DEM_BENCH_SETTLE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(6000)
+}

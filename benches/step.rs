@@ -1,0 +1,60 @@
+//! One step of a ~2000-particle bed per shape, and the same bed with leaner effect sets.
+//!
+//!     cargo bench --bench step            (DEM_BENCH_SETTLE=30000 for a fully settled bed)
+
+mod common;
+use criterion::{criterion_group, criterion_main, Criterion};
+use dem_shapes::world::{Effects, Rolling, Tangential};
+
+fn bench_shapes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("step_2025");
+    g.sample_size(20);
+    for label in ["sphere", "SQ(N2)", "SQ(N4)", "SQ(N8)", "MS(8)", "MS(27)"] {
+        let mut w = common::bed(label, (15, 15, 9));
+        w.step(common::settle_steps()).unwrap();
+        g.bench_function(label, |b| b.iter(|| w.step(1).unwrap()));
+    }
+    g.finish();
+}
+
+fn bench_effects(c: &mut Criterion) {
+    let mut g = c.benchmark_group("effects_2025");
+    g.sample_size(20);
+    for label in ["sphere", "SQ(N4)"] {
+        let mut base = common::bed(label, (15, 15, 9));
+        base.step(common::settle_steps()).unwrap();
+        let variants = [
+            ("full", Effects::default()),
+            (
+                "frictionless",
+                Effects {
+                    tangential: Tangential::None,
+                    ..Effects::default()
+                },
+            ),
+            (
+                "no_rotation",
+                Effects {
+                    rotation: false,
+                    ..Effects::default()
+                },
+            ),
+            (
+                "epsd",
+                Effects {
+                    rolling: Rolling::Epsd { damping: 0.3 },
+                    ..Effects::default()
+                },
+            ),
+        ];
+        for (name, eff) in variants {
+            let mut w = base.clone();
+            w.set_effects(eff).unwrap();
+            g.bench_function(format!("{label}/{name}"), |b| b.iter(|| w.step(1).unwrap()));
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_shapes, bench_effects);
+criterion_main!(benches);
