@@ -2,7 +2,18 @@
 (numpy arrays and a per-shape table) and can draw the study's figure."""
 
 from .impact import IMPACT_LABELS, ImpactResult, impact
+from .interlocking import InterlockingResult, interlocking
+from .sliding import SlidingResult, sliding
 
-SCENES = {"impact": impact}
+SCENES = {"impact": impact, "interlocking": interlocking, "sliding": sliding}
 
-__all__ = ["IMPACT_LABELS", "SCENES", "ImpactResult", "impact"]
+__all__ = [
+    "IMPACT_LABELS",
+    "SCENES",
+    "ImpactResult",
+    "InterlockingResult",
+    "SlidingResult",
+    "impact",
+    "interlocking",
+    "sliding",
+]
