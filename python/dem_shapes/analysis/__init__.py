@@ -1,0 +1,48 @@
+"""Analysis of simulation output on plain numpy arrays (spec/analysis.md): heap angle, porosity,
+cumulative rotation, shear strength, discharge and Beverloo fits, coarse-grained fields."""
+
+from .coarse import CoarseFields, Grid, Snapshot, coarse_grain
+from .discharge import (
+    BeverlooFit,
+    FlowRate,
+    beverloo_fit,
+    beverloo_rate,
+    cumulative_discharge,
+    steady_flow_rate,
+)
+from .heap import HeapProfile, ReposeFit, angle_of_repose, heap_profile
+from .kernels import Kernel, gaussian, lucy, make_kernel
+from .porosity import porosity, porosity_from_lid, relative_change_percent, sample_volume
+from .rotation import Distribution, cumulative_rotation, distribution
+from .shear import ShearStrength, shear_strength, shear_stress
+
+__all__ = [
+    "BeverlooFit",
+    "CoarseFields",
+    "Distribution",
+    "FlowRate",
+    "Grid",
+    "HeapProfile",
+    "Kernel",
+    "ReposeFit",
+    "ShearStrength",
+    "Snapshot",
+    "angle_of_repose",
+    "beverloo_fit",
+    "beverloo_rate",
+    "coarse_grain",
+    "cumulative_discharge",
+    "cumulative_rotation",
+    "distribution",
+    "gaussian",
+    "heap_profile",
+    "lucy",
+    "make_kernel",
+    "porosity",
+    "porosity_from_lid",
+    "relative_change_percent",
+    "sample_volume",
+    "shear_strength",
+    "shear_stress",
+    "steady_flow_rate",
+]
