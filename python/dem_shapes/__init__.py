@@ -4,10 +4,11 @@ The engine (Rust, in ``dem_shapes._core``) owns the particle arrays, contact det
 parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and analyses output.
 """
 
-from . import errors, materials
+from . import analysis, errors, materials
 from ._core import MultiSphere, Sphere, Superquadric, __version__
 from .errors import DemShapesError, InvalidParameterError, NumericalError, UnknownIndexError
 from .shapes import equivalent_sphere, parse_label, study_shape
+from .sweeps import SweepResult, sweep
 from .world import World
 
 __all__ = [
@@ -15,14 +16,17 @@ __all__ = [
     "InvalidParameterError",
     "MultiSphere",
     "NumericalError",
+    "SweepResult",
     "Sphere",
     "Superquadric",
     "UnknownIndexError",
     "World",
     "__version__",
+    "analysis",
     "equivalent_sphere",
     "errors",
     "materials",
     "parse_label",
     "study_shape",
+    "sweep",
 ]
