@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+import dem_shapes as ds
 from dem_shapes.analysis import Grid, Snapshot, coarse_grain, gaussian, lucy
 from dem_shapes.errors import InvalidParameterError
 
@@ -230,3 +231,28 @@ def test_bad_input(rng):
     with pytest.raises(InvalidParameterError, match="contacts"):
         bad = {"i": [0], "j": [99], "point": np.zeros((1, 3)), "force": np.zeros((1, 3))}
         coarse_grain(g, Snapshot(pos, vel, m, bad), "lucy", width=0.1)
+
+
+def test_snapshot_from_engine_world(study_world):
+    # overlapping spheres on a floor, forces from the engine: the coarse-grained contact stress
+    # integrates to -sum f (x) b over the engine's own contact list, and with fresh contacts
+    # (no tangential history yet) the forces are normal, so the stress is symmetric
+    w, mp, mw = study_world()
+    s = w.add_shape(ds.Sphere(1e-3))
+    pos = [[0, 0, 0.9e-3], [1.9e-3, 0, 0.95e-3], [0.9e-3, 0.2e-3, 2.6e-3]]
+    w.add_particles(s, mp, pos)
+    w.add_plane((0, 0, 0), (0, 0, 1), mw)
+    w.compute_forces()
+    snap = Snapshot.from_world(w)
+    c = snap.contacts
+    assert set(c["j"].tolist()) >= {-1} and np.sum(c["j"] >= 0) >= 2
+    g = Grid.regular((-4e-3, -3e-3, -3e-3), (6e-3, 3e-3, 6e-3), (51, 31, 46))
+    f = coarse_grain(g, snap, "lucy", width=0.6e-3)
+    p = np.asarray(w.positions)
+    end = np.where((c["j"] >= 0)[:, None], p[np.maximum(c["j"], 0)], c["point"])
+    expect = -np.einsum("ca,cb->ab", c["force"], p[c["i"]] - end)
+    total = f.contact_stress.sum(axis=(0, 1, 2)) * g.cell_volume
+    np.testing.assert_allclose(total, expect, rtol=1e-5, atol=1e-6 * np.abs(expect).max())
+    s = f.stress
+    assert np.max(np.abs(s - np.swapaxes(s, -1, -2))) < 1e-10 * np.abs(s).max()
+    assert f.total_mass() == pytest.approx(np.sum(w.masses), rel=1e-5)
