@@ -4,9 +4,10 @@ cluster and gather one table (issue 9 item 4).
 ``sweep(fn, cases)`` calls ``fn(**case)`` for every case (a dict of parameters). ``fn`` returns
 a dict of results (merged into the case's row) or any other value (stored as ``result``). A case
 that raises is recorded with its parameters, the exception text and traceback; the other cases'
-results are kept. Runs on a ProcessPoolExecutor by default (spawned workers; ``fn`` must then be
-picklable: a module-level function of an importable module), in this process with ``processes=1``, or on a Dask cluster when given a
-``dask.distributed.Client`` (``pip install dem_shapes[dask]``)."""
+results are kept. Runs on a ProcessPoolExecutor by default (spawned workers; ``fn`` must then
+be picklable: a module-level function of an importable module), in this process with
+``processes=1``, or on a Dask cluster when given a ``dask.distributed.Client``
+(``pip install dem_shapes[dask]``)."""
 
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ import pytest
 from scipy.integrate import quad
 
 import dem_shapes as ds
-from dem_shapes.analysis import Grid, Snapshot, coarse_grain, gaussian, lucy
+from dem_shapes.analysis import Grid, Snapshot, coarse_grain, gaussian, lucy, particle_average
 from dem_shapes.errors import InvalidParameterError
 
 SURFACE = {1: lambda r: 2.0, 2: lambda r: 2 * np.pi * r, 3: lambda r: 4 * np.pi * r**2}
@@ -256,3 +256,24 @@ def test_snapshot_from_engine_world(study_world):
     s = f.stress
     assert np.max(np.abs(s - np.swapaxes(s, -1, -2))) < 1e-10 * np.abs(s).max()
     assert f.total_mass() == pytest.approx(np.sum(w.masses), rel=1e-5)
+
+
+def test_particle_average(rng):
+    pos, _, m = blob(rng, n=60)
+    g = Grid.regular((0.3, 0.3), (0.7, 0.7), (21, 21), dims=(0, 2), depth=0.3)
+    const = particle_average(g, pos, m, np.full(60, 2.5), "lucy", width=0.05)
+    filled = const != 0
+    assert filled.sum() > 100
+    np.testing.assert_allclose(const[filled], 2.5)
+    # two particles: the weights are m phi, by hand
+    two = np.array([[0.5, 0.0, 0.5], [0.52, 0.1, 0.5]])
+    val = particle_average(
+        g, two, np.array([1.0, 3.0]), np.array([[1.0, 0], [0, 1]]), "gaussian", width=0.05
+    )
+    k = gaussian(0.05, 2)
+    w1 = k(np.linalg.norm(g.nodes() - [0.5, 0.5], axis=-1))
+    w2 = 3 * k(np.linalg.norm(g.nodes() - [0.52, 0.5], axis=-1))
+    some = (w1 + w2) > 0
+    np.testing.assert_allclose(val[some, 0], w1[some] / (w1 + w2)[some])
+    np.testing.assert_allclose(val[some, 1], w2[some] / (w1 + w2)[some])
+    assert np.all(val[~some] == 0)

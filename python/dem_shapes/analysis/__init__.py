@@ -1,7 +1,7 @@
 """Analysis of simulation output on plain numpy arrays (spec/analysis.md): heap angle, porosity,
 cumulative rotation, shear strength, discharge and Beverloo fits, coarse-grained fields."""
 
-from .coarse import CoarseFields, Grid, Snapshot, coarse_grain
+from .coarse import CoarseFields, Grid, Snapshot, coarse_grain, particle_average
 from .discharge import (
     BeverlooFit,
     FlowRate,
@@ -38,6 +38,7 @@ __all__ = [
     "heap_profile",
     "lucy",
     "make_kernel",
+    "particle_average",
     "porosity",
     "porosity_from_lid",
     "relative_change_percent",

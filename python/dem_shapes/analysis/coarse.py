@@ -309,3 +309,34 @@ def coarse_grain(
         contact_stress=sc.reshape(*shp, 3, 3),
         n_snapshots=len(snaps),
     )
+
+
+def particle_average(
+    grid: Grid,
+    positions: NDArray[np.float64],
+    masses: NDArray[np.float64],
+    values: NDArray[np.float64],
+    kernel: str | Kernel = "gaussian",
+    width: float | None = None,
+    cutoff: float = 3.0,
+) -> NDArray[np.float64]:
+    """Mass-weighted coarse-grained field of a per-particle quantity q_i (n,) or (n, k), e.g. the
+    cumulative rotation |theta_i|: sum m_i q_i phi / sum m_i phi (0 where no particle reaches)."""
+    pos = _checks.array("positions", positions, ndim=2, width=3)
+    m = _checks.array("masses", masses, ndim=1, length=pos.shape[0])
+    q = _checks.array("values", values, length=pos.shape[0])
+    q2 = q.reshape(pos.shape[0], -1)
+    if isinstance(kernel, Kernel):
+        kern = kernel
+    else:
+        if width is None:
+            raise InvalidParameterError("width (> 0) must be given with a kernel name")
+        kern = make_kernel(kernel, width, len(grid.dims), cutoff)
+    if kern.dim != len(grid.dims):
+        raise InvalidParameterError(f"kernel has dim {kern.dim}: the grid needs {len(grid.dims)}")
+    sums = _smooth(grid, kern, pos[:, list(grid.dims)], np.c_[m, m[:, None] * q2])
+    rho = sums[:, 0]
+    out = np.zeros((rho.size, q2.shape[1]))
+    filled = rho > 0
+    out[filled] = sums[filled, 1:] / rho[filled, None]
+    return out.reshape(*grid.shape, *q.shape[1:])
