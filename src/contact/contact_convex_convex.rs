@@ -5,6 +5,7 @@ use super::convex::ConvexGauge;
 use super::curvature::CurvatureRule;
 use super::line_surface::line_surface_distance;
 use super::midway::{lambda_guess, solve_midway, MidwaySettings};
+use super::midway_dual::dual_start;
 use super::ContactGeometry;
 use crate::math::{Mat3, Vec3};
 
@@ -75,6 +76,16 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         total_it += s2.iterations;
         if s2.converged || s2.residual < sol.residual {
             sol = s2;
+        }
+    }
+    if !sol.converged {
+        // Rescue: the dual bisection in λ (globally convergent), then the Newton polish.
+        if let Some((x, lam)) = dual_start(a, b, cold().0) {
+            let s3 = solve_midway(a, b, x, lam, settings);
+            total_it += s3.iterations;
+            if s3.converged || s3.residual < sol.residual {
+                sol = s3;
+            }
         }
     }
     let warm_out = WarmStart {

@@ -153,6 +153,16 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             }
         }
         if !accepted {
+            // Plan B for a flat region (blocky faces nearly parallel: the Hessian vanishes near a
+            // face centre, so neither Newton nor LM sees a descent direction): probe along the
+            // tangential part of the residual, ± and over step lengths L/2 … L/2¹², where the
+            // merit's higher-order terms take over.
+            if let Some(ne) = tangential_probe(a, b, &x, l, &e) {
+                (x, lam, e) = ne;
+                accepted = true;
+            }
+        }
+        if !accepted {
             break; // stalled: report not converged at the best point found
         }
     }
@@ -170,6 +180,48 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     }
 }
 
+/// Probe the merit along ± the tangential (to ∇F_B) part of the residual's gradient part.
+#[inline]
+fn tangential_probe<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    x: &Vec3,
+    l: f64,
+    e: &Eval,
+) -> Option<(Vec3, f64, Eval)> {
+    let r1 = Vec3::new(e.r[0], e.r[1], e.r[2]);
+    let nb = e.gb.normalize();
+    let t = r1 - nb * r1.dot(&nb);
+    let tn = t.norm();
+    if !(tn > 0.0 && tn.is_finite() && nb.iter().all(|v| v.is_finite())) {
+        return None;
+    }
+    let d = t / tn;
+    let mut h = 0.5;
+    for _ in 0..12 {
+        for sgn in [1.0, -1.0] {
+            let mut xn = x + d * (sgn * h * l);
+            // Back onto F_A = F_B by a Newton step along the normal (the tilt of nearly
+            // parallel faces changes F_A − F_B at first order in the tangential move).
+            let (fa, ga) = a.value_grad(&xn);
+            let (fb, gb) = b.value_grad(&xn);
+            let slope = (ga - gb).dot(&nb);
+            if slope.abs() > 0.0 {
+                xn -= nb * ((fa - fb) / slope);
+            }
+            let (_, ga) = a.value_grad(&xn);
+            let (_, gb) = b.value_grad(&xn);
+            let ln = lambda_guess(&ga, &gb);
+            let ne = evaluate(a, b, &xn, ln, l);
+            if ne.merit.is_finite() && ne.merit < e.merit {
+                return Some((xn, ln, ne));
+            }
+        }
+        h *= 0.5;
+    }
+    None
+}
+
 /// Backtracking on the merit with the step limited to half a length scale and λ kept positive.
 #[inline]
 fn line_search<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
@@ -184,8 +236,12 @@ fn line_search<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     let dx = Vec3::new(step[0], step[1], step[2]);
     let mut alpha: f64 = 1.0;
     let dxn = dx.norm();
-    if dxn > 0.5 {
-        alpha = 0.5 / dxn;
+    // Half a length scale of the bodies scaled to the current level set (the gauges are
+    // homogeneous: the level set F = t is the body scaled by 1 + t), so that a start far
+    // outside a small body is not crawled from at L/2 per iteration.
+    let cap = 0.5 * (1.0 + e.fa.max(e.fb)).max(1.0);
+    if dxn > cap {
+        alpha = cap / dxn;
     }
     if lam + alpha * step[3] <= 0.0 {
         alpha = alpha.min(0.5 * lam / (-step[3]));

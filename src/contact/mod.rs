@@ -11,6 +11,7 @@ mod convex;
 mod curvature;
 mod line_surface;
 mod midway;
+mod midway_dual;
 
 pub use contact_ball_ball::contact_ball_ball;
 pub use contact_ball_plane::contact_ball_plane;

@@ -6,6 +6,7 @@
 //! input); arrays cross the boundary as numpy arrays (copies owned by numpy).
 
 mod convert;
+mod query;
 mod shapes;
 mod world;
 
@@ -49,6 +50,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<shapes::PySuperquadric>()?;
     m.add_class::<shapes::PyMultiSphere>()?;
     m.add_class::<world::PyWorld>()?;
+    m.add_function(wrap_pyfunction!(query::sq_contact, m)?)?;
+    m.add_function(wrap_pyfunction!(query::sq_plane_contact, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
