@@ -6,7 +6,13 @@ parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and a
 
 from . import errors, materials
 from ._core import MultiSphere, Sphere, Superquadric, __version__
-from .errors import DemShapesError, InvalidParameterError, NumericalError, UnknownIndexError
+from .errors import (
+    DemShapesError,
+    InvalidParameterError,
+    NumericalError,
+    TimeStepWarning,
+    UnknownIndexError,
+)
 from .shapes import equivalent_sphere, parse_label, study_shape
 from .world import World
 
@@ -17,6 +23,7 @@ __all__ = [
     "NumericalError",
     "Sphere",
     "Superquadric",
+    "TimeStepWarning",
     "UnknownIndexError",
     "World",
     "__version__",

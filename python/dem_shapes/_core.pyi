@@ -152,3 +152,28 @@ class World:
     def rayleigh_time(self) -> float: ...
     def kinetic_energy(self) -> float: ...
     def compute_forces(self) -> None: ...
+
+def sq_contact(
+    shape_a: Superquadric,
+    pos_a: list[float] | tuple[float, float, float],
+    quat_a: list[float] | tuple[float, float, float, float],
+    shape_b: Superquadric,
+    pos_b: list[float] | tuple[float, float, float],
+    quat_b: list[float] | tuple[float, float, float, float],
+    tolerance: float = 1e-10,
+    max_iterations: int = 60,
+    repeat: int = 1,
+    warm_point: list[float] | tuple[float, float, float] | None = None,
+    warm_lambda: float = 1.0,
+) -> dict[str, Any] | None:
+    """The engine's SQ–SQ contact (normal A → B): point, normal, overlap, radius_a, radius_b,
+    iterations, converged, fallback, midway, lambda, seconds (mean per query over ``repeat``)."""
+
+def sq_plane_contact(
+    shape: Superquadric,
+    pos: list[float] | tuple[float, float, float],
+    quat: list[float] | tuple[float, float, float, float],
+    point: list[float] | tuple[float, float, float],
+    normal: list[float] | tuple[float, float, float],
+) -> dict[str, Any] | None:
+    """The engine's SQ–plane contact (normal SQ → wall): point, normal, overlap, radius_a."""

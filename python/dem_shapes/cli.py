@@ -1,4 +1,5 @@
-"""Command line: ``dem-shapes run SCENE [--quick] [--out DIR]``."""
+"""Command line: ``dem-shapes run SCENE [--quick] [--out DIR]`` and
+``dem-shapes bench accuracy [--quick] [--out DIR]``."""
 
 from __future__ import annotations
 
@@ -17,7 +18,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("--quick", action="store_true", help="the small variant used by the tests")
     run.add_argument("--out", default="results", help="output directory (default: results)")
     run.add_argument("--no-progress", action="store_true")
+    bench = sub.add_parser("bench", help="benchmarks: error against cost of the fidelity knobs")
+    bench.add_argument("name", choices=["accuracy"])
+    bench.add_argument("--quick", action="store_true", help="a small variant used by the tests")
+    bench.add_argument("--out", default="results", help="output directory (default: results)")
     args = parser.parse_args(argv)
+    if args.command == "bench":
+        from .bench import accuracy
+
+        res = accuracy(args.out, quick=args.quick)
+        print(res["table"])
+        print(f"wrote {args.out}/accuracy.json and {args.out}/accuracy.png")
     if args.command == "run":
         result = SCENES[args.scene](quick=args.quick, progress=not args.no_progress)
         print(result.table())

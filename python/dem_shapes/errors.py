@@ -18,4 +18,14 @@ class NumericalError(DemShapesError, ArithmeticError):
     """The simulation became non-finite (the step is refused instead of propagating NaN)."""
 
 
-__all__ = ["DemShapesError", "InvalidParameterError", "UnknownIndexError", "NumericalError"]
+class TimeStepWarning(UserWarning):
+    """The time step exceeds the stable fraction of the Rayleigh time; the message suggests one."""
+
+
+__all__ = [
+    "DemShapesError",
+    "InvalidParameterError",
+    "UnknownIndexError",
+    "NumericalError",
+    "TimeStepWarning",
+]

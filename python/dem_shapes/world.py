@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from .errors import InvalidParameterError
+from .errors import InvalidParameterError, TimeStepWarning
 
 
 def _rows(name: str, a: ArrayLike, n: int | None, width: int = 3) -> NDArray[np.float64]:
@@ -33,7 +34,37 @@ class World(_core.World):
     """A DEM world. Units are SI. Quaternions are [w, x, y, z].
 
     >>> w = World(dt=2e-6, gravity=(0, 0, -9.81))
+
+    Time step: before stepping, ``dt`` is compared with ``STABLE_FRACTION`` × the smallest
+    Rayleigh time of the particles (LIGGGHTS' 20 % rule); above it a ``TimeStepWarning`` names
+    the suggested value, and with ``refuse_unstable_dt = True`` the step is refused
+    (``InvalidParameterError``) instead.
     """
+
+    STABLE_FRACTION = 0.2
+    refuse_unstable_dt: bool = False
+    _dt_checked: tuple[float, int] | None = None
+
+    def check_time_step(self) -> float | None:
+        """The suggested dt if the current one exceeds the stable limit, else None."""
+        limit = self.STABLE_FRACTION * self.rayleigh_time()
+        return limit if self.dt > limit else None
+
+    def step(self, n: int) -> None:  # type: ignore[override]
+        key = (self.dt, self.n_particles)
+        if key != self._dt_checked:
+            suggested = self.check_time_step()
+            if suggested is not None:
+                msg = (
+                    f"dt = {self.dt:.3e} s is above the stable limit {suggested:.3e} s "
+                    f"({self.STABLE_FRACTION:.0%} of the Rayleigh time "
+                    f"{self.rayleigh_time():.3e} s): use dt <= {suggested:.3e}"
+                )
+                if self.refuse_unstable_dt:
+                    raise InvalidParameterError(msg)
+                warnings.warn(msg, TimeStepWarning, stacklevel=2)
+            self._dt_checked = key
+        super().step(n)
 
     def add_particles(  # type: ignore[override]
         self,

@@ -85,7 +85,9 @@ def _corner_to(u: np.ndarray) -> np.ndarray:
     return q_axis(ax, np.arctan2(s, d @ u))
 
 
-def _place(a: rc.Body, hb: tuple, n1b: float, n2b: float, qb: np.ndarray, u: np.ndarray, depth: float) -> rc.Body:
+def _place(
+    a: rc.Body, hb: tuple, n1b: float, n2b: float, qb: np.ndarray, u: np.ndarray, depth: float
+) -> rc.Body:
     """B along u from A at the touching distance minus depth × r."""
     probe_dist = a.scale + min(hb)
     probe = rc.Body(hb, n1b, n2b, tuple(a.p + probe_dist * u), tuple(qb))

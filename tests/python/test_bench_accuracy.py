@@ -1,0 +1,27 @@
+"""The accuracy-cost report: files exist and the errors behave as the physics says."""
+
+import json
+from pathlib import Path
+
+from dem_shapes.cli import main
+
+
+def test_bench_accuracy_quick_writes_the_report(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(Path(__file__).resolve().parents[2])  # the checkout: reference available
+    assert main(["bench", "accuracy", "--quick", "--out", str(tmp_path)]) == 0
+    doc = json.loads((tmp_path / "accuracy.json").read_text())
+    assert (tmp_path / "accuracy.png").stat().st_size > 10_000
+    res = doc["results"]
+    assert res["newton"]["reference"].startswith("independent")
+    rows = res["newton"]["rows"]
+    # tightening the tolerance never makes the overlap worse; 1e-12 reaches ~1e-10 r
+    assert rows[-1]["overlap_error_max_r"] <= rows[0]["overlap_error_max_r"] + 1e-15
+    assert rows[-1]["overlap_error_max_r"] < 1e-8
+    # SQ: the volume and the wall-contact deviation from the cube shrink as N grows
+    sq = res["representations"]["sq"]
+    assert sq[0]["volume_error"] > sq[-1]["volume_error"]
+    assert sq[0]["wall_contact_error_mean_r"] > sq[-1]["wall_contact_error_mean_r"]
+    # SQ(N2) is the inscribed sphere: V = (4/3)π r³ against (2r)³, exactly
+    assert abs(sq[0]["volume_error"] - (1 - 3.141592653589793 / 6)) < 1e-9
+    assert res["pending_hooks"]
+    assert "Newton tolerance" in capsys.readouterr().out
