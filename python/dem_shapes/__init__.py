@@ -6,7 +6,13 @@ parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and a
 
 from . import analysis, errors, materials
 from ._core import MultiSphere, Sphere, Superquadric, __version__
-from .errors import DemShapesError, InvalidParameterError, NumericalError, UnknownIndexError
+from .errors import (
+    DemShapesError,
+    InvalidParameterError,
+    NumericalError,
+    TimeStepWarning,
+    UnknownIndexError,
+)
 from .shapes import equivalent_sphere, parse_label, study_shape
 from .sweeps import SweepResult, sweep
 from .world import World
@@ -19,6 +25,7 @@ __all__ = [
     "SweepResult",
     "Sphere",
     "Superquadric",
+    "TimeStepWarning",
     "UnknownIndexError",
     "World",
     "__version__",

@@ -1,10 +1,12 @@
-"""Command line: ``dem-shapes run SCENE [--quick] [--out DIR]``."""
+"""Command line: ``dem-shapes run SCENE [--quick] [--out DIR]`` and
+``dem-shapes bench cost|accuracy [--quick] [--out DIR]``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -17,21 +19,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("--quick", action="store_true", help="the small variant used by the tests")
     run.add_argument("--out", default="results", help="output directory (default: results)")
     run.add_argument("--no-progress", action="store_true")
-    bench = sub.add_parser("bench", help="benchmarks: cost (the study's Fig. 15)")
-    bench.add_argument("which", choices=["cost"])
-    bench.add_argument("--out", default="results")
-    bench.add_argument("--quick", action="store_true")
+    bench = sub.add_parser("bench", help="benchmarks: cost (Fig. 15) or accuracy against cost")
+    bench.add_argument("name", choices=["cost", "accuracy"])
+    bench.add_argument("--out", default="results", help="output directory (default: results)")
+    bench.add_argument("--quick", action="store_true", help="a small variant used by the tests")
     bench.add_argument(
         "--size",
         default="small",
         choices=["small", "large"],
-        help="small: 2025 particles; large: 20480",
+        help="cost: small = 2025 particles, large = 20480",
     )
-    bench.add_argument("--labels", nargs="*", default=None)
+    bench.add_argument("--labels", nargs="*", default=None, help="cost: shape labels")
     bench.add_argument("--settle-steps", type=int, default=30_000)
     bench.add_argument("--timed-steps", type=int, default=20_000)
     bench.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
+    if args.command == "bench" and args.name == "accuracy":
+        from .bench import accuracy
+
+        acc = accuracy(args.out, quick=args.quick)
+        print(acc["table"])
+        print(f"wrote {args.out}/accuracy.json and {args.out}/accuracy.png")
+        return 0
     if args.command == "bench":
         from .bench import cost
 
@@ -48,7 +57,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {j} and {p}")
         return 0
     if args.command == "run":
-        result = SCENES[args.scene](quick=args.quick, progress=not args.no_progress)
+        scene: Any = SCENES[args.scene]
+        result = scene(quick=args.quick, progress=not args.no_progress)
         print(result.table())
         j, p = result.save(args.out)
         print(f"wrote {j} and {p}")
