@@ -70,7 +70,7 @@ pub(crate) fn wall_candidates(world: &World) -> Vec<(u32, u32)> {
     for i in 0..p.len() {
         let r = world.shapes[p.shape[i] as usize].bounding_radius;
         for (w, wall) in world.walls.iter().enumerate() {
-            if wall.signed_distance(&p.pos[i]) < r {
+            if wall.may_touch(&p.pos[i], r) {
                 out.push((i as u32, w as u32));
             }
         }

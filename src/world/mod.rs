@@ -1,18 +1,25 @@
 //! The simulation world: structure-of-arrays particle state, shapes, materials, walls, contact
 //! history, and the Rayon-parallel step.
 
+mod apparatus;
 mod broadphase;
 mod contacts;
+mod mesh;
+mod mesh_contacts;
 mod narrow;
+mod narrow_wall;
 mod particles;
 mod settings;
 mod step;
 mod wall;
+mod wall_motion;
 #[allow(clippy::module_inception)]
 mod world;
 
 pub use contacts::{ContactKey, ContactRecord, WALL_FLAG};
+pub use mesh::MeshWall;
 pub use particles::Particles;
 pub use settings::{ContactSettings, MsRule, StepStats};
 pub use wall::{Wall, WallKind};
+pub use wall_motion::{MotionKey, Servo, WallMotion};
 pub use world::{ShapeEntry, World};

@@ -2,20 +2,19 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted contact list.
 
-use super::contacts::{ContactKey, ContactRecord, WALL_FLAG};
+use super::contacts::{ContactKey, ContactRecord};
 use super::settings::{MsRule, StepStats};
-use super::wall::WallKind;
 use super::World;
 use crate::contact::{
-    contact_ball_ball, contact_ball_plane, contact_convex_convex, contact_sq_plane, BallPose,
-    ContactGeometry, ConvexGauge, SqPose, WarmStart,
+    contact_ball_ball, contact_convex_convex, BallPose, ContactGeometry, ConvexGauge, SqPose,
+    WarmStart,
 };
 use crate::force::{hertz_normal, mindlin_tangential, reduced, rotate_history};
 use crate::math::{Mat3, Vec3};
 use crate::shape::{obb_overlap, Obb, Shape};
 
 /// A particle as the narrow phase sees it.
-enum Body<'a> {
+pub(super) enum Body<'a> {
     Ball(BallPose),
     Sq(SqPose<'a>),
     Ms {
@@ -26,7 +25,7 @@ enum Body<'a> {
     },
 }
 
-fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
+pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
     let p = &w.particles;
     let pos = p.pos[i];
     match &w.shapes[p.shape[i] as usize].shape {
@@ -55,16 +54,16 @@ fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactR
 }
 
 /// Geometry stage output before forces.
-struct Sub {
-    key: ContactKey,
-    geom: ContactGeometry,
-    warm: WarmStart,
-    iterations: u32,
-    fallback: bool,
-    newton: bool,
+pub(super) struct Sub {
+    pub(super) key: ContactKey,
+    pub(super) geom: ContactGeometry,
+    pub(super) warm: WarmStart,
+    pub(super) iterations: u32,
+    pub(super) fallback: bool,
+    pub(super) newton: bool,
 }
 
-fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
+pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
     if let Some(geom) = g {
         out.push(Sub {
             key,
@@ -291,52 +290,8 @@ fn pair_geometry(
     }
 }
 
-/// Particle–wall geometry.
-fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
-    let wall = &w.walls[wi];
-    let key = |s: usize| ContactKey {
-        a: i as u32,
-        b: WALL_FLAG | wi as u32,
-        sub_a: s as u32,
-        sub_b: 0,
-    };
-    let req = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
-    let WallKind::Plane {
-        point,
-        normal,
-        shape,
-        pose,
-    } = &wall.kind;
-    match body(w, i) {
-        Body::Ball(b) => ball_sub(
-            key(0),
-            contact_ball_plane(&b.centre, b.radius, pose, shape),
-            out,
-        ),
-        Body::Sq(sq) => ball_sub(
-            key(0),
-            contact_sq_plane(&sq, point, normal, &w.settings.curvature, req),
-            out,
-        ),
-        Body::Ms {
-            centres,
-            radii,
-            pos,
-            rot,
-        } => {
-            for s in 0..centres.len() {
-                let c = pos + rot * centres[s];
-                if (c - point).dot(normal) >= radii[s] {
-                    continue;
-                }
-                ball_sub(key(s), contact_ball_plane(&c, radii[s], pose, shape), out);
-            }
-        }
-    }
-}
-
 /// Forces for the sub-contacts of one pair (particle i with particle j or wall).
-fn pair_forces(
+pub(super) fn pair_forces(
     w: &World,
     old: &[ContactRecord],
     subs: Vec<Sub>,
@@ -354,11 +309,8 @@ fn pair_forces(
             let i = s.key.a as usize;
             let g = &s.geom;
             let (mat_b, m_b, v_b) = if s.key.is_wall() {
-                (
-                    w.walls[s.key.wall_index()].material,
-                    f64::INFINITY,
-                    Vec3::zeros(),
-                )
+                let wall = &w.walls[s.key.wall_index()];
+                (wall.material, f64::INFINITY, wall.velocity_at(&g.point))
             } else {
                 let j = s.key.b as usize;
                 (
@@ -404,7 +356,7 @@ fn pair_forces(
         .collect()
 }
 
-fn is_ms(w: &World, i: usize) -> bool {
+pub(super) fn is_ms(w: &World, i: usize) -> bool {
     matches!(
         w.shapes[w.particles.shape[i] as usize].shape,
         Shape::MultiSphere(_)
@@ -422,15 +374,4 @@ pub(crate) fn particle_pair(
     pair_geometry(w, old, i, j, &mut subs, &mut st);
     let ms = is_ms(w, i) || is_ms(w, j);
     (pair_forces(w, old, subs, ms), st)
-}
-
-pub(crate) fn particle_wall(
-    w: &World,
-    old: &[ContactRecord],
-    i: usize,
-    wall: usize,
-) -> Vec<ContactRecord> {
-    let mut subs = Vec::new();
-    wall_geometry(w, i, wall, &mut subs);
-    pair_forces(w, old, subs, is_ms(w, i))
 }

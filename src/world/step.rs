@@ -3,7 +3,8 @@
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
 use super::broadphase::{candidate_pairs, wall_candidates};
-use super::narrow::{particle_pair, particle_wall};
+use super::narrow::particle_pair;
+use super::narrow_wall::particle_wall;
 use super::settings::StepStats;
 use super::World;
 use crate::dynamics::free_rotation;
@@ -62,6 +63,7 @@ impl World {
                     *w = omega_from_l(q, inertia, &l);
                 }
             });
+        self.advance_walls(dt);
         self.compute_forces()?;
         let p = &mut self.particles;
         let bad = (
@@ -152,7 +154,7 @@ impl World {
             if c.key.is_wall() {
                 let w = &mut self.walls[c.key.wall_index()];
                 w.force += c.force;
-                w.torque += c.geom.point.cross(&c.force);
+                w.torque += (c.geom.point - w.torque_point_world()).cross(&c.force);
             } else {
                 let b = c.key.b as usize;
                 p.force[b] += c.force;

@@ -1,0 +1,100 @@
+//! A convex body inside the curved surface of a frustum (a cylinder when the radii are equal, a
+//! funnel otherwise): the inner wall r(z) = r0 + (r1 − r0) z / h, 0 ≤ z ≤ h about an axis.
+
+use super::curvature::CurvatureRule;
+use super::support_gauge::SupportGauge;
+use super::ContactGeometry;
+use crate::math::{tangent_basis, Vec3};
+
+/// The frustum's side in world coordinates: base centre, unit axis, radii at z = 0 and z = h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrustumSide {
+    pub base: Vec3,
+    pub axis: Vec3,
+    pub r0: f64,
+    pub r1: f64,
+    pub height: f64,
+}
+
+impl FrustumSide {
+    /// (radial, axial) components of the wall's outward unit normal in a meridian plane.
+    pub fn meridian_normal(&self) -> (f64, f64) {
+        let dr = self.r1 - self.r0;
+        let l = (self.height * self.height + dr * dr).sqrt();
+        (self.height / l, -dr / l)
+    }
+    /// Radial unit vector and (ρ, z) of a point.
+    pub fn cylindrical(&self, x: &Vec3) -> (Vec3, f64, f64) {
+        let d = x - self.base;
+        let z = d.dot(&self.axis);
+        let radial = d - self.axis * z;
+        let rho = radial.norm();
+        let e = if rho > 0.0 {
+            radial / rho
+        } else {
+            tangent_basis(&self.axis).0
+        };
+        (e, rho, z)
+    }
+    /// Signed depth of a point beyond the wall (> 0 outside the domain).
+    pub fn depth(&self, x: &Vec3) -> f64 {
+        let (nr, na) = self.meridian_normal();
+        let (_, rho, z) = self.cylindrical(x);
+        (rho - self.r0) * nr + z * na
+    }
+}
+
+/// Contact of `b` with the inside of the frustum side. The deepest point of the body beyond the
+/// wall maximises the convex depth D(x) = (ρ − r0) n_ρ + z n_z; at the maximum the body's normal
+/// is ∇D = n_ρ e_ρ(x) + n_z e_z, so the point is found by the fixed-point iteration
+/// s ← support(N(e_ρ(s))) started from the centre's radial direction (a contraction with rate
+/// ~ body size / wall radius; one step for a ball). Only the wall between z = 0 and z = h
+/// exists (an open rim or orifice beyond); a body whose centre is outside the wall gets none.
+///
+/// Curvature: the wall is concave with principal curvatures 0 (generator) and n_ρ/ρ (hoop). In
+/// the mean-curvature convention of the SQ contact radius, R_wall = 2ρ/n_ρ enters as a negative
+/// radius, 1/R* = 1/R_a − 1/R_wall, capped so that R* ≤ 11 R_a (a wall tighter than the body).
+pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
+    b: &B,
+    side: &FrustumSide,
+    rule: &CurvatureRule,
+    r_eq: f64,
+) -> Option<ContactGeometry> {
+    let c = b.centre();
+    if side.depth(&c) >= 0.0 {
+        return None;
+    }
+    let (nr, na) = side.meridian_normal();
+    let (mut e, _, _) = side.cylindrical(&c);
+    let mut s = c;
+    for _ in 0..12 {
+        s = b.support(&(e * nr + side.axis * na));
+        let (e_new, _, _) = side.cylindrical(&s);
+        let moved = (e_new - e).norm();
+        e = e_new;
+        if moved < 1e-13 {
+            break;
+        }
+    }
+    let dir = e * nr + side.axis * na;
+    let (_, rho, z) = side.cylindrical(&s);
+    let overlap = (rho - side.r0) * nr + z * na;
+    if overlap.is_nan() || overlap <= 0.0 {
+        return None;
+    }
+    // The wall point below s, in s's meridian plane; it must lie on the generator segment.
+    let (rho_w, z_w) = (rho - overlap * nr, z - overlap * na);
+    if z_w < 0.0 || z_w > side.height || rho_w <= 0.0 {
+        return None;
+    }
+    let radius_a = b.contact_radius(&s, rule, r_eq);
+    let r_wall = (2.0 * rho_w / nr).max(1.1 * radius_a);
+    let geom = ContactGeometry {
+        point: s - dir * (0.5 * overlap),
+        normal: dir,
+        overlap,
+        radius_a,
+        radius_b: -r_wall,
+    };
+    geom.is_finite().then_some(geom)
+}
