@@ -63,6 +63,12 @@ pub fn contact_gauge_polygon<B: SupportGauge + ?Sized>(
     let mut best: Option<(f64, Vec3, PolygonFeature)> = None;
     for k in 0..m {
         let (a, e) = (verts[k], verts[(k + 1) % m]);
+        // An edge farther from the centre than the bounding radius cannot penetrate.
+        let ae = e - a;
+        let tc = ((c - a).dot(&ae) / ae.norm_squared()).clamp(0.0, 1.0);
+        if (a + ae * tc - c).norm() >= b.bounding_radius() {
+            continue;
+        }
         let (t, f) = segment_gauge_min(b, &a, &e);
         if best.is_none_or(|(bf, _, _)| f < bf) {
             let feat = if t <= 1e-12 {

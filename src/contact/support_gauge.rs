@@ -94,8 +94,9 @@ pub fn feature_point_contact<B: SupportGauge + ?Sized>(
     geom.is_finite().then_some(geom)
 }
 
-/// The minimiser of the convex gauge F on the segment [a, b]: t ∈ [0, 1] by bisection on the
-/// sign of dF/dt (monotone along a line), and F there.
+/// The minimiser of the convex gauge F on the segment [a, b]: t ∈ [0, 1] where dF/dt (monotone
+/// along a line) changes sign, by Newton's method on dF/dt safeguarded by bisection on the
+/// bracket; returns t and F there.
 pub fn segment_gauge_min<B: ConvexGauge + ?Sized>(body: &B, a: &Vec3, b: &Vec3) -> (f64, f64) {
     let d = b - a;
     let slope = |t: f64| body.value_grad(&(a + d * t)).1.dot(&d);
@@ -105,18 +106,31 @@ pub fn segment_gauge_min<B: ConvexGauge + ?Sized>(body: &B, a: &Vec3, b: &Vec3) 
         1.0
     } else {
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..64 {
-            let mid = 0.5 * (lo + hi);
-            if slope(mid) < 0.0 {
-                lo = mid;
+        let mut t = 0.5;
+        for _ in 0..100 {
+            let (_, g, h) = body.eval(&(a + d * t));
+            let (s1, s2) = (g.dot(&d), d.dot(&(h * d)));
+            if s1 < 0.0 {
+                lo = t;
             } else {
-                hi = mid;
+                hi = t;
             }
-            if hi - lo < 1e-15 {
+            if s1 == 0.0 || hi - lo < 1e-15 {
                 break;
             }
+            let newton = t - s1 / s2;
+            let next = if s2 > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - t).abs() < 1e-15 {
+                t = next;
+                break;
+            }
+            t = next;
         }
-        0.5 * (lo + hi)
+        t
     };
     (t, body.value(&(a + d * t)))
 }
