@@ -113,6 +113,8 @@ fn sq_inside_cylinder_matches_sampled_deepest_point() {
         r0: rc,
         r1: rc,
         height: 5e-3,
+        rim_bottom: false,
+        rim_top: false,
     };
     let c = contact_gauge_frustum(&pose, &side, &CurvatureRule::default(), 1e-3).unwrap();
     // Independent: the largest distance from the axis over a fine sampling of the surface.

@@ -113,6 +113,78 @@ class World:
     def add_plane(
         self, point: tuple[float, float, float], normal: tuple[float, float, float], material: int
     ) -> int: ...
+    def add_box(
+        self,
+        lo: tuple[float, float, float] | list[float],
+        hi: tuple[float, float, float] | list[float],
+        material: int,
+        inside: bool = True,
+    ) -> int: ...
+    def add_cylinder(
+        self,
+        base_point: tuple[float, float, float] | list[float],
+        axis: tuple[float, float, float] | list[float],
+        radius: float,
+        height: float,
+        material: int,
+        closed_bottom: bool = False,
+        closed_top: bool = False,
+    ) -> int: ...
+    def add_cone(
+        self,
+        base_point: tuple[float, float, float] | list[float],
+        axis: tuple[float, float, float] | list[float],
+        r_bottom: float,
+        r_top: float,
+        height: float,
+        material: int,
+        closed_bottom: bool = False,
+        closed_top: bool = False,
+    ) -> int: ...
+    def add_mesh(self, vertices: F64, triangles: NDArray[np.int64], material: int) -> int: ...
+    def add_mesh_stl(
+        self,
+        path: str,
+        material: int,
+        scale: float = 1.0,
+        offset: tuple[float, float, float] | list[float] = ...,
+    ) -> int: ...
+    @property
+    def n_walls(self) -> int: ...
+    def set_wall_motion(
+        self,
+        id: int,
+        velocity: list[float] = ...,
+        angular_velocity: list[float] = ...,
+        axis_point: list[float] | None = None,
+        table: F64 | None = None,
+    ) -> None: ...
+    def set_wall_servo(
+        self,
+        id: int,
+        axis: tuple[float, float, float] | list[float],
+        kp: float,
+        v_max: float,
+        ki: float = 0.0,
+        kd: float = 0.0,
+        target_force: float | None = None,
+        target_stress: float | None = None,
+        area: float | None = None,
+    ) -> None: ...
+    def remove_wall_servo(self, id: int) -> None: ...
+    def wall_servo_state(self, id: int) -> dict[str, Any] | None: ...
+    def set_wall_active(self, id: int, active: bool, time: float | None = None) -> None: ...
+    @property
+    def wall_active(self) -> list[bool]: ...
+    def set_wall_torque_point(
+        self, id: int, point: tuple[float, float, float] | list[float]
+    ) -> None: ...
+    @property
+    def wall_positions(self) -> F64: ...
+    @property
+    def wall_velocities(self) -> F64: ...
+    @property
+    def wall_quaternions(self) -> F64: ...
     def set_locks(
         self, ids: NDArray[np.int64], translation: list[bool] = ..., rotation: bool = False
     ) -> None: ...

@@ -79,6 +79,26 @@ class World(_core.World):
         i = _ids(ids)
         super().set_quaternions(i, _rows("quaternions", values, i.size, 4))
 
+    def add_mesh(self, vertices: ArrayLike, triangles: ArrayLike, material: int) -> int:  # type: ignore[override]
+        """A triangle-mesh wall from vertices (n, 3) and vertex-index triangles (m, 3)."""
+        tri = np.ascontiguousarray(np.asarray(triangles, dtype=np.int64))
+        if tri.ndim != 2 or tri.shape[1] != 3:
+            raise InvalidParameterError(f"triangles has shape {tri.shape}: must have shape (m, 3)")
+        return super().add_mesh(_rows("vertices", vertices, None), tri, material)
+
+    def set_wall_motion(  # type: ignore[override]
+        self,
+        id: int,
+        velocity: Sequence[float] = (0.0, 0.0, 0.0),
+        angular_velocity: Sequence[float] = (0.0, 0.0, 0.0),
+        axis_point: Sequence[float] | None = None,
+        table: ArrayLike | None = None,
+    ) -> None:
+        """Constant rates, or a table of rows [t, vx, vy, vz, wx, wy, wz] (linear in between)."""
+        tab = None if table is None else _rows("table", table, None, 7)
+        ap = None if axis_point is None else list(axis_point)
+        super().set_wall_motion(id, list(velocity), list(angular_velocity), ap, tab)
+
     def run(self, n_steps: int, progress: bool | str = False, chunk: int = 1000) -> None:
         """Advance ``n_steps`` steps (GIL released in each chunk), with a tqdm bar if asked."""
         if n_steps < 0:

@@ -2,7 +2,7 @@
 //! funnel otherwise): the inner wall r(z) = r0 + (r1 − r0) z / h, 0 ≤ z ≤ h about an axis.
 
 use super::curvature::CurvatureRule;
-use super::support_gauge::SupportGauge;
+use super::support_gauge::{feature_point_contact, SupportGauge};
 use super::ContactGeometry;
 use crate::math::{tangent_basis, Vec3};
 
@@ -14,6 +14,10 @@ pub struct FrustumSide {
     pub r0: f64,
     pub r1: f64,
     pub height: f64,
+    /// Open ends have a convex rim (an orifice lip) particles can touch; closed ends meet their
+    /// cap in a concave corner and have none.
+    pub rim_bottom: bool,
+    pub rim_top: bool,
 }
 
 impl FrustumSide {
@@ -82,9 +86,31 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
     if overlap.is_nan() || overlap <= 0.0 {
         return None;
     }
-    // The wall point below s, in s's meridian plane; it must lie on the generator segment.
+    // The wall point below s, in s's meridian plane; it must lie on the generator segment,
+    // else the body is at an end: at an open end's rim, or nothing.
     let (rho_w, z_w) = (rho - overlap * nr, z - overlap * na);
-    if z_w < 0.0 || z_w > side.height || rho_w <= 0.0 {
+    if z_w < 0.0 {
+        return if side.rim_bottom {
+            rim_contact(b, &side.base, &side.axis, side.r0, rule, r_eq)
+        } else {
+            None
+        };
+    }
+    if z_w > side.height {
+        return if side.rim_top {
+            rim_contact(
+                b,
+                &(side.base + side.axis * side.height),
+                &side.axis,
+                side.r1,
+                rule,
+                r_eq,
+            )
+        } else {
+            None
+        };
+    }
+    if rho_w <= 0.0 {
         return None;
     }
     let radius_a = b.contact_radius(&s, rule, r_eq);
@@ -97,4 +123,67 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
         radius_b: -r_wall,
     };
     geom.is_finite().then_some(geom)
+}
+
+/// Contact with the rim circle (centre `c`, axis `axis`, radius `r`) of an open end: the gauge
+/// minimised over the circle (golden-section search in the angle about the body's azimuth; the
+/// circle is a curve, so there is no closed form for an SQ), then [`feature_point_contact`]
+/// with the rim treated as a sharp edge (R_wall = ∞).
+fn rim_contact<B: SupportGauge + ?Sized>(
+    b: &B,
+    c: &Vec3,
+    axis: &Vec3,
+    r: f64,
+    rule: &CurvatureRule,
+    r_eq: f64,
+) -> Option<ContactGeometry> {
+    if r <= 0.0 {
+        return None;
+    }
+    let d = b.centre() - c;
+    let radial = d - axis * d.dot(axis);
+    let e1 = if radial.norm() > 0.0 {
+        radial.normalize()
+    } else {
+        tangent_basis(axis).0
+    };
+    let e2 = axis.cross(&e1);
+    let at = |phi: f64| c + (e1 * phi.cos() + e2 * phi.sin()) * r;
+    let half = (2.0 * b.bounding_radius() / r).min(std::f64::consts::PI);
+    let gr = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (-half, half);
+    let (mut x1, mut x2) = (hi - gr * (hi - lo), lo + gr * (hi - lo));
+    let (mut f1, mut f2) = (b.value(&at(x1)), b.value(&at(x2)));
+    for _ in 0..80 {
+        if f1 < f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - gr * (hi - lo);
+            f1 = b.value(&at(x1));
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + gr * (hi - lo);
+            f2 = b.value(&at(x2));
+        }
+    }
+    // Polish with safeguarded Newton steps on dF/dφ (golden section gives φ to ~sqrt(eps)).
+    let mut phi = 0.5 * (lo + hi);
+    let (blo, bhi) = (lo - 1e-6, hi + 1e-6);
+    for _ in 0..6 {
+        let (u, v) = (phi.cos(), phi.sin());
+        let (d1, d2) = ((e2 * u - e1 * v) * r, -(e1 * u + e2 * v) * r);
+        let (_, g, h) = b.eval(&at(phi));
+        let (s1, s2) = (g.dot(&d1), d1.dot(&(h * d1)) + g.dot(&d2));
+        if s2 <= 0.0 || s1 == 0.0 {
+            break;
+        }
+        let next = (phi - s1 / s2).clamp(blo, bhi);
+        if (next - phi).abs() < 1e-16 {
+            break;
+        }
+        phi = next;
+    }
+    let x = at(phi);
+    feature_point_contact(b, &x, rule, r_eq, f64::INFINITY)
 }

@@ -7,6 +7,7 @@
 
 mod convert;
 mod shapes;
+mod walls;
 mod world;
 
 use crate::error::DemError;

@@ -419,7 +419,8 @@ impl PyWorld {
         let v: Vec<_> = self.w.walls.iter().map(|w| w.force).collect();
         vec3_array(py, &v)
     }
-    /// Total torque (about the origin) the particles exert on each wall, (n_walls, 3).
+    /// Total torque the particles exert on each wall, about its torque point (default: the
+    /// wall's reference point), (n_walls, 3).
     #[getter]
     fn wall_torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v: Vec<_> = self.w.walls.iter().map(|w| w.torque).collect();

@@ -183,12 +183,20 @@ impl Wall {
     /// World-frame side of a frustum wall.
     pub fn frustum_side(&self) -> Option<FrustumSide> {
         match &self.kind {
-            WallKind::Frustum { r0, r1, height, .. } => Some(FrustumSide {
+            WallKind::Frustum {
+                r0,
+                r1,
+                height,
+                cap_bottom,
+                cap_top,
+            } => Some(FrustumSide {
                 base: self.pose.translation.vector,
                 axis: self.pose.rotation * Vec3::z(),
                 r0: *r0,
                 r1: *r1,
                 height: *height,
+                rim_bottom: !cap_bottom,
+                rim_top: !cap_top,
             }),
             _ => None,
         }

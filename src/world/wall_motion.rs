@@ -81,7 +81,9 @@ impl WallMotion {
 /// wall along +axis to raise it). Error e = L_target − L; speed
 /// u = kp e + ki ∫e dt + kd de/dt, clamped to |u| ≤ v_max. Anti-windup by conditional
 /// integration: the integral is not advanced in a step where the output saturates in the
-/// direction the error pushes. The state (integral, last error, speed) is world state.
+/// direction the error pushes, nor while the wall carries no load (no contact yet), so an
+/// approach through empty space does not wind it up. The state (integral, last error, speed)
+/// is world state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Servo {
     pub axis: Vec3,
@@ -139,12 +141,15 @@ impl Servo {
 
     /// Advance the controller by `dt` with the current wall force; returns the speed along axis.
     pub fn update(&mut self, wall_force: &Vec3, dt: f64) -> f64 {
-        let e = self.target_force - self.load(wall_force);
+        let load = self.load(wall_force);
+        let e = self.target_force - load;
         let de = self.last_error.map_or(0.0, |l| (e - l) / dt);
         let trial = self.integral + e * dt;
         let u = self.kp * e + self.ki * trial + self.kd * de;
         let saturated = u.abs() > self.v_max;
-        if !(saturated && u.signum() == e.signum()) {
+        // Anti-windup: no integration while the output saturates in the error's direction, nor
+        // while the wall carries no load at all (approach through empty space).
+        if !(saturated && u.signum() == e.signum()) && load != 0.0 {
             self.integral = trial;
         }
         let u =
