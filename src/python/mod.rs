@@ -8,6 +8,7 @@
 mod convert;
 mod query;
 mod shapes;
+mod walls;
 mod world;
 
 use crate::error::DemError;

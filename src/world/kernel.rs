@@ -183,7 +183,11 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 g.point - p.pos[j]
             };
             let mut v_a = p.vel[i];
-            let mut v_b = if wall { Vec3::zeros() } else { p.vel[j] };
+            let mut v_b = if wall {
+                w.walls[s.key.wall_index()].velocity_at(&g.point)
+            } else {
+                p.vel[j]
+            };
             if ROT {
                 v_a += p.omega[i].cross(&ra);
                 if !wall {

@@ -1,24 +1,31 @@
 //! The simulation world: structure-of-arrays particle state, shapes, materials, walls, contact
 //! history, and the Rayon-parallel step.
 
+mod apparatus;
 mod broadphase;
 mod contacts;
 mod effects;
 mod kernel;
+mod mesh;
+mod mesh_contacts;
 mod narrow;
+mod narrow_wall;
 mod neighbours;
 mod particles;
 mod reduce;
 mod settings;
 mod step;
 mod wall;
+mod wall_motion;
 #[allow(clippy::module_inception)]
 mod world;
 
 pub use contacts::{find as find_history, ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
 pub use effects::{Effects, Rolling, Tangential};
+pub use mesh::MeshWall;
 pub use neighbours::NeighbourList;
 pub use particles::Particles;
 pub use settings::{ContactSettings, MsRule, StepStats};
 pub use wall::{Wall, WallKind};
+pub use wall_motion::{MotionKey, Servo, WallMotion};
 pub use world::{ShapeEntry, World};

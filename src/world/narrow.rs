@@ -2,20 +2,19 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted contact list.
 
-use super::contacts::{ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
+use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::settings::StepStats;
-use super::wall::WallKind;
 use super::World;
 use crate::contact::{
-    contact_ball_ball, contact_ball_plane, contact_convex_convex, contact_sq_plane, BallPose,
-    ContactGeometry, ConvexGauge, SqPose, WarmStart,
+    contact_ball_ball, contact_convex_convex, BallPose, ContactGeometry, ConvexGauge, SqPose,
+    WarmStart,
 };
 use crate::math::{Mat3, Vec3};
 use crate::shape::{obb_overlap, Obb, Shape};
 
 /// A particle as the narrow phase sees it.
-enum Body<'a> {
+pub(super) enum Body<'a> {
     Ball(BallPose),
     Sq(SqPose<'a>),
     Ms {
@@ -26,7 +25,7 @@ enum Body<'a> {
     },
 }
 
-fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
+pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
     let p = &w.particles;
     let pos = p.pos[i];
     match &w.shapes[p.shape[i] as usize].shape {
@@ -54,7 +53,7 @@ fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactR
         .map(|k| &old[k])
 }
 
-fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
+pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
     if let Some(geom) = g {
         out.push(Sub {
             key,
@@ -281,51 +280,7 @@ fn pair_geometry(
     }
 }
 
-/// Particle–wall geometry.
-fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
-    let wall = &w.walls[wi];
-    let key = |s: usize| ContactKey {
-        a: i as u32,
-        b: WALL_FLAG | wi as u32,
-        sub_a: s as u32,
-        sub_b: 0,
-    };
-    let req = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
-    let WallKind::Plane {
-        point,
-        normal,
-        shape,
-        pose,
-    } = &wall.kind;
-    match body(w, i) {
-        Body::Ball(b) => ball_sub(
-            key(0),
-            contact_ball_plane(&b.centre, b.radius, pose, shape),
-            out,
-        ),
-        Body::Sq(sq) => ball_sub(
-            key(0),
-            contact_sq_plane(&sq, point, normal, &w.settings.curvature, req),
-            out,
-        ),
-        Body::Ms {
-            centres,
-            radii,
-            pos,
-            rot,
-        } => {
-            for s in 0..centres.len() {
-                let c = pos + rot * centres[s];
-                if (c - point).dot(normal) >= radii[s] {
-                    continue;
-                }
-                ball_sub(key(s), contact_ball_plane(&c, radii[s], pose, shape), out);
-            }
-        }
-    }
-}
-
-fn is_ms(w: &World, i: usize) -> bool {
+pub(super) fn is_ms(w: &World, i: usize) -> bool {
     matches!(
         w.shapes[w.particles.shape[i] as usize].shape,
         Shape::MultiSphere(_)
@@ -357,21 +312,4 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     }
     let ms = is_ms(w, i) || is_ms(w, j);
     pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, out);
-}
-
-/// All contacts and forces of particle i with wall `wall`, appended to `out`.
-pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
-    w: &World,
-    hist: &HistoryStore,
-    rolling: &R,
-    i: usize,
-    wall: usize,
-    subs: &mut Vec<Sub>,
-    out: &mut Out,
-) {
-    wall_geometry(w, i, wall, subs);
-    if subs.is_empty() {
-        return;
-    }
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), out);
 }

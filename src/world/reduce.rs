@@ -68,6 +68,6 @@ pub(crate) fn reduce_forces(
     for c in contacts.iter().filter(|c| c.key.is_wall()) {
         let w = &mut walls[c.key.wall_index()];
         w.force += c.force;
-        w.torque += c.geom.point.cross(&c.force) - c.couple;
+        w.torque += (c.geom.point - w.torque_point_world()).cross(&c.force) - c.couple;
     }
 }

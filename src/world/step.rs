@@ -9,7 +9,8 @@ use super::kernel::{
     CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
     TangentialModel, ViscousTangential,
 };
-use super::narrow::{particle_pair, particle_wall};
+use super::narrow::particle_pair;
+use super::narrow_wall::particle_wall;
 use super::reduce::reduce_forces;
 use super::settings::StepStats;
 use super::World;
@@ -75,6 +76,7 @@ impl World {
                     }
                 }
             });
+        self.advance_walls(dt);
         self.compute_forces()?;
         let p = &mut self.particles;
         let bad = (
