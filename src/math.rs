@@ -37,6 +37,11 @@ impl Power {
         };
         Power { value, int }
     }
+    /// The exponent when it is an integer.
+    #[inline]
+    pub fn int(&self) -> Option<i32> {
+        self.int
+    }
     #[inline]
     pub fn pow(&self, t: f64) -> f64 {
         match self.int {

@@ -170,3 +170,43 @@ fn bad_parameters_are_refused_with_their_names() {
     let e = Superquadric::new(Vec3::repeat(1.0), 4.0, f64::NAN).unwrap_err();
     assert!(e.to_string().contains("n2"));
 }
+
+/// The single-root fast path of n1 = n2 (all the study's cubes) against finite differences and
+/// against the nested two-level evaluation (n2 nudged by 1e-9, which takes the general path).
+#[test]
+fn equal_exponent_fast_path_matches_the_general_form() {
+    for n in [2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 16.0, 20.0] {
+        let fast = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n, n).unwrap();
+        let general = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n, n + 1e-9).unwrap();
+        for k in 0..40 {
+            let t = 0.31 * k as f64 + 0.1;
+            let p = Vec3::new(
+                0.9 * t.cos() * (1.7 * t).sin(),
+                0.7 * t.sin() * (1.7 * t).sin(),
+                0.5 * (1.7 * t).cos(),
+            );
+            let (a, b) = (fast.eval(&p), general.eval(&p));
+            assert!((a.value - b.value).abs() < 1e-8, "n{n} value");
+            assert!(
+                (a.grad - b.grad).norm() < 1e-7 * (1.0 + a.grad.norm()),
+                "n{n} grad"
+            );
+            assert!(
+                (a.hess - b.hess).norm() < 1e-6 * (1.0 + a.hess.norm()),
+                "n{n} hess {} vs {}",
+                a.hess,
+                b.hess
+            );
+            let h = 1e-6;
+            for i in 0..3 {
+                let mut dp = Vec3::zeros();
+                dp[i] = h;
+                let fd = (fast.value(&(p + dp)) - fast.value(&(p - dp))) / (2.0 * h);
+                assert!(
+                    (fd - a.grad[i]).abs() < 1e-6 * (1.0 + a.grad[i].abs()),
+                    "n{n} fd grad"
+                );
+            }
+        }
+    }
+}

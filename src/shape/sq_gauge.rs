@@ -24,8 +24,6 @@ pub(crate) struct Level {
     pub n: f64,
     /// t ↦ t^n
     pub p_n: Power,
-    /// t ↦ t^(n−1)
-    pub p_n1: Power,
     /// t ↦ t^(n−2)
     pub p_n2: Power,
     /// s ↦ s^(1/n), s ∈ [1, 2]
@@ -37,17 +35,21 @@ impl Level {
         Level {
             n,
             p_n: Power::new(n),
-            p_n1: Power::new(n - 1.0),
             p_n2: Power::new(n - 2.0),
             inv_n: 1.0 / n,
         }
     }
+    /// s^(1/n), with root fast paths for the common integer exponents.
     #[inline]
     fn root(&self, s: f64) -> f64 {
-        if self.n == 2.0 {
-            s.sqrt()
-        } else {
-            s.powf(self.inv_n)
+        match self.p_n.int() {
+            Some(2) => s.sqrt(),
+            Some(3) => s.cbrt(),
+            Some(4) => s.sqrt().sqrt(),
+            Some(6) => s.cbrt().sqrt(),
+            Some(8) => s.sqrt().sqrt().sqrt(),
+            Some(16) => s.sqrt().sqrt().sqrt().sqrt(),
+            _ => s.powf(self.inv_n),
         }
     }
 }
@@ -73,18 +75,49 @@ fn norm2(t1: f64, t2: f64, lv: &Level) -> Norm2 {
     let root = lv.root(s);
     let h = m * root;
     let (q1, q2) = (r1 / root, r2 / root);
+    let (e1, e2) = (lv.p_n2.pow(q1), lv.p_n2.pow(q2));
     Norm2 {
         h,
-        d1: lv.p_n1.pow(q1),
-        d2: lv.p_n1.pow(q2),
-        e1: lv.p_n2.pow(q1),
-        e2: lv.p_n2.pow(q2),
+        d1: e1 * q1,
+        d2: e2 * q2,
+        e1,
+        e2,
     }
+}
+
+/// The single-level norm ‖(t1, t2, t3)‖_n of the n1 = n2 case (every cube of the study): one
+/// root instead of two. Returns h, d_i = (t_i/h)^(n−1), e_i = (t_i/h)^(n−2).
+#[inline]
+fn norm3(t: &Vec3, lv: &Level) -> (f64, Vec3, Vec3) {
+    let m = t.x.max(t.y).max(t.z);
+    if m <= 0.0 {
+        return (0.0, Vec3::zeros(), Vec3::zeros());
+    }
+    let r = t / m;
+    let e0 = Vec3::new(lv.p_n2.pow(r.x), lv.p_n2.pow(r.y), lv.p_n2.pow(r.z));
+    let s = e0.x * r.x * r.x + e0.y * r.y * r.y + e0.z * r.z * r.z;
+    let root = lv.root(s);
+    let q = r / root;
+    let e = e0 * lv.p_n2.pow(1.0 / root);
+    let d = e.component_mul(&q);
+    (m * root, d, e)
+}
+
+#[inline]
+fn scaled_abs(p: &Vec3, inv_half: &Vec3) -> Vec3 {
+    Vec3::new(
+        p.x.abs() * inv_half.x,
+        p.y.abs() * inv_half.y,
+        p.z.abs() * inv_half.z,
+    )
 }
 
 /// Value only (cheap path for line searches).
 #[inline]
 pub(crate) fn gauge_value(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> f64 {
+    if l1.n == l2.n {
+        return norm3(&scaled_abs(p, inv_half), l1).0 - 1.0;
+    }
     let u = p.x.abs() * inv_half.x;
     let v = p.y.abs() * inv_half.y;
     let w = p.z.abs() * inv_half.z;
@@ -95,6 +128,15 @@ pub(crate) fn gauge_value(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> 
 /// Value and gradient.
 #[inline]
 pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (f64, Vec3) {
+    if l1.n == l2.n {
+        let (h, d, _) = norm3(&scaled_abs(p, inv_half), l1);
+        let grad = Vec3::new(
+            p.x.signum() * d.x * inv_half.x,
+            p.y.signum() * d.y * inv_half.y,
+            p.z.signum() * d.z * inv_half.z,
+        );
+        return (h - 1.0, grad);
+    }
     let u = p.x.abs() * inv_half.x;
     let v = p.y.abs() * inv_half.y;
     let w = p.z.abs() * inv_half.z;
@@ -127,6 +169,27 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
     }
     // On the z axis the xy-level Hessian is a 0/0 limit; evaluate it along a diagonal instead
     // (exact for n2 = 2, and a measure-zero set otherwise).
+    if l1.n == l2.n {
+        let (h, d, e) = norm3(&scaled_abs(p, inv_half), l1);
+        let sg = Vec3::new(
+            p.x.signum() * inv_half.x,
+            p.y.signum() * inv_half.y,
+            p.z.signum() * inv_half.z,
+        );
+        let c = (l1.n - 1.0) / h;
+        let mut hess = Mat3::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                let delta = if i == j { e[i] } else { 0.0 };
+                hess[(i, j)] = sg[i] * sg[j] * c * (delta - d[i] * d[j]);
+            }
+        }
+        return GaugeEval {
+            value: h - 1.0,
+            grad: d.component_mul(&sg),
+            hess,
+        };
+    }
     let tiny = 1e-13 * scale;
     if u.max(v) < tiny {
         u = tiny;

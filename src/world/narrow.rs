@@ -107,6 +107,23 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     }
 }
 
+/// Exact support test along the line of centres: if the two support half-widths along it do not
+/// reach each other the bodies are apart (no Newton solve needed). Cheap next to the solve, and
+/// it removes most near-but-separated pairs of a packed bed.
+fn separated_on_centre_line(a: &SqPose, b: &SqPose) -> bool {
+    let d = b.pos - a.pos;
+    let dist = d.norm();
+    if dist <= 0.0 {
+        return false;
+    }
+    let u = d / dist;
+    let ua = a.rot.tr_mul(&u);
+    let ub = b.rot.tr_mul(&(-u));
+    let ha = ua.dot(&a.shape.support_point(&ua));
+    let hb = ub.dot(&b.shape.support_point(&ub));
+    ha + hb < dist
+}
+
 fn sq_obb(sq: &SqPose) -> Obb {
     Obb {
         centre: sq.pos,
@@ -144,7 +161,7 @@ fn pair_geometry(
             out,
         ),
         (Body::Sq(a), Body::Sq(b)) => {
-            if obb_overlap(&sq_obb(a), &sq_obb(b)) {
+            if obb_overlap(&sq_obb(a), &sq_obb(b)) && !separated_on_centre_line(a, b) {
                 convex_sub(
                     w,
                     old,

@@ -41,8 +41,14 @@ PLATE2_FRICTIONS = [0.1, 0.2, 0.3, 0.4, 0.56]
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
 
 
 def _quat_conj(q: np.ndarray) -> np.ndarray:
@@ -58,8 +64,9 @@ def _angle(q: np.ndarray) -> float:
     return 2.0 * math.acos(min(1.0, abs(float(q[0]))))
 
 
-def motion_table(start_angle: float, omega: float, fast: float = 0.3,
-                 ramp: float = 0.1) -> np.ndarray:
+def motion_table(
+    start_angle: float, omega: float, fast: float = 0.3, ramp: float = 0.1
+) -> np.ndarray:
     """Rows [t, v, ω] turning the plate about −y: quickly (``fast`` rad/s, with ``ramp`` s ramps)
     to ``start_angle``, then at ``omega``. A zero start angle turns at ``omega`` from t = 0."""
 
@@ -71,10 +78,12 @@ def motion_table(start_angle: float, omega: float, fast: float = 0.3,
     ramps = 0.5 * fast * ramp + 0.5 * (fast + omega) * ramp
     if start_angle < ramps:
         raise InvalidParameterError(
-            f"start_angle = {start_angle} is out of range: must be 0 or >= {ramps:.4f} rad")
+            f"start_angle = {start_angle} is out of range: must be 0 or >= {ramps:.4f} rad"
+        )
     hold = (start_angle - ramps) / fast
-    return np.array([row(0.0, 0.0), row(ramp, fast), row(ramp + hold, fast),
-                     row(2 * ramp + hold, omega)])
+    return np.array(
+        [row(0.0, 0.0), row(ramp, fast), row(ramp + hold, fast), row(2 * ramp + hold, omega)]
+    )
 
 
 @dataclass
@@ -85,10 +94,18 @@ class TiltOutcome:
     steps: int
 
 
-def tilt_until_motion(w: World, plate: int, axis_point: np.ndarray, index: int, r: float,
-                      monitor_from: float = 0.0, max_angle: float = math.radians(60),
-                      v_onset: float = 5e-4, w_onset: float = 0.5,
-                      sample_steps: int = 250) -> TiltOutcome:
+def tilt_until_motion(
+    w: World,
+    plate: int,
+    axis_point: np.ndarray,
+    index: int,
+    r: float,
+    monitor_from: float = 0.0,
+    max_angle: float = math.radians(60),
+    v_onset: float = 5e-4,
+    w_onset: float = 0.5,
+    sample_steps: int = 250,
+) -> TiltOutcome:
     """Step the (already moving) plate until particle ``index`` moves relative to it.
 
     Onset: the particle's speed relative to the plate exceeds ``v_onset`` m/s or its angular speed
@@ -183,8 +200,11 @@ class PlateResult:
     def table(self) -> str:
         mus = sorted({m for _, m in self.cases})
         labels = list(dict.fromkeys(k for k, _ in self.cases))
-        lines = ["shape        " + "".join(f"{f'mu={m:g}':>16}" for m in mus)
-                 + f"   (arctan mu: {', '.join(f'{math.degrees(math.atan(m)):.2f}' for m in mus)})"]
+        lines = [
+            "shape        "
+            + "".join(f"{f'mu={m:g}':>16}" for m in mus)
+            + f"   (arctan mu: {', '.join(f'{math.degrees(math.atan(m)):.2f}' for m in mus)})"
+        ]
         for lb in labels:
             cells = []
             for m in mus:
@@ -223,7 +243,8 @@ class PlateResult:
         axes[0].set_ylabel("critical plate angle [°]  (○ slide, △ tilt; dotted: arctan μ)")
         for ax in axes:
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
         fig.suptitle(f"Rotating plate {'I' if self.scene == 'plate1' else 'II'}")
         fig.tight_layout()
         if path is not None:
@@ -236,8 +257,10 @@ class PlateResult:
         results: dict[str, Any] = {}
         for (lb, mu), c in self.cases.items():
             results.setdefault(lb, {})[f"mu_{mu:g}"] = {
-                "critical_angle_deg": c.critical_angle_deg, "mode": c.mode,
-                "sliding_angle_deg": math.degrees(math.atan(mu))}
+                "critical_angle_deg": c.critical_angle_deg,
+                "mode": c.mode,
+                "sliding_angle_deg": math.degrees(math.atan(mu)),
+            }
         steps = sum(c.steps for c in self.cases.values())
         particles = 1 if self.scene == "plate1" else 3
         timing = {"wall_seconds": self.wall_seconds, "steps": steps, "particles": particles}
@@ -247,9 +270,18 @@ class PlateResult:
         return j, p
 
 
-def _run(scene: str, fn: Any, labels: list[str], frictions: list[float], length: float,
-         start_deg: float | None, quick: bool, processes: int | None,
-         progress: bool, quick_margin_deg: float = 3.0) -> PlateResult:
+def _run(
+    scene: str,
+    fn: Any,
+    labels: list[str],
+    frictions: list[float],
+    length: float,
+    start_deg: float | None,
+    quick: bool,
+    processes: int | None,
+    progress: bool,
+    quick_margin_deg: float = 3.0,
+) -> PlateResult:
     t0 = time.perf_counter()
     cases = []
     for lb in labels:
@@ -262,30 +294,64 @@ def _run(scene: str, fn: Any, labels: list[str], frictions: list[float], length:
                 start = 0.0
             cases.append((lb, mu, length, start, OMEGA))
     res = run_cases(fn, cases, processes, scene if progress else False)
-    config = {"labels": labels, "frictions": frictions, "omega_rad_s": OMEGA, "L_m": length,
-              "start_angles_rad": [c[3] for c in cases], "quick": quick, "edge_m": EDGE,
-              "critical_angle_rule": "speed relative to the plate > 5e-4 m/s or angular speed "
-              "> 0.5 rad/s; tilt if it then turns 0.1 rad before moving 0.1 r"}
-    return PlateResult(scene, {(c[0], c[1]): o for c, o in zip(cases, res, strict=True)}, config,
-                       time.perf_counter() - t0)
+    config = {
+        "labels": labels,
+        "frictions": frictions,
+        "omega_rad_s": OMEGA,
+        "L_m": length,
+        "start_angles_rad": [c[3] for c in cases],
+        "quick": quick,
+        "edge_m": EDGE,
+        "critical_angle_rule": "speed relative to the plate > 5e-4 m/s or angular speed "
+        "> 0.5 rad/s; tilt if it then turns 0.1 rad before moving 0.1 r",
+    }
+    return PlateResult(
+        scene,
+        {(c[0], c[1]): o for c, o in zip(cases, res, strict=True)},
+        config,
+        time.perf_counter() - t0,
+    )
 
 
-def plate1(labels: list[str] | None = None, frictions: list[float] | None = None,
-           quick: bool = False, length: float = L_DEFAULT, start_deg: float | None = None,
-           processes: int | None = None, progress: bool = True) -> PlateResult:
+def plate1(
+    labels: list[str] | None = None,
+    frictions: list[float] | None = None,
+    quick: bool = False,
+    length: float = L_DEFAULT,
+    start_deg: float | None = None,
+    processes: int | None = None,
+    progress: bool = True,
+) -> PlateResult:
     """Rotating plate I for each shape and particle–wall friction (default 0.45 and 0.56). The
     full variant starts from a flat plate as the study; the quick one 3° below arctan μ."""
     labels = labels or (["SQ(N4)", "SQ(N10)", "MS(27)"] if quick else PLATE1_LABELS)
     frictions = frictions or ([0.45] if quick else [0.45, 0.56])
-    return _run("plate1", plate1_case, labels, frictions, length, start_deg, quick, processes,
-                progress)
+    return _run(
+        "plate1", plate1_case, labels, frictions, length, start_deg, quick, processes, progress
+    )
 
 
-def plate2(labels: list[str] | None = None, frictions: list[float] | None = None,
-           quick: bool = False, length: float = L_DEFAULT, start_deg: float | None = None,
-           processes: int | None = None, progress: bool = True) -> PlateResult:
+def plate2(
+    labels: list[str] | None = None,
+    frictions: list[float] | None = None,
+    quick: bool = False,
+    length: float = L_DEFAULT,
+    start_deg: float | None = None,
+    processes: int | None = None,
+    progress: bool = True,
+) -> PlateResult:
     """Rotating plate II for each shape and particle–particle friction."""
     labels = labels or (["SQ(N10)"] if quick else PLATE2_LABELS)
     frictions = frictions or ([0.3, 0.56] if quick else PLATE2_FRICTIONS)
-    return _run("plate2", plate2_case, labels, frictions, length, start_deg, quick, processes,
-                progress, quick_margin_deg=4.0)
+    return _run(
+        "plate2",
+        plate2_case,
+        labels,
+        frictions,
+        length,
+        start_deg,
+        quick,
+        processes,
+        progress,
+        quick_margin_deg=4.0,
+    )
