@@ -43,10 +43,43 @@ DT_REF = 1.25e-7
 SQ_NS = [2, 4, 6, 8, 10, 14, 20]
 MS_KS = [2, 3, 4, 5]
 
-# name -> callable(label) returning {"error": float, "what": str}; None = scene not built yet.
+
+def _plate2_error(label: str) -> dict[str, Any]:
+    """|critical angle − arctan μ_pp| of rotating plate II (μ_pp = 0.3, quick start 4° below)."""
+    import math
+
+    from ..scenes.plates import L_DEFAULT, OMEGA, plate2_case
+
+    mu = 0.3
+    t = time.perf_counter()
+    o = plate2_case((label, mu, L_DEFAULT, math.atan(mu) - math.radians(4.0), OMEGA))
+    err = abs(o.critical_angle_deg - math.degrees(math.atan(mu)))
+    return {
+        "error": err,
+        "what": "deg, plate II, mu_pp = 0.3",
+        "mode": o.mode,
+        "seconds": time.perf_counter() - t,
+    }
+
+
+def _sliding_error(label: str) -> dict[str, Any]:
+    """|W − 1| of the sliding test (μ_pp = 0.3, driven at 20 mm/s)."""
+    from ..scenes.sliding import sliding_case
+
+    t = time.perf_counter()
+    c = sliding_case((label, 0.3, 0.02, 400))
+    return {
+        "error": abs(c.work_ratio - 1.0),
+        "what": "|W - 1|, sliding, mu_pp = 0.3",
+        "seconds": time.perf_counter() - t,
+    }
+
+
+# name -> callable(label) returning {"error": float, "what": str, "seconds": float}; these run
+# whole scenes (tens of seconds each), so only in the full report, not in --quick.
 SCENE_HOOKS: dict[str, Callable[[str], dict[str, Any]] | None] = {
-    "rotating_plate_II_critical_angle_vs_arctan_mu": None,
-    "sliding_work_vs_1": None,
+    "rotating_plate_II_critical_angle_vs_arctan_mu": _plate2_error,
+    "sliding_work_vs_1": _sliding_error,
 }
 
 
@@ -260,6 +293,15 @@ def table(result: dict[str, Any]) -> str:
             f"{r['wall_contact_error_max_r']:>11.2e}{r['rebound_error']:>9.4f}"
             f"{r['wall_s_per_simulated_s']:>14.3f}"
         )
+    for name in SCENE_HOOKS:
+        rows = result.get(name)
+        if not rows:
+            continue
+        first = next(iter(rows.values()))
+        lines.append(f"\n{name} ({first['what']})")
+        lines.append(f"{'shape':<10}{'error':>10}{'wall s':>10}")
+        for lab, r in rows.items():
+            lines.append(f"{lab:<10}{r['error']:>10.4f}{r['seconds']:>10.1f}")
     pending = [k for k, v in SCENE_HOOKS.items() if v is None]
     if pending:
         lines.append("\nPending (scenes not built yet): " + ", ".join(pending))
@@ -348,7 +390,7 @@ def accuracy(out: str | Path = "results", quick: bool = False) -> dict[str, Any]
         "pending_hooks": {k: "scene not built yet" for k, v in SCENE_HOOKS.items() if v is None},
     }
     for name, hook in SCENE_HOOKS.items():
-        if hook is not None:
+        if hook is not None and not quick:
             result[name] = {lab: hook(lab) for lab in ("SQ(N4)", "SQ(N10)", "MS(27)", "MS(125)")}
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
