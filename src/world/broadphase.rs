@@ -64,17 +64,23 @@ pub(crate) fn candidate_pairs(world: &World, skin: f64) -> Vec<(u32, u32)> {
     per.into_iter().flatten().collect()
 }
 
-/// Candidate (particle, wall) pairs: the bounding sphere reaches the wall surface.
-pub(crate) fn wall_candidates(world: &World) -> Vec<(u32, u32)> {
+/// Candidate (particle, wall) pairs: the bounding sphere comes within `skin` of the wall surface.
+/// Parallel over particles; the result is in (particle, wall) order.
+pub(crate) fn wall_candidates(world: &World, skin: f64) -> Vec<(u32, u32)> {
     let p = &world.particles;
-    let mut out = Vec::new();
-    for i in 0..p.len() {
-        let r = world.shapes[p.shape[i] as usize].bounding_radius;
-        for (w, wall) in world.walls.iter().enumerate() {
-            if wall.may_touch(&p.pos[i], r) {
-                out.push((i as u32, w as u32));
+    let per: Vec<Vec<(u32, u32)>> = (0..p.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|i| {
+            let r = world.shapes[p.shape[i] as usize].bounding_radius + skin;
+            let mut out = Vec::new();
+            for (w, wall) in world.walls.iter().enumerate() {
+                if wall.may_touch(&p.pos[i], r) {
+                    out.push((i as u32, w as u32));
+                }
             }
-        }
-    }
-    out
+            out
+        })
+        .collect();
+    per.into_iter().flatten().collect()
 }

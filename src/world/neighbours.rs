@@ -2,7 +2,7 @@
 //! more than skin / 2 since the list was built (then no pair can have come into contact unseen),
 //! or particles were added. Contact history is keyed by particle ids, so it survives rebuilds.
 
-use super::broadphase::candidate_pairs;
+use super::broadphase::{candidate_pairs, wall_candidates};
 use super::World;
 use crate::math::Vec3;
 use rayon::prelude::*;
@@ -10,6 +10,10 @@ use rayon::prelude::*;
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
     pub pairs: Vec<(u32, u32)>,
+    /// (particle, wall) pairs within the skin, valid while every wall stays static and keeps
+    /// its active flag (`wall_state`); moving walls are checked every step instead.
+    walls: Vec<(u32, u32)>,
+    wall_state: Vec<bool>,
     ref_pos: Vec<Vec3>,
     skin: f64,
     /// How many times the list was built.
@@ -46,14 +50,37 @@ impl NeighbourList {
             return false;
         }
         self.pairs = candidate_pairs(w, skin);
+        if !self.wall_state.is_empty() {
+            self.walls = wall_candidates(w, skin);
+        }
         self.ref_pos.clone_from(&w.particles.pos);
         self.skin = skin;
         self.builds += 1;
         true
     }
 
+    /// The particle–wall candidates for this step: the cached list when every wall is static and
+    /// unchanged since the build, else a fresh check (no skin).
+    pub(crate) fn wall_pairs(&mut self, w: &World) -> std::borrow::Cow<'_, [(u32, u32)]> {
+        let static_walls = w.walls.iter().all(|wall| wall.is_static());
+        let state: Vec<bool> = w.walls.iter().map(|wall| wall.active).collect();
+        if !static_walls {
+            self.wall_state.clear();
+            return std::borrow::Cow::Owned(wall_candidates(w, 0.0));
+        }
+        if state != self.wall_state {
+            // Rebuild the particle list too, so both share one reference configuration.
+            self.ref_pos.clear();
+            self.update(w);
+            self.walls = wall_candidates(w, self.skin);
+            self.wall_state = state;
+        }
+        std::borrow::Cow::Borrowed(&self.walls)
+    }
+
     /// Force a rebuild at the next update (positions were set from outside).
     pub fn invalidate(&mut self) {
         self.ref_pos.clear();
+        self.wall_state.clear();
     }
 }

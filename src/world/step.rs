@@ -2,7 +2,6 @@
 //! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
-use super::broadphase::wall_candidates;
 use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::effects::{Rolling, Tangential};
 use super::kernel::{
@@ -22,6 +21,17 @@ use rayon::prelude::*;
 #[inline]
 fn angular_momentum(q: &Quat, inertia: &Vec3, omega: &Vec3) -> Vec3 {
     q.transform_vector(&q.inverse_transform_vector(omega).component_mul(inertia))
+}
+
+/// The common moment of an isotropic body (to 1e-12 relative), else None.
+#[inline]
+fn isotropic(i: &Vec3) -> Option<f64> {
+    let tol = 1e-12 * i.x;
+    if (i.x - i.y).abs() <= tol && (i.y - i.z).abs() <= tol {
+        Some(i.x)
+    } else {
+        None
+    }
 }
 
 #[inline]
@@ -69,6 +79,10 @@ impl World {
                         if w.norm_squared() > 0.0 {
                             *q = Quat::from_scaled_axis(*w * dt) * *q;
                         }
+                    } else if let Some(i_iso) = isotropic(inertia) {
+                        // Isotropic body (every cube of the study): L = I ω, exact rotation.
+                        *w += t * (0.5 * dt / i_iso);
+                        *q = Quat::from_scaled_axis(*w * dt) * *q;
                     } else {
                         let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
                         *q = free_rotation(q, inertia, &l, dt);
@@ -94,8 +108,12 @@ impl World {
                     }
                 }
                 if ROT && !locks.rotation() {
-                    let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
-                    *w = omega_from_l(q, inertia, &l);
+                    if let Some(i_iso) = isotropic(inertia) {
+                        *w += t * (0.5 * dt / i_iso);
+                    } else {
+                        let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
+                        *w = omega_from_l(q, inertia, &l);
+                    }
                 }
                 !(x.iter().all(|c| c.is_finite())
                     && v.iter().all(|c| c.is_finite())
@@ -151,7 +169,7 @@ impl World {
         let old_hist = std::mem::take(&mut self.history);
         let mut nl = std::mem::take(&mut self.neighbours);
         let rebuilt = nl.update(self);
-        let wpairs = wall_candidates(self);
+        let wpairs = nl.wall_pairs(self).into_owned();
         let this: &World = self;
         let pair_chunks: Vec<Out> = nl
             .pairs

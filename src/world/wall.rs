@@ -250,6 +250,15 @@ impl Wall {
     }
 
     /// Can a particle with bounding radius `r` at `x` touch the wall?
+    /// Not moving now and not about to: no velocity, no servo, no scheduled switch.
+    pub fn is_static(&self) -> bool {
+        self.velocity == Vec3::zeros()
+            && self.omega == Vec3::zeros()
+            && self.servo.is_none()
+            && self.switch.is_none()
+            && self.motion.is_still()
+    }
+
     pub fn may_touch(&self, x: &Vec3, r: f64) -> bool {
         self.active && self.signed_distance(x) < r
     }

@@ -56,6 +56,13 @@ impl WallMotion {
     }
 
     /// (velocity, angular velocity) at time `t`.
+    /// No key of the table moves the wall.
+    pub fn is_still(&self) -> bool {
+        self.keys
+            .iter()
+            .all(|k| k.velocity == Vec3::zeros() && k.omega == Vec3::zeros())
+    }
+
     pub fn rates(&self, t: f64) -> (Vec3, Vec3) {
         let k = &self.keys;
         match k.len() {
