@@ -33,6 +33,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     bench.add_argument("--settle-steps", type=int, default=30_000)
     bench.add_argument("--timed-steps", type=int, default=20_000)
     bench.add_argument("--no-progress", action="store_true")
+    bench.add_argument(
+        "--effects",
+        action="store_true",
+        help="cost: also time frictionless / no rotation / EPSD on each bed",
+    )
     args = parser.parse_args(argv)
     if args.command == "bench" and args.name == "accuracy":
         from .bench import accuracy
@@ -51,6 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             timed_steps=args.timed_steps,
             quick=args.quick,
             progress=not args.no_progress,
+            effects=args.effects,
         )
         print(res.table())
         j, p = res.save(args.out)

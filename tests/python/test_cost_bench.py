@@ -29,3 +29,17 @@ def test_quick_cost_run_writes_its_table_and_figure(tmp_path):
     assert r["SQ(N4)"]["newton_iterations_mean"] > 0  # SQ contacts did need Newton solves
     assert r["sphere"]["contacts_per_particle"] > 0  # the bed has settled into contact
     assert p.stat().st_size > 10_000
+
+
+def test_effect_variants_are_timed_on_the_same_bed():
+    res = cost(quick=True, progress=False, labels=["SQ(N4)"], effects=True)
+    keys = set(res.cases)
+    assert keys == {
+        "SQ(N4)",
+        "SQ(N4) [frictionless]",
+        "SQ(N4) [no_rotation]",
+        "SQ(N4) [epsd]",
+    }
+    # Same packing: the contact count barely changes between the variants.
+    n = [c.contacts_per_particle for c in res.cases.values()]
+    assert max(n) - min(n) <= 0.25 * max(n) + 0.1

@@ -135,7 +135,7 @@ class CostResult:
         ms = [
             (c.sub_spheres, rel[k], k)
             for k, c in self.cases.items()
-            if k.startswith("MS") and k in rel
+            if k.startswith("MS") and k in rel and "[" not in k
         ]
         for hollow, marker in ((False, "o-"), (True, "s--")):
             pts = sorted((n, r) for n, r, k in ms if ("hollow" in k) == hollow)
@@ -146,7 +146,9 @@ class CostResult:
         a1.set_title("multi-sphere")
         a1.legend()
         sq = sorted(
-            (c.blockiness, rel[k]) for k, c in self.cases.items() if k.startswith("SQ") and k in rel
+            (c.blockiness, rel[k])
+            for k, c in self.cases.items()
+            if k.startswith("SQ") and k in rel and "[" not in k
         )
         if sq:
             a2.plot(*zip(*sq, strict=True), "o-")
@@ -194,6 +196,14 @@ class CostResult:
         return j, p
 
 
+EFFECT_VARIANTS: dict[str, dict[str, Any]] = {
+    "full": {},
+    "frictionless": {"tangential": "none"},
+    "no_rotation": {"rotation": False},
+    "epsd": {"rolling": "epsd", "rolling_damping": 0.3},
+}
+
+
 def cost_case(
     label: str,
     dims: tuple[int, int, int],
@@ -202,12 +212,30 @@ def cost_case(
     repeats: int = 3,
     seed: int = 1,
     progress: bool = False,
-) -> CostCase:
-    kind, par, _ = parse_label(label)
+    variants: list[str] | None = None,
+) -> dict[str, CostCase]:
+    """Settle the bed once with the full model, then time each effect variant in turn on it
+    (the packing barely changes over the timed steps)."""
     t0 = time.perf_counter()
     w = cost_bed(label, dims, seed)
     w.run(settle_steps, progress=f"settle {label}" if progress else False)
     settle_s = time.perf_counter() - t0
+    out = {}
+    for v in variants or ["full"]:
+        if v not in EFFECT_VARIANTS:
+            raise InvalidParameterError(
+                f"variant = {v!r} is out of range: must be one of {list(EFFECT_VARIANTS)}"
+            )
+        w.set_effects(**EFFECT_VARIANTS[v])
+        if v == "epsd":
+            w.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
+            w.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
+        out[v] = _timed(w, label, timed_steps, repeats, settle_s)
+    return out
+
+
+def _timed(w: World, label: str, timed_steps: int, repeats: int, settle_s: float) -> CostCase:
+    kind, par, _ = parse_label(label)
     n = w.n_particles
     chunk = max(1, timed_steps // (10 * repeats))
     runs, contacts, it_sum, solves, it_max, fallbacks = [], [], 0, 0, 0, 0
@@ -251,15 +279,18 @@ def cost(
     repeats: int = 3,
     quick: bool = False,
     progress: bool = True,
+    effects: bool = False,
 ) -> CostResult:
-    """Run the cost bed for each shape; timings are medians of ``repeats`` timed runs."""
+    """Run the cost bed for each shape; timings are medians of ``repeats`` timed runs. With
+    ``effects``, each shape is also timed frictionless, without rotation and with EPSD rolling
+    resistance (results keyed ``"LABEL [variant]"``)."""
     if size not in SIZES:
         raise InvalidParameterError(
             f"size = {size!r} is out of range: must be one of {list(SIZES)}"
         )
     dims = SIZES[size]
     if quick:
-        dims, settle_steps, timed_steps = (4, 4, 3), 3000, 300
+        dims, settle_steps, timed_steps = (4, 4, 3), 8000, 300
         labels = labels or ["sphere", "SQ(N4)", "MS(8)"]
     labels = labels or COST_LABELS
     for lb in labels:
@@ -271,8 +302,13 @@ def cost(
         from tqdm.auto import tqdm
 
         it = tqdm(labels, desc="cost", unit="shape")
+    variants = list(EFFECT_VARIANTS) if effects else ["full"]
     for lb in it:
-        cases[lb] = cost_case(lb, dims, settle_steps, timed_steps, repeats, progress=progress)
+        res = cost_case(
+            lb, dims, settle_steps, timed_steps, repeats, progress=progress, variants=variants
+        )
+        for v, c in res.items():
+            cases[lb if v == "full" else f"{lb} [{v}]"] = c
     config = {
         "dims": list(dims),
         "settle_steps": settle_steps,
