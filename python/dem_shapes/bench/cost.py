@@ -19,7 +19,7 @@ import numpy as np
 
 from .._core import Sphere
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE, parse_label, study_shape
 from ..world import World
 
@@ -125,13 +125,8 @@ class CostResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         rel = self.relative()
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        fig, (a1, a2) = subplots(1, 2, figsize=(10, 4))
         ms = [
             (c.sub_spheres, rel[k], k)
             for k, c in self.cases.items()
@@ -161,11 +156,7 @@ class CostResult:
             f"Cost per particle-step relative to spheres "
             f"({next(iter(self.cases.values())).particles} particles)"
         )
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=130)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=130)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

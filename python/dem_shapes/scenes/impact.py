@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from .. import materials
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE, lowest_extent, study_shape
 from ..world import World
 
@@ -91,12 +91,7 @@ class ImpactResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+        fig, axes = subplots(1, 2, figsize=(11, 4.2), sharey=True)
         for k, c in self.cases.items():
             ax = axes[0] if not k.startswith("MS") else axes[1]
             style = "--" if k.endswith("adv") else "-"
@@ -110,11 +105,7 @@ class ImpactResult:
             ax.grid(alpha=0.3)
         axes[0].set_ylabel("v_z / |v_pre| (positive: away from the wall)")
         fig.suptitle("Particle–wall impact at 0.01 m/s, face first (e_pw = 0.5)")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=130)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=130)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

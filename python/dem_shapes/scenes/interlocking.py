@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle, three_particles
 
@@ -47,12 +47,7 @@ class InterlockingResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+        fig, axes = subplots(1, 2, figsize=(10, 4), sharey=True)
         for k, v in self.dz_over_r.items():
             ax = axes[1] if k.startswith("MS") else axes[0]
             ax.plot(self.x0_over_r, v, "o-", ms=3, label=k)
@@ -63,11 +58,7 @@ class InterlockingResult:
             ax.legend(fontsize=8)
         axes[0].set_ylabel("interlocking δz / r")
         fig.suptitle("Degree of interlocking: particle 3 dropped onto particles 1 and 2")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=130)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=130)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

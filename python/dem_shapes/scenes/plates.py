@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import materials
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE, lowest_extent, study_shape
 from ..world import World
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle
@@ -214,13 +214,8 @@ class PlateResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         mus = sorted({m for _, m in self.cases})
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+        fig, axes = subplots(1, 2, figsize=(10, 4), sharey=True)
         for m in mus:
             for ax, prefix in zip(axes, ["SQ", "MS"], strict=True):
                 pts = []
@@ -246,11 +241,7 @@ class PlateResult:
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=8)
         fig.suptitle(f"Rotating plate {'I' if self.scene == 'plate1' else 'II'}")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=130)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=130)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle, three_particles
 
@@ -88,15 +88,8 @@ class SlidingResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         mus = sorted({m for _, m in self.cases})
-        fig, axes = plt.subplots(
-            2, len(mus), figsize=(4 * len(mus), 6.5), sharex=True, squeeze=False
-        )
+        fig, axes = subplots(2, len(mus), figsize=(4 * len(mus), 6.5), sharex=True, squeeze=False)
         for (lb, mu), c in self.cases.items():
             row = 1 if lb.startswith("MS") else 0
             ax = axes[row][mus.index(mu)]
@@ -114,11 +107,7 @@ class SlidingResult:
                 if col == 0:
                     ax.set_ylabel("F_t / (μ m g)")
         fig.suptitle("Particle 3 driven over particles 1 and 2 at constant speed")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=120)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
