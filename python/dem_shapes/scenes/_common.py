@@ -71,7 +71,8 @@ def run_cases(
     progress: bool | str = False,
 ) -> list[R]:
     """Run independent cases, in order, on ``processes`` worker processes (default: CPU count;
-    1 runs in this process)."""
+    1 runs in this process). Workers are spawned, so a script that calls a scene with several
+    processes must guard its entry point with ``if __name__ == "__main__":``."""
     items = list(cases)
     n = processes if processes is not None else (os.cpu_count() or 1)
     bar: Any = None
