@@ -10,8 +10,8 @@ are followed in the plate's frame; motion starts when its speed relative to the 
 5e-4 m/s or its angular speed relative to the plate exceeds 0.5 rad/s (the slow elastic creep and
 the quasi-static rocking of rounded particles stay far below); the plate angle at that moment is
 the critical angle (the detection lag is below 0.2° at ω = π/50 rad/s). The motion is followed on
-until it has moved 0.1 r or turned 0.1 rad relative to the plate: a *tilt* if the turn comes
-first, else a *slide*.
+until it has moved 0.1 r or turned 0.1 rad relative to the plate: a *slide* if it has then turned
+less than 0.02 rad relative to the plate, else a *tilt*.
 """
 
 from __future__ import annotations
@@ -112,7 +112,8 @@ def tilt_until_motion(
     relative to the plate exceeds ``w_onset`` rad/s (quasi-static rocking of a rounded particle
     as the plate turns stays far below both), checked from time ``monitor_from`` on (the end of
     the fast approach to the start angle). Mode: followed on until the particle has moved 0.1 r or
-    turned 0.1 rad relative to the plate — a tilt if the turn comes first."""
+    turned 0.1 rad relative to the plate — a slide if it has then turned less than 0.02 rad
+    (orientation kept), else a tilt (rolling over an edge or a rounded face)."""
     q_plate0 = w.wall_quaternions[plate].copy()
 
     def rel_state() -> tuple[np.ndarray, np.ndarray, float]:
@@ -138,7 +139,7 @@ def tilt_until_motion(
             disp = float(np.linalg.norm(x - x0)) / r
             rot = _angle(_quat_mul(_quat_conj(q0), q))
             if disp > 0.1 or rot > 0.1:
-                mode = "tilt" if rot > 0.1 else "slide"
+                mode = "slide" if rot < 0.02 else "tilt"
                 return TiltOutcome(math.degrees(onset), mode, True, w.steps)
         if ang > max_angle:
             return TiltOutcome(float("nan"), "none", False, w.steps)
@@ -294,7 +295,7 @@ def _run(
         "quick": quick,
         "edge_m": EDGE,
         "critical_angle_rule": "speed relative to the plate > 5e-4 m/s or angular speed "
-        "> 0.5 rad/s; tilt if it then turns 0.1 rad before moving 0.1 r",
+        "> 0.5 rad/s; slide if, once it moved 0.1 r or turned 0.1 rad, it turned < 0.02 rad",
     }
     return PlateResult(
         scene,
