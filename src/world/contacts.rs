@@ -35,6 +35,9 @@ pub struct ContactRecord {
     /// Rolling-resistance couple on body A (body B gets the opposite); zero without rolling.
     pub couple: Vec3,
     pub warm: WarmStart,
+    /// Periodic image shift of body B: B was seen at `pos[b] + shift` (zero for walls and for
+    /// pairs that do not cross a periodic boundary).
+    pub shift: Vec3,
     /// Newton iterations of the midway solve (0 for closed-form pairs).
     pub iterations: u32,
     pub fallback: bool,

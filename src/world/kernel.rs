@@ -149,13 +149,16 @@ pub(crate) struct Out {
     pub stats: super::settings::StepStats,
 }
 
-/// Forces for the sub-contacts of one pair (particle a with particle b or a wall).
+/// Forces for the sub-contacts of one pair (particle a with particle b or a wall); b is seen at
+/// its periodic image `pos[b] + shift` (zero for walls and pairs inside the domain).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &HistoryStore,
     rolling: &R,
     subs: &mut Vec<Sub>,
     ms_pair: bool,
+    shift: &Vec3,
     out: &mut Out,
 ) {
     let n_sub = subs.len();
@@ -180,7 +183,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let rb = if wall {
                 Vec3::zeros()
             } else {
-                g.point - p.pos[j]
+                g.point - (p.pos[j] + shift)
             };
             let mut v_a = p.vel[i];
             let mut v_b = if wall {
@@ -249,6 +252,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 force: force * scale,
                 couple: couple * scale,
                 warm: s.warm,
+                shift: *shift,
                 iterations: s.iterations,
                 fallback: s.fallback,
                 newton: s.newton,

@@ -26,8 +26,13 @@ pub(super) enum Body<'a> {
 }
 
 pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
+    body_at(w, i, &Vec3::zeros())
+}
+
+/// Particle i seen at `pos[i] + shift` (a periodic image).
+pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
     let p = &w.particles;
-    let pos = p.pos[i];
+    let pos = p.pos[i] + shift;
     match &w.shapes[p.shape[i] as usize].shape {
         Shape::Sphere(s) => Body::Ball(BallPose {
             centre: pos,
@@ -115,16 +120,17 @@ fn sq_obb(sq: &SqPose) -> Obb {
     }
 }
 
-/// Particle–particle geometry for i < j.
-fn pair_geometry(
+/// Particle–particle geometry for i < j, with j seen at its image `pos[j] + shift`.
+pub(super) fn pair_geometry(
     w: &World,
     old: &[ContactRecord],
     i: usize,
     j: usize,
+    shift: &Vec3,
     out: &mut Vec<Sub>,
     st: &mut StepStats,
 ) {
-    let (bi, bj) = (body(w, i), body(w, j));
+    let (bi, bj) = (body(w, i), body_at(w, j, shift));
     let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
     let req_j = w.shapes[w.particles.shape[j] as usize].equivalent_radius;
     let key = |sa: usize, sb: usize| ContactKey {
@@ -196,7 +202,7 @@ fn pair_geometry(
         ) => {
             let (ro, co) = (
                 w.shapes[w.particles.shape[j] as usize].bounding_radius,
-                w.particles.pos[j],
+                w.particles.pos[j] + shift,
             );
             for s in 0..centres.len() {
                 let ba = world_ball(centres, radii, pos, rot, s);
@@ -303,13 +309,20 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     let p = &w.particles;
     let rr = w.shapes[p.shape[i] as usize].bounding_radius
         + w.shapes[p.shape[j] as usize].bounding_radius;
-    if (p.pos[j] - p.pos[i]).norm_squared() >= rr * rr {
+    let mut d = p.pos[j] - p.pos[i];
+    let shift = if w.periodic.any() {
+        w.periodic.shift(&d)
+    } else {
+        Vec3::zeros()
+    };
+    d += shift;
+    if d.norm_squared() >= rr * rr {
         return;
     }
-    pair_geometry(w, old, i, j, subs, &mut out.stats);
+    pair_geometry(w, old, i, j, &shift, subs, &mut out.stats);
     if subs.is_empty() {
         return;
     }
     let ms = is_ms(w, i) || is_ms(w, j);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, out);
+    pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, &shift, out);
 }

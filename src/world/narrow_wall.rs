@@ -130,7 +130,7 @@ pub(super) fn gauge_wall<B: SupportGauge + ?Sized>(
 }
 
 /// Particle–wall geometry.
-fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
+pub(super) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
     let wall = &w.walls[wi];
     let key = |s: usize, sb: u32| ContactKey {
         a: i as u32,
@@ -212,5 +212,5 @@ pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool
         return;
     }
     subs.sort_by_key(|s| s.key);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), out);
+    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &Vec3::zeros(), out);
 }

@@ -23,30 +23,46 @@ impl NeighbourList {
     }
 
     fn stale(&self, w: &World, skin: f64) -> bool {
-        let p = &w.particles.pos;
+        let p = &w.particles;
         if self.ref_pos.len() != p.len() || self.skin != skin {
             return true;
         }
         let lim2 = (0.5 * skin) * (0.5 * skin);
-        p.par_iter()
-            .zip(self.ref_pos.par_iter())
-            .any(|(a, b)| (a - b).norm_squared() > lim2)
+        // Unwrapped positions: a particle crossing a periodic boundary has not moved.
+        let per = &w.periodic;
+        (&p.pos, &p.image, &self.ref_pos)
+            .into_par_iter()
+            .any(|(a, im, b)| (per.unwrap(a, im) - b).norm_squared() > lim2)
+    }
+
+    /// Follow a removal: `map[old] = new index` (u32::MAX: removed); monotone, so the pairs
+    /// stay sorted and the list stays valid without a rebuild.
+    pub(crate) fn remap(&mut self, map: &[u32]) {
+        self.pairs.retain_mut(|(i, j)| {
+            let (a, b) = (map[*i as usize], map[*j as usize]);
+            *i = a;
+            *j = b;
+            a != u32::MAX && b != u32::MAX
+        });
+        if self.ref_pos.len() == map.len() {
+            let mut k = 0;
+            self.ref_pos.retain(|_| {
+                k += 1;
+                map[k - 1] != u32::MAX
+            });
+        } else {
+            self.ref_pos.clear();
+        }
     }
 
     /// Rebuild if stale; returns whether it was rebuilt.
     pub(crate) fn update(&mut self, w: &World) -> bool {
-        let rmax = w
-            .particles
-            .shape
-            .iter()
-            .map(|&s| w.shapes[s as usize].bounding_radius)
-            .fold(0.0, f64::max);
-        let skin = w.settings.skin_factor * rmax;
+        let (_, skin) = w.cutoff();
         if !self.stale(w, skin) {
             return false;
         }
         self.pairs = candidate_pairs(w, skin);
-        self.ref_pos.clone_from(&w.particles.pos);
+        self.ref_pos = w.unwrapped_positions();
         self.skin = skin;
         self.builds += 1;
         true

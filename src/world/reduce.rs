@@ -55,7 +55,7 @@ pub(crate) fn reduce_forces(
                 let c = &contacts[ci as usize];
                 fs += c.force;
                 if rot {
-                    ts += (c.geom.point - pos[k]).cross(&c.force) - c.couple;
+                    ts += (c.geom.point - (pos[k] + c.shift)).cross(&c.force) - c.couple;
                 }
             }
             *f = fs;

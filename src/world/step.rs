@@ -41,6 +41,9 @@ impl World {
             } else {
                 self.step_once::<false>()?;
             }
+            if !self.removal.rules.is_empty() {
+                self.apply_removal_rules();
+            }
         }
         Ok(())
     }
@@ -76,6 +79,7 @@ impl World {
                     }
                 }
             });
+        self.wrap_positions();
         self.advance_walls(dt);
         self.compute_forces()?;
         let p = &mut self.particles;
@@ -149,6 +153,9 @@ impl World {
     ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
         let old_hist = std::mem::take(&mut self.history);
+        if self.periodic.any() {
+            self.check_period()?;
+        }
         let mut nl = std::mem::take(&mut self.neighbours);
         let rebuilt = nl.update(self);
         let wpairs = wall_candidates(self);

@@ -38,6 +38,12 @@ pub struct World {
     pub history: HistoryStore,
     pub stats: StepStats,
     pub neighbours: super::neighbours::NeighbourList,
+    /// Periodic axes (see `periodic.rs`).
+    pub periodic: super::periodic::Periodic,
+    /// The id the next added particle gets.
+    pub next_id: u64,
+    /// Removal rules and the log of removed particles (see `removal.rs`).
+    pub removal: super::removal::Removal,
     pub(crate) forces_valid: bool,
 }
 
@@ -60,6 +66,9 @@ impl World {
             history: HistoryStore::default(),
             stats: StepStats::default(),
             neighbours: Default::default(),
+            periodic: Default::default(),
+            next_id: 0,
+            removal: Default::default(),
             forces_valid: false,
         })
     }
@@ -149,6 +158,12 @@ impl World {
         p.mass.push(rho * se.volume);
         p.inertia.push(se.inertia * rho);
         p.locks.push(DofLocks::default());
+        let mut image = [0; 3];
+        self.periodic
+            .wrap(p.pos.last_mut().expect("pushed"), &mut image);
+        p.image.push(image);
+        p.id.push(self.next_id);
+        self.next_id += 1;
         self.forces_valid = false;
         Ok(p.pos.len() - 1)
     }
