@@ -78,7 +78,7 @@ fn removing_a_separate_pile_leaves_the_other_bit_identical() {
                 ((id(k.a), id(k.b), k.sub_a, k.sub_b), *s)
             })
             .collect();
-        v.sort_by(|x, y| x.0.cmp(&y.0));
+        v.sort_by_key(|x| x.0);
         v
     };
     let before = by_id(&a);
