@@ -5,7 +5,7 @@ parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and a
 """
 
 from . import analysis, errors, materials
-from ._core import MultiSphere, Sphere, Superquadric, __version__
+from ._core import MultiSphere, Region, Sphere, Superquadric, __version__
 from .errors import (
     DemShapesError,
     InvalidParameterError,
@@ -22,6 +22,7 @@ __all__ = [
     "InvalidParameterError",
     "MultiSphere",
     "NumericalError",
+    "Region",
     "SweepResult",
     "Sphere",
     "Superquadric",

@@ -168,6 +168,11 @@ class World(_core.World):
         ap = None if axis_point is None else list(axis_point)
         super().set_wall_motion(id, list(velocity), list(angular_velocity), ap, tab)
 
+    def remove_particles(self, ids: ArrayLike) -> int:  # type: ignore[override]
+        """Remove particles by current index; survivors keep their ``ids`` (insertion numbers)
+        but their indices shift down (order kept)."""
+        return super().remove_particles(_ids(ids))
+
     def run(self, n_steps: int, progress: bool | str = False, chunk: int = 1000) -> None:
         """Advance ``n_steps`` steps (GIL released in each chunk), with a tqdm bar if asked."""
         if n_steps < 0:

@@ -7,6 +7,7 @@
 
 mod convert;
 mod query;
+mod scene_tools;
 mod shapes;
 mod walls;
 mod world;
@@ -51,6 +52,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<shapes::PySuperquadric>()?;
     m.add_class::<shapes::PyMultiSphere>()?;
     m.add_class::<world::PyWorld>()?;
+    m.add_class::<scene_tools::PyRegion>()?;
     m.add_function(wrap_pyfunction!(query::sq_contact, m)?)?;
     m.add_function(wrap_pyfunction!(query::sq_plane_contact, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

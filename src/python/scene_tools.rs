@@ -1,0 +1,212 @@
+//! Bindings for periodic boundaries, regions, random insertion and particle removal.
+
+use super::convert::{vec3_arg, vec3_array};
+use super::world::PyWorld;
+use super::{detach, to_py_err};
+use crate::error::DemError;
+use crate::world::{Region, RemovalRule};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A region of space for insertion and removal (build it with the static constructors).
+#[pyclass(name = "Region", module = "dem_shapes._core", frozen)]
+pub struct PyRegion {
+    pub(crate) r: Region,
+}
+
+fn checked(r: Region) -> PyResult<PyRegion> {
+    r.validate().map_err(to_py_err)?;
+    Ok(PyRegion { r })
+}
+
+#[pymethods]
+impl PyRegion {
+    /// The axis-aligned box [lo, hi].
+    #[staticmethod]
+    #[pyo3(name = "box")]
+    fn box_(lo: [f64; 3], hi: [f64; 3]) -> PyResult<Self> {
+        checked(Region::Box {
+            lo: vec3_arg("lo", lo)?,
+            hi: vec3_arg("hi", hi)?,
+        })
+    }
+    /// A vertical cylinder about the line through `centre` = (x, y), z in [z0, z1].
+    #[staticmethod]
+    fn cylinder(centre: [f64; 2], radius: f64, z0: f64, z1: f64) -> PyResult<Self> {
+        checked(Region::Cylinder {
+            centre: vec3_arg("centre", [centre[0], centre[1], 0.0])?,
+            radius,
+            z0,
+            z1,
+        })
+    }
+    /// A vertical frustum (cone when a radius is 0): radius r0 at z0, r1 at z1.
+    #[staticmethod]
+    fn frustum(centre: [f64; 2], z0: f64, z1: f64, r0: f64, r1: f64) -> PyResult<Self> {
+        checked(Region::Frustum {
+            centre: vec3_arg("centre", [centre[0], centre[1], 0.0])?,
+            z0,
+            z1,
+            r0,
+            r1,
+        })
+    }
+    /// The points x with (x − point)·normal ≥ 0 (removal only: it is unbounded).
+    #[staticmethod]
+    fn half_space(point: [f64; 3], normal: [f64; 3]) -> PyResult<Self> {
+        checked(Region::HalfSpace {
+            point: vec3_arg("point", point)?,
+            normal: vec3_arg("normal", normal)?,
+        })
+    }
+    /// Whether each point (n, 3) is inside.
+    fn contains<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let p = super::convert::rows3("points", &points, None)?;
+        let v: Vec<bool> = p.iter().map(|x| self.r.contains(x)).collect();
+        Ok(v.to_pyarray(py))
+    }
+    fn __repr__(&self) -> String {
+        format!("Region({:?})", self.r)
+    }
+}
+
+#[pymethods]
+impl PyWorld {
+    /// Make `axis` (0, 1, 2) periodic on [lo, hi).
+    fn set_periodic(&mut self, axis: usize, lo: f64, hi: f64) -> PyResult<()> {
+        self.w.set_periodic(axis, lo, hi).map_err(to_py_err)
+    }
+    fn clear_periodic(&mut self, axis: usize) -> PyResult<()> {
+        self.w.clear_periodic(axis).map_err(to_py_err)
+    }
+    /// Per axis: (lo, hi) if periodic, else None.
+    fn periodic(&self) -> Vec<Option<(f64, f64)>> {
+        self.w.periodic.axes.to_vec()
+    }
+    /// Positions with periodic crossings undone, (n, 3).
+    #[getter]
+    fn unwrapped_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        vec3_array(py, &self.w.unwrapped_positions())
+    }
+    /// Periods crossed per axis, (n, 3).
+    #[getter]
+    fn images<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let flat: Vec<i64> = self
+            .w
+            .particles
+            .image
+            .iter()
+            .flat_map(|im| im.map(|c| c as i64))
+            .collect();
+        Array2::from_shape_vec((self.w.particles.len(), 3), flat)
+            .expect("n x 3")
+            .into_pyarray(py)
+    }
+    /// Stable particle ids (insertion numbers; kept through removals), (n,).
+    #[getter]
+    fn ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        self.w.particles.id.to_pyarray(py)
+    }
+
+    /// Insert `n` particles at random non-overlapping positions and orientations in `region`.
+    /// Returns their indices.
+    #[pyo3(signature = (shape, material, n, region, seed = 0, max_attempts = 1000))]
+    #[allow(clippy::too_many_arguments)]
+    fn insert_random<'py>(
+        &mut self,
+        py: Python<'py>,
+        shape: usize,
+        material: usize,
+        n: usize,
+        region: PyRef<'py, PyRegion>,
+        seed: u64,
+        max_attempts: u32,
+    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let r = region.r;
+        let w = &mut self.w;
+        let range = detach(py, move || {
+            w.insert_random(shape, material, n, &r, seed, max_attempts)
+        })?;
+        let v: Vec<i64> = range.map(|i| i as i64).collect();
+        Ok(v.to_pyarray(py))
+    }
+
+    /// Remove the particles whose centre is inside (`inside`) or outside `region`; returns how
+    /// many were removed.
+    #[pyo3(signature = (region, inside = true))]
+    fn remove_in_region(&mut self, region: PyRef<'_, PyRegion>, inside: bool) -> PyResult<usize> {
+        self.w
+            .remove_in_region(&region.r, inside)
+            .map_err(to_py_err)
+    }
+
+    /// Remove the particles with the given (current) indices.
+    fn remove_particles(&mut self, ids: PyReadonlyArray1<'_, i64>) -> PyResult<usize> {
+        let n = self.w.particles.len();
+        let ix = ids
+            .as_array()
+            .iter()
+            .map(|&i| {
+                if i < 0 || i as usize >= n {
+                    Err(to_py_err(DemError::invalid(
+                        "ids",
+                        i,
+                        &format!("particle indices must lie in [0, {n})"),
+                    )))
+                } else {
+                    Ok(i as usize)
+                }
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        self.w.remove_particles(&ix).map_err(to_py_err)
+    }
+
+    /// Remove particles inside (or outside) `region` automatically every `every` steps.
+    #[pyo3(signature = (region, inside = true, every = 1))]
+    fn add_removal_rule(
+        &mut self,
+        region: PyRef<'_, PyRegion>,
+        inside: bool,
+        every: u64,
+    ) -> PyResult<usize> {
+        self.w
+            .add_removal_rule(RemovalRule {
+                region: region.r,
+                inside,
+                every,
+            })
+            .map_err(to_py_err)
+    }
+    fn clear_removal_rules(&mut self) {
+        self.w.clear_removal_rules();
+    }
+
+    /// The removal log: per event `time`, `mass`, `count`; per removed particle `ids` and
+    /// `event` (its row).
+    fn removed_log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let l = &self.w.removal.log;
+        let d = PyDict::new(py);
+        d.set_item("time", l.time.to_pyarray(py))?;
+        d.set_item("mass", l.mass.to_pyarray(py))?;
+        d.set_item("count", l.count.to_pyarray(py))?;
+        d.set_item("ids", l.ids.to_pyarray(py))?;
+        d.set_item("event", l.event.to_pyarray(py))?;
+        Ok(d)
+    }
+    /// Total mass removed so far (kg).
+    #[getter]
+    fn removed_mass(&self) -> f64 {
+        self.w.removal.log.total_mass
+    }
+    /// Total mass of the particles in the world (kg).
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.w.total_mass()
+    }
+}
