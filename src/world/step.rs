@@ -51,6 +51,9 @@ impl World {
             } else {
                 self.step_once::<false>()?;
             }
+            if !self.removal.rules.is_empty() {
+                self.apply_removal_rules();
+            }
         }
         Ok(())
     }
@@ -90,6 +93,7 @@ impl World {
                     }
                 }
             });
+        self.wrap_positions();
         self.advance_walls(dt);
         self.compute_forces()?;
         let p = &mut self.particles;
@@ -167,6 +171,11 @@ impl World {
     ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
         let old_hist = std::mem::take(&mut self.history);
+        self.spring_dt = if self.evaluated_at == Some(self.steps) { 0.0 } else { self.dt };
+        self.evaluated_at = Some(self.steps);
+        if self.periodic.any() {
+            self.check_period()?;
+        }
         let mut nl = std::mem::take(&mut self.neighbours);
         let rebuilt = nl.update(self);
         let wpairs = nl.wall_pairs(self).into_owned();
