@@ -212,7 +212,13 @@ fn rotation_off_integrates_no_rotation() {
 #[test]
 fn re_evaluating_forces_at_an_unchanged_state_does_not_advance_the_springs() {
     let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.5, 0.15, 0.5);
-    add(&mut w, Shape::Superquadric(Superquadric::cube(R, 6.0).unwrap()), Vec3::new(0.0, 0.0, R - 1e-6), Quat::identity(), Vec3::new(0.01, 0.0, 0.0));
+    add(
+        &mut w,
+        Shape::Superquadric(Superquadric::cube(R, 6.0).unwrap()),
+        Vec3::new(0.0, 0.0, R - 1e-6),
+        Quat::identity(),
+        Vec3::new(0.01, 0.0, 0.0),
+    );
     floor(&mut w);
     w.step(50).unwrap();
     let h1 = w.history.tangential.clone();

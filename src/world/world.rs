@@ -48,7 +48,8 @@ pub struct World {
     /// The time the springs advance by in this force evaluation: dt after a step, 0 when forces
     /// are re-evaluated at an unchanged state (a set_* call), so springs never count a step twice.
     pub(crate) spring_dt: f64,
-    /// `steps` at the last force evaluation.
+    /// Drifts (position updates of a step) so far, and their count at the last force evaluation.
+    pub(crate) drifts: u64,
     pub(crate) evaluated_at: Option<u64>,
 }
 
@@ -76,6 +77,7 @@ impl World {
             removal: Default::default(),
             forces_valid: false,
             spring_dt: 0.0,
+            drifts: 0,
             evaluated_at: None,
         })
     }
