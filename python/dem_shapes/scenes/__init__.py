@@ -3,17 +3,33 @@
 
 from .impact import IMPACT_LABELS, ImpactResult, impact
 from .interlocking import InterlockingResult, interlocking
+from .jenike import JenikeResult, jenike
+from .repose import ReposeResult, repose
+from .silo import SiloResult, silo
 from .sliding import SlidingResult, sliding
 
-SCENES = {"impact": impact, "interlocking": interlocking, "sliding": sliding}
+SCENES = {
+    "impact": impact,
+    "interlocking": interlocking,
+    "sliding": sliding,
+    "repose": repose,
+    "jenike": jenike,
+    "silo": silo,
+}
 
 __all__ = [
     "IMPACT_LABELS",
     "SCENES",
     "ImpactResult",
     "InterlockingResult",
+    "JenikeResult",
+    "ReposeResult",
+    "SiloResult",
     "SlidingResult",
     "impact",
     "interlocking",
+    "jenike",
+    "repose",
+    "silo",
     "sliding",
 ]

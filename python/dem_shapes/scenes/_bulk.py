@@ -1,0 +1,269 @@
+"""Shared pieces of the bulk scenes (6–8): overlap-free filling, parking particles, checkpoints.
+
+Filling: until the engine's random insertion lands, regions are filled on the Python side with a
+*jittered lattice*: a simple cubic lattice of spacing s = 2 r_b (1 + margin) (r_b the bounding
+radius) clipped to the region, each centre displaced uniformly by up to ±(s − 2 r_b)/2 per axis
+and each particle given a uniformly random orientation (normalised Gaussian quaternion), all from
+one seeded ``numpy.random.Generator``. Two centres are then at least 2 r_b apart: overlap-free by
+construction, whatever the orientations.
+
+Parking: there is no particle removal yet. A removed particle is *parked*: moved to a slot of a
+lattice far from the apparatus (spacing > 2 r_b, so parked particles never touch), all its
+degrees of freedom locked and its velocities zeroed (a locked component keeps its velocity, so it
+stays there). Parked particles are excluded from every measurement.
+
+Checkpoints: there is no engine checkpoint yet. A scene saves what it needs to rebuild its world
+(positions, quaternions, velocities, angular velocities, parked flags, wall offsets, its own
+records) to ``.npz`` every k steps; resuming rebuilds the world and sets those arrays. The contact
+history (tangential springs, SQ warm starts) is not restored: a resumed run restarts every
+tangential spring from zero, a small perturbation of a quasi-static packing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import InvalidParameterError
+from ..world import World
+
+F64 = NDArray[np.float64]
+
+
+def random_quaternions(rng: np.random.Generator, n: int) -> F64:
+    """``n`` uniformly distributed unit quaternions [w, x, y, z]."""
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def lattice_fill(
+    lo: tuple[float, float, float],
+    hi: tuple[float, float, float],
+    bounding_radius: float,
+    rng: np.random.Generator,
+    margin: float = 0.05,
+    inside: Callable[[F64], NDArray[np.bool_]] | None = None,
+    n_max: int | None = None,
+) -> F64:
+    """Centres of a jittered lattice in the box [lo, hi] whose particles (bounding radius r_b)
+    lie entirely in the box, optionally only where ``inside(centres)`` holds; filled bottom (z)
+    up, at most ``n_max``. Any two centres are >= 2 r_b apart."""
+    if bounding_radius <= 0:
+        raise InvalidParameterError(f"bounding_radius = {bounding_radius}: must be > 0")
+    if margin <= 0:
+        raise InvalidParameterError(f"margin = {margin}: must be > 0")
+    rb = float(bounding_radius)
+    s = 2 * rb * (1 + margin)
+    jit = 0.5 * (s - 2 * rb)
+    lo_a = np.asarray(lo, dtype=float) + rb + jit
+    hi_a = np.asarray(hi, dtype=float) - rb - jit
+    counts = np.floor((hi_a - lo_a) / s + 1e-9).astype(int) + 1
+    if np.any(hi_a < lo_a):
+        raise InvalidParameterError(
+            f"region {tuple(lo)}..{tuple(hi)} is narrower than one particle (2 r_b = {2 * rb:g})"
+        )
+    axes = [lo_a[k] + s * np.arange(counts[k]) for k in range(3)]
+    zz, yy, xx = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
+    pos = np.stack([xx.ravel(), yy.ravel(), zz.ravel()], axis=1)
+    if inside is not None:
+        pos = pos[inside(pos)]
+    if n_max is not None:
+        pos = pos[:n_max]
+    pos = pos + rng.uniform(-jit, jit, size=pos.shape)
+    return np.ascontiguousarray(pos)
+
+
+def fill_world(
+    w: World,
+    shape_id: int,
+    material: int,
+    centres: F64,
+    rng: np.random.Generator,
+) -> NDArray[np.int64]:
+    """Add particles at ``centres`` with random orientations, at rest."""
+    return w.add_particles(
+        shape_id, material, centres, quaternions=random_quaternions(rng, centres.shape[0])
+    )
+
+
+class ParkingLot:
+    """Slots on a lattice below ``origin`` (going down in z) where removed particles wait, each
+    locked and at rest. ``origin`` must lie inside every plane wall's half-space."""
+
+    def __init__(
+        self,
+        origin: tuple[float, float, float],
+        extent_xy: tuple[float, float],
+        bounding_radius: float,
+    ) -> None:
+        self.origin = np.asarray(origin, dtype=float)
+        self.spacing = 2.2 * bounding_radius
+        self.nx = max(1, int(extent_xy[0] / self.spacing))
+        self.ny = max(1, int(extent_xy[1] / self.spacing))
+        self.used = 0
+
+    def slots(self, n: int) -> F64:
+        k = self.used + np.arange(n)
+        self.used += n
+        per = self.nx * self.ny
+        ix, iy, iz = k % self.nx, (k // self.nx) % self.ny, k // per
+        return self.origin + np.stack(
+            [ix * self.spacing, iy * self.spacing, -iz * self.spacing], axis=1
+        )
+
+    def park(self, w: World, ids: NDArray[np.int64]) -> None:
+        if ids.size == 0:
+            return
+        w.set_locks(ids, (True, True, True), rotation=True)
+        w.set_velocities(ids, np.zeros((ids.size, 3)))
+        w.set_angular_velocities(ids, np.zeros((ids.size, 3)))
+        w.set_positions(ids, self.slots(ids.size))
+
+
+def save_state(path: Path, w: World, **extra: Any) -> Path:
+    """Write the particle state of ``w`` and the scene's ``extra`` arrays to ``path`` (.npz),
+    atomically (a crash mid-write leaves the previous checkpoint)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(
+        tmp,
+        positions=w.positions,
+        quaternions=w.quaternions,
+        velocities=w.velocities,
+        angular_velocities=w.angular_velocities,
+        world_time=w.time,
+        world_steps=w.steps,
+        **{k: np.asarray(v) for k, v in extra.items()},
+    )
+    tmp.replace(path)
+    return path
+
+
+def load_state(path: Path) -> dict[str, Any]:
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+def restore_particles(w: World, state: dict[str, Any]) -> None:
+    """Set the saved particle state on a rebuilt world with the same particles."""
+    n = w.n_particles
+    if state["positions"].shape[0] != n:
+        raise InvalidParameterError(
+            f"checkpoint holds {state['positions'].shape[0]} particles, the world {n}"
+        )
+    ids = np.arange(n)
+    w.set_positions(ids, state["positions"])
+    w.set_quaternions(ids, state["quaternions"])
+    w.set_velocities(ids, state["velocities"])
+    w.set_angular_velocities(ids, state["angular_velocities"])
+
+
+def residual_speeds(w: World, ids: NDArray[np.int64] | None = None) -> tuple[float, float]:
+    """Mean translational (m/s) and angular (rad/s) speed of the particles ``ids``."""
+    v = w.velocities
+    om = w.angular_velocities
+    if ids is not None:
+        v, om = v[ids], om[ids]
+    return float(np.linalg.norm(v, axis=1).mean()), float(np.linalg.norm(om, axis=1).mean())
+
+
+def particle_volumes(w: World, shapes: list[Any]) -> F64:
+    """Solid volume of each particle from its shape (``shapes`` indexed by shape id)."""
+    vol = np.array([s.volume for s in shapes])
+    return vol[w.shape_ids.astype(np.int64)]
+
+
+class StageRunner:
+    """Runs a scene's stages (named step counts) in chunks with a progress bar, calling
+    ``on_chunk`` after each chunk, and saving a checkpoint every ``every`` steps (and at the end of
+    each stage) to ``path`` with the arrays ``extra()`` returns. Built from a checkpoint
+    (``state``), it skips the steps already done; the scene restores its records from ``state``.
+    ``wall_seconds`` counts the wall-clock time of this and every earlier (resumed) session."""
+
+    def __init__(
+        self,
+        w: World,
+        path: Path | None = None,
+        every: int = 0,
+        progress: bool | str = False,
+        extra: Callable[[], dict[str, Any]] | None = None,
+        state: dict[str, Any] | None = None,
+    ) -> None:
+        import time
+
+        self._clock = time.perf_counter
+        self.w = w
+        self.path = path
+        self.every = every
+        self.progress = progress
+        self.extra = extra or dict
+        self.done: dict[str, int] = {}
+        self._prior_seconds = 0.0
+        self.steps_run = 0
+        if state is not None:
+            names = [str(s) for s in state.get("stage_names", [])]
+            counts = [int(c) for c in state.get("stage_done", [])]
+            self.done = dict(zip(names, counts, strict=True))
+            self._prior_seconds = float(state.get("wall_seconds", 0.0))
+        self._t0 = self._clock()
+        self._since_save = 0
+
+    @property
+    def wall_seconds(self) -> float:
+        return self._prior_seconds + self._clock() - self._t0
+
+    def finished(self, stage: str, n: int) -> bool:
+        return self.done.get(stage, 0) >= n
+
+    def save(self) -> None:
+        if self.path is None:
+            return
+        save_state(
+            self.path,
+            self.w,
+            stage_names=np.array(list(self.done), dtype=str),
+            stage_done=np.array(list(self.done.values()), dtype=np.int64),
+            wall_seconds=self.wall_seconds,
+            **self.extra(),
+        )
+        self._since_save = 0
+
+    def run(
+        self,
+        stage: str,
+        n: int,
+        chunk: int = 1000,
+        on_chunk: Callable[[], None] | None = None,
+    ) -> None:
+        start = self.done.get(stage, 0)
+        if start >= n:
+            return
+        bar: Any = None
+        if self.progress:
+            from tqdm.auto import tqdm
+
+            prefix = self.progress if isinstance(self.progress, str) else ""
+            bar = tqdm(total=n, initial=start, desc=f"{prefix} {stage}".strip(), unit="step")
+        k = start
+        try:
+            while k < n:
+                m = min(chunk, n - k)
+                self.w.step(m)
+                k += m
+                self.steps_run += m
+                self._since_save += m
+                self.done[stage] = k
+                if on_chunk is not None:
+                    on_chunk()
+                if bar is not None:
+                    bar.update(m)
+                if self.every > 0 and self._since_save >= self.every:
+                    self.save()
+        finally:
+            if bar is not None:
+                bar.close()
+        self.save()

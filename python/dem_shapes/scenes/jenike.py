@@ -1,0 +1,483 @@
+"""Scene 7, Jenike direct shear (the study's §4.2, Figs. 16–25).
+
+A split cylindrical cell: a fixed base (cylinder closed at the bottom), a ring on top of it (an
+open cylinder that extends upwards as the filling mould) and a lid (a plane under a servo). The
+cell is filled from a jittered lattice (``_bulk``), the particles settle, those whose centre is
+above the top of the ring are struck off (parked), the lid is put on and held at σ_v by the
+servo (consolidation); then the ring moves along x at constant speed for a shear displacement D
+while the lid keeps σ_v. Packings: ``dense`` (μ_pp = 0 while filling, the study's value from
+consolidation on) and ``loose`` (μ_pp throughout).
+
+Measured: particles and mass in the sample, porosity from the lid height at D = 0 and at the end
+and its relative change, lid displacement and τ = −F_x(ring) / A against D, Φ_p and the residual
+strength (``analysis.shear``), each particle's cumulative rotation during shear
+(``analysis.rotation``, integrated sample to sample) and its distribution, and the lid load
+during consolidation (the servo check).
+
+Servo gains: the lid load includes the damping of every lid contact in parallel, so the
+proportional gain is divided by the expected number of lid contacts (A / d²):
+kp = ``servo_gain`` / (A / d²) (m/s)/N; ``servo_gain`` = 2 keeps kp × Σγ_n well below 1.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import materials
+from ..analysis import (
+    cumulative_rotation,
+    distribution,
+    porosity_from_lid,
+    relative_change_percent,
+    shear_strength,
+)
+from ..errors import InvalidParameterError
+from ..output import write_json
+from ..shapes import EDGE, study_shape
+from ..world import World
+from ._bulk import (
+    ParkingLot,
+    StageRunner,
+    lattice_fill,
+    load_state,
+    particle_volumes,
+    random_quaternions,
+    restore_particles,
+)
+from ._common import run_cases
+
+LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
+QUICK_LABELS = ["sphere"]
+PACKINGS = ["dense", "loose"]
+
+
+@dataclass(frozen=True)
+class JenikeConfig:
+    diameter: float = 60e-3
+    base_height: float = 15e-3
+    ring_height: float = 15e-3
+    normal_stress: float = 10e3
+    ring_speed: float = 2e-3
+    shear_displacement: float = 6e-3
+    fill_fraction: float = 0.65  # lattice sites = fill_fraction x cell volume / particle volume
+    settle_time: float = 0.4
+    consolidation_time: float = 0.2
+    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit)
+    edge: float = EDGE
+    friction_pp: float = materials.TABLE1.friction_pp
+    friction_pw: float = materials.TABLE1.friction_pw
+    servo_gain: float = 2.0
+    servo_v_max: float = 0.05
+    lattice_margin: float = 0.05
+    sample_every: int = 2500
+    seed: int = 1
+    checkpoint_every: int = 50_000
+    chunk: int = 500
+
+    @property
+    def area(self) -> float:
+        return math.pi * (self.diameter / 2) ** 2
+
+    @property
+    def cell_top(self) -> float:
+        return self.base_height + self.ring_height
+
+    def validate(self) -> None:
+        for name in (
+            "diameter",
+            "base_height",
+            "ring_height",
+            "normal_stress",
+            "ring_speed",
+            "shear_displacement",
+            "fill_fraction",
+            "servo_gain",
+            "servo_v_max",
+        ):
+            if not getattr(self, name) > 0:
+                raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
+        if self.sample_every < 1:
+            raise InvalidParameterError(f"sample_every = {self.sample_every}: must be >= 1")
+
+
+QUICK = JenikeConfig(
+    diameter=16e-3,
+    base_height=5e-3,
+    ring_height=5e-3,
+    ring_speed=20e-3,
+    shear_displacement=2e-3,
+    settle_time=0.12,
+    consolidation_time=0.08,
+    dt=0.0,
+    sample_every=200,
+    checkpoint_every=0,
+)
+
+
+@dataclass
+class JenikeCase:
+    label: str
+    packing: str
+    particles: int
+    mass: float
+    porosity_initial: float
+    porosity_final: float
+    porosity_change_percent: float
+    consolidation_time: NDArray[np.float64]
+    consolidation_load: NDArray[np.float64]  # lid force F_z from the wall loads, N
+    target_force: float
+    displacement: NDArray[np.float64]  # D, m
+    lid_displacement: NDArray[np.float64]  # lid z − lid z at D = 0, m (up: dilation)
+    tau: NDArray[np.float64]  # Pa, −(F_x ring + F_x lid) / A: the upper half's resistance
+    lid_load: NDArray[np.float64]  # N, during shear
+    peak_friction_angle_deg: float
+    tau_max: float
+    residual_tau: float
+    rotation: NDArray[np.float64]  # |θ_i| at the end, turns
+    rotation_heights: NDArray[np.float64]  # z of each particle at D = 0
+    wall_seconds: float
+    steps: int
+    dt: float
+
+
+def build(
+    label: str, cfg: JenikeConfig, ring_x: float = 0.0
+) -> tuple[World, dict[str, int], list[Any]]:
+    """The filled cell before settling (ring shifted by ``ring_x``): world, wall and material
+    ids, the shapes by id."""
+    cfg.validate()
+    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    mp, mw = materials.setup(w)
+    w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw)
+    if label.endswith(" adv"):
+        w.ms_rule = "advanced"
+    shape = study_shape(label, cfg.edge)
+    sid = w.add_shape(shape)
+    rb = shape.bounding_radius
+    r_cell = cfg.diameter / 2
+    n_target = int(cfg.fill_fraction * cfg.area * cfg.cell_top / shape.volume * 1.05)
+    rng = np.random.default_rng(cfg.seed)
+
+    def inside(p: NDArray[np.float64]) -> NDArray[np.bool_]:
+        return np.hypot(p[:, 0], p[:, 1]) <= r_cell - rb * (1 + cfg.lattice_margin)
+
+    top = cfg.cell_top
+    while True:
+        pos = lattice_fill(
+            (-r_cell, -r_cell, 0.0),
+            (r_cell, r_cell, top),
+            rb,
+            rng,
+            cfg.lattice_margin,
+            inside,
+            n_target,
+        )
+        if pos.shape[0] >= n_target:
+            break
+        top *= 1.3
+    w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
+    base = w.add_cylinder((0, 0, 0), (0, 0, 1), r_cell, cfg.base_height, mw, closed_bottom=True)
+    mould = max(top, cfg.cell_top) - cfg.base_height + 2 * rb
+    ring = w.add_cylinder((ring_x, 0, cfg.base_height), (0, 0, 1), r_cell, mould, mw)
+    if not cfg.dt:
+        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    return w, {"base": base, "ring": ring, "particle_material": mp, "wall_material": mw}, [shape]
+
+
+def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool]) -> JenikeCase:
+    """(label, packing, config, progress, checkpoint dir, resume) → one shear test."""
+    label, packing, cfg, progress, ckpt_dir, resume = args
+    if packing not in PACKINGS:
+        raise InvalidParameterError(f"packing = {packing!r}: must be one of {PACKINGS}")
+    t0 = time.perf_counter()
+    path = Path(ckpt_dir) / f"jenike_{_slug(label)}_{packing}.npz" if ckpt_dir is not None else None
+    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    ring_x = float(state["wall_ring_x"]) if state is not None else 0.0
+    w, ids, shapes = build(label, cfg, ring_x)
+    mp, mw, ring = ids["particle_material"], ids["wall_material"], ids["ring"]
+    e_pp = materials.TABLE1.restitution_pp
+    w.set_pair(mp, mp, e_pp, 0.0 if packing == "dense" else cfg.friction_pp)
+    rb = shapes[0].bounding_radius
+    lot = ParkingLot((-cfg.diameter / 2, -cfg.diameter / 2, -0.2), (cfg.diameter,) * 2, rb)
+    rec: dict[str, Any] = {
+        "parked": np.zeros(w.n_particles, dtype=bool),
+        "lid_z0": np.array(np.nan),
+        "lid_at_D0": np.array(np.nan),
+        "c_t": np.zeros(0),
+        "c_load": np.zeros(0),
+        "D": np.zeros(0),
+        "lid": np.zeros(0),
+        "fx": np.zeros(0),
+        "s_load": np.zeros(0),
+        "theta": np.zeros((0, 3)),
+        "omega_prev": np.zeros((0, 3)),
+        "t_prev": np.array(np.nan),
+        "z_at_D0": np.zeros(0),
+    }
+    walls: dict[str, int] = {}
+    if state is not None:
+        restore_particles(w, state)
+        for k in rec:
+            rec[k] = state[k]
+
+    def extra() -> dict[str, Any]:
+        lid_z = w.wall_positions[walls["lid"], 2] if "lid" in walls else np.nan
+        return rec | {"wall_ring_x": w.wall_positions[ring, 0], "wall_lid_z": lid_z}
+
+    runner = StageRunner(
+        w,
+        path,
+        cfg.checkpoint_every,
+        f"{label} {packing}" if progress else False,
+        extra=extra,
+        state=state,
+    )
+    build_seconds = time.perf_counter() - t0
+    n_settle = int(round(cfg.settle_time / w.dt))
+    n_cons = int(round(cfg.consolidation_time / w.dt))
+    n_shear = int(round(cfg.shear_displacement / cfg.ring_speed / w.dt))
+    runner.run("settle", n_settle, cfg.chunk)
+
+    # Strike off: park every particle whose centre is above the top of the ring (on a resume
+    # the parked ones are already in their slots: only lock them again).
+    if rec["parked"].any():
+        gone = np.flatnonzero(rec["parked"])
+        w.set_locks(gone, (True, True, True), rotation=True)
+        w.set_velocities(gone, np.zeros((gone.size, 3)))
+        w.set_angular_velocities(gone, np.zeros((gone.size, 3)))
+    else:
+        over = np.flatnonzero(w.positions[:, 2] > cfg.cell_top)
+        rec["parked"][over] = True
+        lot.park(w, over)
+    active = np.flatnonzero(~rec["parked"])
+    if not np.isfinite(rec["lid_z0"]):
+        rec["lid_z0"] = np.array(float(w.positions[active, 2].max() + rb * 1.05))
+    lid_start = float(rec["lid_z0"])
+    if state is not None and np.isfinite(state["wall_lid_z"]):
+        lid_start = float(state["wall_lid_z"])
+    lid = w.add_plane((0, 0, lid_start), (0, 0, -1), mw)
+    walls["lid"] = lid
+    target = cfg.normal_stress * cfg.area
+    kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
+    w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+    w.set_pair(mp, mp, e_pp, cfg.friction_pp)  # dense: friction on from consolidation
+
+    def sample_consolidation() -> None:
+        rec["c_t"] = np.append(rec["c_t"], runner.done.get("consolidate", 0) * w.dt)
+        rec["c_load"] = np.append(rec["c_load"], w.wall_forces[lid, 2])
+
+    runner.run("consolidate", n_cons, cfg.chunk, sample_consolidation)
+    if not np.isfinite(rec["lid_at_D0"]):
+        rec["lid_at_D0"] = np.array(float(w.wall_positions[lid, 2]))
+        rec["z_at_D0"] = w.positions[active, 2]
+    # The lid rides with the ring (in a Jenike cell it sits inside the ring and is driven with
+    # it through the bracket); its vertical motion is the servo's.
+    w.set_wall_motion(ring, velocity=(cfg.ring_speed, 0.0, 0.0))
+    w.set_wall_motion(lid, velocity=(cfg.ring_speed, 0.0, 0.0))
+    x0 = 0.0
+
+    def sample_shear() -> None:
+        t = w.wall_positions[ring, 0] / cfg.ring_speed  # survives a resume (w.time restarts)
+        om = w.angular_velocities[active]
+        if rec["theta"].shape[0] == 0:
+            rec["theta"] = np.zeros_like(om)
+        elif np.isfinite(rec["t_prev"]):
+            seg = cumulative_rotation(
+                np.array([float(rec["t_prev"]), t]), np.stack([rec["omega_prev"], om])
+            )
+            rec["theta"] = rec["theta"] + seg[-1]
+        rec["omega_prev"], rec["t_prev"] = om, np.array(t)
+        rec["D"] = np.append(rec["D"], w.wall_positions[ring, 0] - x0)
+        rec["lid"] = np.append(rec["lid"], w.wall_positions[lid, 2] - rec["lid_at_D0"])
+        rec["fx"] = np.append(rec["fx"], w.wall_forces[ring, 0] + w.wall_forces[lid, 0])
+        rec["s_load"] = np.append(rec["s_load"], w.wall_forces[lid, 2])
+
+    if rec["D"].size == 0:
+        sample_shear()
+    runner.run("shear", n_shear, cfg.sample_every, sample_shear)
+
+    vol = particle_volumes(w, shapes)[active]
+    lid0 = float(rec["lid_at_D0"])
+    phi0 = float(porosity_from_lid(vol, cfg.area, lid0))
+    phi1 = float(porosity_from_lid(vol, cfg.area, lid0 + float(rec["lid"][-1])))
+    tau = -rec["fx"] / cfg.area
+    st = shear_strength(rec["D"], tau, cfg.normal_stress)
+    return JenikeCase(
+        label=label,
+        packing=packing,
+        particles=int(active.size),
+        mass=float(w.masses[active].sum()),
+        porosity_initial=phi0,
+        porosity_final=phi1,
+        porosity_change_percent=relative_change_percent(phi0, phi1),
+        consolidation_time=rec["c_t"],
+        consolidation_load=rec["c_load"],
+        target_force=target,
+        displacement=rec["D"],
+        lid_displacement=rec["lid"],
+        tau=tau,
+        lid_load=rec["s_load"],
+        peak_friction_angle_deg=st.peak_friction_angle_deg,
+        tau_max=st.tau_max,
+        residual_tau=st.residual,
+        rotation=np.linalg.norm(rec["theta"], axis=1),
+        rotation_heights=rec["z_at_D0"],
+        wall_seconds=runner.wall_seconds + build_seconds,
+        steps=n_settle + n_cons + n_shear,
+        dt=w.dt,
+    )
+
+
+def _slug(label: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
+
+
+@dataclass
+class JenikeResult:
+    cases: dict[tuple[str, str], JenikeCase]
+    config: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float = 0.0
+
+    def table(self) -> str:
+        lines = [
+            f"{'shape':<10}{'packing':>8}{'N':>7}{'mass g':>9}{'phi0':>8}{'phi_end':>9}"
+            f"{'dphi %':>8}{'Phi_p °':>9}{'tau_res kPa':>12}{'wall s':>8}"
+        ]
+        for (lb, pk), c in self.cases.items():
+            lines.append(
+                f"{lb:<10}{pk:>8}{c.particles:>7d}{c.mass * 1e3:>9.2f}{c.porosity_initial:>8.4f}"
+                f"{c.porosity_final:>9.4f}{c.porosity_change_percent:>8.2f}"
+                f"{c.peak_friction_angle_deg:>9.2f}{c.residual_tau / 1e3:>12.2f}"
+                f"{c.wall_seconds:>8.1f}"
+            )
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(2, 3, figsize=(15, 8))
+        (a_phi, a_lid, a_tau), (a_phip, a_rot, a_cons) = ax
+        labels = list(dict.fromkeys(lb for lb, _ in self.cases))
+        for j, pk in enumerate(PACKINGS):
+            xs = [i + 0.2 * (j - 0.5) for i, lb in enumerate(labels) if (lb, pk) in self.cases]
+            cs = [self.cases[(lb, pk)] for lb in labels if (lb, pk) in self.cases]
+            if not cs:
+                continue
+            a_phi.bar(xs, [c.porosity_initial for c in cs], 0.2, label=f"{pk} D = 0")
+            a_phi.bar(
+                xs,
+                [c.porosity_final - c.porosity_initial for c in cs],
+                0.2,
+                bottom=[c.porosity_initial for c in cs],
+                alpha=0.5,
+            )
+            a_phip.plot(xs, [c.peak_friction_angle_deg for c in cs], "o", label=pk)
+        for (lb, pk), c in self.cases.items():
+            ls = "-" if pk == "dense" else "--"
+            a_lid.plot(c.displacement * 1e3, c.lid_displacement * 1e3, ls, label=f"{lb} {pk}")
+            a_tau.plot(c.displacement * 1e3, c.tau / 1e3, ls, label=f"{lb} {pk}")
+            v = np.sort(c.rotation)
+            a_rot.plot(v, np.arange(1, v.size + 1) / v.size, ls, label=f"{lb} {pk}")
+            a_cons.plot(c.consolidation_time, c.consolidation_load / c.target_force, ls)
+        a_phi.set_xticks(range(len(labels)), labels, fontsize=8)
+        a_phi.set_ylim(bottom=0.3)
+        a_phi.set_title("porosity at D = 0 (bars) and its change to the end")
+        a_phip.set_xticks(range(len(labels)), labels, fontsize=8)
+        a_phip.set_title("peak friction angle Φ_p (°)")
+        a_lid.set(xlabel="D (mm)", ylabel="lid displacement (mm)", title="dilation")
+        a_tau.set(xlabel="D (mm)", ylabel="τ (kPa)", title="shear stress")
+        a_rot.set(xlabel="|θ| (turns)", ylabel="cumulative share", title="cumulative rotation")
+        a_cons.set(xlabel="t (s)", ylabel="lid load / target", title="consolidation (servo)")
+        a_cons.set_ylim(0.9, 1.1)
+        for a in ax.ravel():
+            a.grid(alpha=0.3)
+        for a in (a_phi, a_lid, a_tau, a_rot, a_phip):
+            a.legend(fontsize=7)
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+        return fig
+
+    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        out = Path(out_dir)
+        results: dict[str, Any] = {}
+        for (lb, pk), c in self.cases.items():
+            dist = distribution(c.rotation, 30)
+            results.setdefault(lb, {})[pk] = {
+                "particles": c.particles,
+                "mass_kg": c.mass,
+                "porosity_initial": c.porosity_initial,
+                "porosity_final": c.porosity_final,
+                "porosity_change_percent": c.porosity_change_percent,
+                "peak_friction_angle_deg": c.peak_friction_angle_deg,
+                "tau_max_pa": c.tau_max,
+                "residual_tau_pa": c.residual_tau,
+                "shear_displacement_m": c.displacement,
+                "lid_displacement_m": c.lid_displacement,
+                "tau_pa": c.tau,
+                "lid_load_shear_n": c.lid_load,
+                "consolidation_time_s": c.consolidation_time,
+                "consolidation_lid_load_n": c.consolidation_load,
+                "target_force_n": c.target_force,
+                "rotation_turns": c.rotation,
+                "rotation_heights_m": c.rotation_heights,
+                "rotation_histogram_edges": dist.edges,
+                "rotation_histogram_share": dist.share,
+                "dt_s": c.dt,
+                "wall_seconds": c.wall_seconds,
+            }
+        timing = {
+            "wall_seconds": self.wall_seconds,
+            "cases": {f"{lb} {pk}": c.wall_seconds for (lb, pk), c in self.cases.items()},
+            "steps": {f"{lb} {pk}": c.steps for (lb, pk), c in self.cases.items()},
+            "particles": {f"{lb} {pk}": c.particles for (lb, pk), c in self.cases.items()},
+        }
+        j = write_json(out / "jenike.json", "jenike", results, self.config, timing)
+        p = out / "jenike.png"
+        self.plot(p)
+        return j, p
+
+
+def jenike(
+    labels: list[str] | None = None,
+    packings: list[str] | None = None,
+    quick: bool = False,
+    config: JenikeConfig | None = None,
+    processes: int | None = None,
+    progress: bool = True,
+    checkpoint_dir: str | Path | None = None,
+    resume: bool = False,
+    **overrides: Any,
+) -> JenikeResult:
+    """Shear tests for each shape and packing (independent cases on ``processes`` spawned
+    processes). Quick: spheres in a 16 mm cell, base and ring 5 mm, the ring at 20 mm/s for
+    D = 2 mm (the study's σ_v = 10 kPa), dt = min(1e-5 s, 0.9 x the stable limit)."""
+    labels = labels or (QUICK_LABELS if quick else LABELS)
+    packings = packings or PACKINGS
+    cfg = config or (QUICK if quick else JenikeConfig())
+    if overrides:
+        cfg = replace(cfg, **overrides)
+    t0 = time.perf_counter()
+    ck = None if checkpoint_dir is None else str(checkpoint_dir)
+    cases = [(lb, pk, cfg, False, ck, resume) for lb in labels for pk in packings]
+    if processes == 1 and progress:
+        cases = [(lb, pk, cfg, True, ck, resume) for lb, pk, *_ in cases]
+    res = run_cases(jenike_case, cases, processes, "jenike" if progress else False)
+    conf = asdict(cfg) | {"labels": labels, "packings": packings, "quick": quick}
+    conf["fill"] = (
+        "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top (parked)"
+    )
+    conf["tau"] = "-(F_x ring + F_x lid) / area; the lid moves with the ring"
+    conf["servo_kp"] = cfg.servo_gain / (cfg.area / cfg.edge**2)
+    return JenikeResult({(c.label, c.packing): c for c in res}, conf, time.perf_counter() - t0)

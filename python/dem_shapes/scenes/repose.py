@@ -1,0 +1,387 @@
+"""Scene 6, angle of repose (the study's §4.1, Figs. 12–14) and the cost study (Fig. 15).
+
+Particles fill a conical funnel (outlet closed by a plane) and a cylindrical fill column on top of
+it (the jittered lattice of ``_bulk``: overlap-free, random orientations, seeded), settle under
+gravity, then the outlet plane is switched off and they discharge onto a flat floor, forming a
+heap. Measured per shape: the residual mean translational and angular speeds at the end of
+settling, the heap profile (``analysis.heap``: 20 discs overlapping by 50 %) and its angle, and
+the wall-clock cost of the whole run relative to spheres (same run, same machine).
+
+Geometry defaults (scenes.md §6): funnel top inner radius 30 mm, outlet radius 6 mm, height
+60 mm, outlet 60 mm above the floor. The study's 6000 particles do not fit into the funnel as a
+lattice (spacing 2.1 r_b), so the fill column (radius = funnel top radius) extends above the
+funnel as far as needed; its height is reported in the config. The floor is an infinite plane;
+particles that rolled beyond ``floor_radius`` (100 mm) are counted and left out of the heap.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import materials
+from ..analysis import angle_of_repose, heap_profile
+from ..errors import InvalidParameterError
+from ..output import write_json
+from ..shapes import EDGE, study_shape
+from ..world import World
+from ._bulk import StageRunner, lattice_fill, load_state, random_quaternions, residual_speeds
+from ._bulk import restore_particles as _restore
+from ._common import run_cases
+
+LABELS = [
+    "sphere",
+    "SQ(N4)",
+    "SQ(N5)",
+    "SQ(N6)",
+    "SQ(N7)",
+    "SQ(N8)",
+    "MS(8)",
+    "MS(27)",
+    "MS(64)",
+]
+QUICK_LABELS = ["sphere", "MS(8)"]
+
+
+@dataclass(frozen=True)
+class ReposeConfig:
+    n_particles: int = 6000
+    funnel_top_radius: float = 30e-3
+    outlet_radius: float = 6e-3
+    funnel_height: float = 60e-3
+    outlet_height: float = 60e-3
+    floor_radius: float = 100e-3
+    settle_time: float = 1.0
+    discharge_time: float = 3.0
+    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit of the shape)
+    edge: float = EDGE
+    friction_pp: float = materials.TABLE1.friction_pp
+    friction_pw: float = materials.TABLE1.friction_pw
+    rolling: str = "none"  # "none", "cdt" or "epsd" (the study's SQ variant used rolling friction)
+    rolling_friction: float = 0.0
+    n_discs: int = 20
+    lattice_margin: float = 0.05
+    seed: int = 1
+    checkpoint_every: int = 50_000
+    chunk: int = 1000
+
+    def validate(self) -> None:
+        for name in ("funnel_top_radius", "outlet_radius", "funnel_height", "outlet_height"):
+            if getattr(self, name) <= 0:
+                raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
+        if self.outlet_radius >= self.funnel_top_radius:
+            raise InvalidParameterError(
+                f"outlet_radius = {self.outlet_radius}: must be < funnel_top_radius"
+            )
+        if self.n_particles < 10:
+            raise InvalidParameterError(f"n_particles = {self.n_particles}: must be >= 10")
+        if self.settle_time < 0 or self.discharge_time <= 0:
+            raise InvalidParameterError("settle_time must be >= 0 and discharge_time > 0")
+
+
+QUICK = ReposeConfig(
+    n_particles=300,
+    funnel_top_radius=16e-3,
+    outlet_radius=7e-3,
+    funnel_height=12e-3,
+    outlet_height=16e-3,
+    floor_radius=60e-3,
+    settle_time=0.12,
+    discharge_time=0.4,
+    dt=0.0,
+    n_discs=8,
+    checkpoint_every=0,
+)
+"""The quick variant: a heap of 300 particles is only ~4 d high, and discs thinner than about half
+a particle fall between its particle layers (their hulls shrink and the profile zig-zags), so it
+uses 8 discs instead of 20 (disc height ~H / 4.5)."""
+
+
+@dataclass
+class ReposeCase:
+    label: str
+    particles: int
+    residual_speed: float  # mean |v| at the end of settling, m/s
+    residual_angular_speed: float  # mean |omega| at the end of settling, rad/s
+    profile_r: NDArray[np.float64]
+    profile_z: NDArray[np.float64]
+    profile_used: NDArray[np.bool_]
+    angle_deg: float
+    on_heap: int
+    beyond_floor: int
+    in_funnel: int
+    fill_top: float
+    wall_seconds: float
+    steps: int
+
+    @property
+    def us_per_particle_step(self) -> float:
+        return self.wall_seconds / max(1, self.steps * self.particles) * 1e6
+
+
+def _funnel_radius(cfg: ReposeConfig, z: NDArray[np.float64]) -> NDArray[np.float64]:
+    t = np.clip((z - cfg.outlet_height) / cfg.funnel_height, 0.0, 1.0)
+    return cfg.outlet_radius + (cfg.funnel_top_radius - cfg.outlet_radius) * t
+
+
+def build(label: str, cfg: ReposeConfig) -> tuple[World, int, float]:
+    """The world with its particles in place (not run); returns (world, closure wall, fill top)."""
+    cfg.validate()
+    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    mp, mw = materials.setup(w)
+    w.set_effects(tangential="history", rolling=cfg.rolling)
+    w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp, cfg.rolling_friction)
+    w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw, cfg.rolling_friction)
+    if label.endswith(" adv"):
+        w.ms_rule = "advanced"
+    shape = study_shape(label, cfg.edge)
+    sid = w.add_shape(shape)
+    rb = shape.bounding_radius
+    cos_a = math.cos(math.atan2(cfg.funnel_top_radius - cfg.outlet_radius, cfg.funnel_height))
+    clearance = rb * (1 + cfg.lattice_margin) / cos_a
+
+    def inside(p: NDArray[np.float64]) -> NDArray[np.bool_]:
+        r = np.hypot(p[:, 0], p[:, 1])
+        return r <= _funnel_radius(cfg, p[:, 2]) - clearance
+
+    # Grow the column until it holds n_particles lattice sites.
+    rng = np.random.default_rng(cfg.seed)
+    r_top = cfg.funnel_top_radius
+    top = cfg.outlet_height + cfg.funnel_height
+    z_lo = cfg.outlet_height
+    while True:
+        probe = lattice_fill(
+            (-r_top, -r_top, z_lo),
+            (r_top, r_top, top),
+            rb,
+            np.random.default_rng(0),
+            cfg.lattice_margin,
+            inside,
+        )
+        if probe.shape[0] >= cfg.n_particles:
+            break
+        top += 0.25 * cfg.funnel_height
+    pos = lattice_fill(
+        (-r_top, -r_top, z_lo),
+        (r_top, r_top, top),
+        rb,
+        rng,
+        cfg.lattice_margin,
+        inside,
+        cfg.n_particles,
+    )
+    w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
+    fill_top = float(pos[:, 2].max() + rb)
+    w.add_plane((0, 0, 0), (0, 0, 1), mw)  # floor
+    w.add_cone(
+        (0, 0, cfg.outlet_height),
+        (0, 0, 1),
+        cfg.outlet_radius,
+        cfg.funnel_top_radius,
+        cfg.funnel_height,
+        mw,
+    )
+    column = fill_top - (cfg.outlet_height + cfg.funnel_height)
+    if column > 0:
+        w.add_cylinder(
+            (0, 0, cfg.outlet_height + cfg.funnel_height),
+            (0, 0, 1),
+            cfg.funnel_top_radius,
+            column + rb,
+            mw,
+        )
+    closure = w.add_plane((0, 0, cfg.outlet_height), (0, 0, 1), mw)
+    if not cfg.dt:
+        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    return w, closure, fill_top
+
+
+def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) -> ReposeCase:
+    """(label, config, progress, checkpoint dir or None, resume) → one shape's heap."""
+    label, cfg, progress, ckpt_dir, resume = args
+    t0 = time.perf_counter()
+    w, closure, fill_top = build(label, cfg)
+    path = Path(ckpt_dir) / f"repose_{_slug(label)}.npz" if ckpt_dir else None
+    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    speeds = np.array([np.nan, np.nan])
+    if state is not None:
+        _restore(w, state)
+        speeds = state["settle_speeds"]
+    build_seconds = time.perf_counter() - t0
+    runner = StageRunner(
+        w,
+        path,
+        cfg.checkpoint_every,
+        f"{label}" if progress else False,
+        extra=lambda: {"settle_speeds": speeds},
+        state=state,
+    )
+    n_settle = int(round(cfg.settle_time / w.dt))
+    n_dis = int(round(cfg.discharge_time / w.dt))
+    if not runner.finished("settle", n_settle) or not np.isfinite(speeds).all():
+        runner.run("settle", n_settle, cfg.chunk)
+        speeds[:] = residual_speeds(w)
+        runner.save()
+    w.set_wall_active(closure, False)
+    runner.run("discharge", n_dis, cfg.chunk)
+    pos = w.positions
+    r = np.hypot(pos[:, 0], pos[:, 1])
+    in_funnel = pos[:, 2] > cfg.outlet_height
+    beyond = (~in_funnel) & (r > cfg.floor_radius)
+    heap = (~in_funnel) & (~beyond)
+    prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
+    try:
+        fit = angle_of_repose(prof)
+        angle, used = fit.angle_deg, fit.used
+    except InvalidParameterError:  # too few particles reached the floor (a jammed outlet)
+        angle, used = float("nan"), np.zeros(cfg.n_discs, dtype=bool)
+    wall = runner.wall_seconds + build_seconds
+    return ReposeCase(
+        label=label,
+        particles=w.n_particles,
+        residual_speed=float(speeds[0]),
+        residual_angular_speed=float(speeds[1]),
+        profile_r=prof.r,
+        profile_z=prof.z,
+        profile_used=used,
+        angle_deg=angle,
+        on_heap=int(heap.sum()),
+        beyond_floor=int(beyond.sum()),
+        in_funnel=int(in_funnel.sum()),
+        fill_top=fill_top,
+        wall_seconds=wall,
+        steps=n_settle + n_dis,
+    )
+
+
+def _slug(label: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
+
+
+@dataclass
+class ReposeResult:
+    cases: dict[str, ReposeCase]
+    config: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float = 0.0
+
+    def relative_cost(self) -> dict[str, float]:
+        base = self.cases.get("sphere")
+        if base is None:
+            return {}
+        return {k: c.wall_seconds / base.wall_seconds for k, c in self.cases.items()}
+
+    def table(self) -> str:
+        rel = self.relative_cost()
+        lines = [
+            f"{'shape':<10}{'angle °':>9}{'heap':>7}{'lost':>6}{'<|v|> m/s':>12}"
+            f"{'<|w|> rad/s':>13}{'wall s':>9}{'x sphere':>10}"
+        ]
+        for k, c in self.cases.items():
+            lines.append(
+                f"{k:<10}{c.angle_deg:>9.2f}{c.on_heap:>7d}{c.beyond_floor:>6d}"
+                f"{c.residual_speed:>12.2e}{c.residual_angular_speed:>13.2e}"
+                f"{c.wall_seconds:>9.1f}{rel.get(k, float('nan')):>10.2f}"
+            )
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
+        for k, c in self.cases.items():
+            ok = c.profile_r > 0
+            a1.plot(c.profile_r[ok] * 1e3, c.profile_z[ok] * 1e3, "o-", ms=3, label=k)
+        a1.set_xlabel("r (mm)")
+        a1.set_ylabel("z (mm)")
+        a1.set_title("heap profiles")
+        a1.legend(fontsize=7)
+        labels = list(self.cases)
+        a2.plot(range(len(labels)), [self.cases[k].angle_deg for k in labels], "o")
+        a2.set_xticks(range(len(labels)), labels, rotation=45, fontsize=8)
+        a2.set_ylabel("angle of repose (°)")
+        a2.set_title("angle against shape")
+        rel = self.relative_cost()
+        a3.bar(range(len(rel)), list(rel.values()))
+        a3.set_xticks(range(len(rel)), list(rel), rotation=45, fontsize=8)
+        a3.set_ylabel("wall time / sphere wall time")
+        a3.set_title("cost against shape (Fig. 15)")
+        for a in (a1, a2, a3):
+            a.grid(alpha=0.3)
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+        return fig
+
+    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        out = Path(out_dir)
+        rel = self.relative_cost()
+        results = {
+            k: {
+                "repose_angle_deg": c.angle_deg,
+                "profile_r_m": c.profile_r,
+                "profile_z_m": c.profile_z,
+                "profile_used_in_fit": c.profile_used,
+                "residual_mean_speed_m_s": c.residual_speed,
+                "residual_mean_angular_speed_rad_s": c.residual_angular_speed,
+                "particles": c.particles,
+                "particles_on_heap": c.on_heap,
+                "particles_beyond_floor": c.beyond_floor,
+                "particles_left_in_funnel": c.in_funnel,
+                "fill_top_m": c.fill_top,
+                "wall_seconds": c.wall_seconds,
+                "us_per_particle_step": c.us_per_particle_step,
+                "cost_relative_to_sphere": rel.get(k),
+            }
+            for k, c in self.cases.items()
+        }
+        timing = {
+            "wall_seconds": self.wall_seconds,
+            "steps": {k: c.steps for k, c in self.cases.items()},
+            "particles": {k: c.particles for k, c in self.cases.items()},
+        }
+        j = write_json(out / "repose.json", "repose", results, self.config, timing)
+        p = out / "repose.png"
+        self.plot(p)
+        return j, p
+
+
+def repose(
+    labels: list[str] | None = None,
+    quick: bool = False,
+    config: ReposeConfig | None = None,
+    processes: int | None = 1,
+    progress: bool = True,
+    checkpoint_dir: str | Path | None = None,
+    resume: bool = False,
+    **overrides: Any,
+) -> ReposeResult:
+    """Heap and cost for each shape. ``config`` (or ``overrides`` of its fields) sets the
+    geometry; quick: 300 particles in a funnel of top radius 16 mm, outlet radius 7 mm, height
+    12 mm, outlet 16 mm above the floor, 8 discs, dt = min(1e-5 s, 0.9 x the stable limit of the
+    shape: 20 % of the Rayleigh time, ~1.4e-5 s for the study's 1 mm spheres, 7e-6 s for MS(8)'s
+    sub-spheres), 0.12 s settling and 0.4 s discharge. The cost is each case's wall time
+    over the sphere case's; ``processes = 1`` (default) runs the cases one after another so the
+    timings do not share the cores. Checkpoints go to ``checkpoint_dir`` (full variant default
+    every 50 000 steps); ``resume`` restarts each shape from its last one."""
+    labels = labels or (QUICK_LABELS if quick else LABELS)
+    cfg = config or (QUICK if quick else ReposeConfig())
+    if overrides:
+        cfg = replace(cfg, **overrides)
+    t0 = time.perf_counter()
+    ck = None if checkpoint_dir is None else str(checkpoint_dir)
+    prog: bool | str = bool(progress) and (processes == 1)
+    res = run_cases(repose_case, [(lb, cfg, prog, ck, resume) for lb in labels], processes)
+    conf = asdict(cfg) | {"labels": labels, "quick": quick, "processes": processes}
+    conf["fill"] = "jittered lattice in funnel + fill column (scenes/_bulk.py), random orientations"
+    conf["floor"] = "infinite plane at z = 0; particles beyond floor_radius left out of the heap"
+    return ReposeResult({c.label: c for c in res}, conf, time.perf_counter() - t0)

@@ -1,0 +1,480 @@
+"""Scene 8, flat-bottom silo (the study's §4.3, Figs. 26–28).
+
+A box W × L × H (default 100 × 10 × 200 mm = 50d × 5d × 100d) with a slot orifice of width D0
+(default 20 mm = 10d) over the full depth, centred in the floor and closed while filling.
+Particles fill from a jittered lattice (``_bulk``) above the box, settle, those above
+``truncate_height`` (0.2 m) are struck off (parked) so every shape starts with the same bulk
+volume, then the orifice opens.
+
+Walls: plane walls at x = 0, W and at y = 0, L; the floor is a triangle mesh: while filling one
+rectangle over the whole floor, switched off at the opening while the slotted floor (two
+rectangles) is switched on. TODO(periodic): the study is periodic in y; until the engine's
+periodic boundaries land the y faces are frictional planes (``periodic_y=False`` in the config),
+which adds wall friction and slows the flow of this 5d-deep slice.
+
+Discharge: there is no particle removal yet. Every ``sample_every`` steps the particles whose
+centre is more than ``catch_depth`` below the floor are logged (exit time, mass) and parked
+(``_bulk.ParkingLot``, far below). One that left through the floor outside the slot would be
+counted as ``leaked`` (a wall failure; zero in a correct run). Mass balance: mass above the floor
+(from the positions) + discharged mass = initial mass.
+
+Measured: the cumulative discharged mass M(t), the steady flow rate (slope between 20 % and 80 %
+discharged, ``analysis.discharge``), Beverloo's slot form W = C ρ_b sqrt(g) L (D0 − k d)^(3/2):
+with one orifice width k d is fitted for the given C (``beverloo_C``, default 1.03, an assumed
+value, not the study's), with several widths C and k d are both fitted. Snapshots (positions,
+velocities) at 10, 30 and 60 % discharged. ρ_b = bed mass / (W L truncate_height).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import materials
+from ..analysis import beverloo_fit, cumulative_discharge, steady_flow_rate
+from ..errors import InvalidParameterError
+from ..output import write_json
+from ..shapes import EDGE, study_shape
+from ..world import World
+from ._bulk import ParkingLot, StageRunner, lattice_fill, load_state, random_quaternions
+from ._bulk import restore_particles as _restore
+from ._common import run_cases
+
+LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
+QUICK_LABELS = ["sphere"]
+SNAPSHOT_FRACTIONS = (0.1, 0.3, 0.6)
+MS8_DENSITY = 6279.0  # the study raised MS(8)'s density so its particle mass matches MS(27)
+
+
+@dataclass(frozen=True)
+class SiloConfig:
+    width: float = 100e-3
+    depth: float = 10e-3
+    orifice_width: float = 20e-3
+    n_particles: int = 21_000
+    truncate_height: float = 0.2
+    periodic_y: bool = False  # TODO(periodic): switch on when the engine has periodic boundaries
+    settle_time: float = 1.0
+    after_truncation_time: float = 0.1
+    max_discharge_time: float = 5.0
+    stop_fraction: float = 0.95  # stop once this share of the bed has left
+    catch_depth: float = 2 * EDGE
+    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit)
+    edge: float = EDGE
+    friction_pp: float = materials.TABLE1.friction_pp
+    friction_pw: float = materials.TABLE1.friction_pw
+    ms8_density: float = MS8_DENSITY
+    beverloo_C: float = 1.03
+    lattice_margin: float = 0.05
+    sample_every: int = 500
+    seed: int = 1
+    checkpoint_every: int = 50_000
+
+    def validate(self) -> None:
+        for name in ("width", "depth", "orifice_width", "truncate_height", "catch_depth"):
+            if not getattr(self, name) > 0:
+                raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
+        if self.orifice_width >= self.width:
+            raise InvalidParameterError(
+                f"orifice_width = {self.orifice_width}: must be < width = {self.width}"
+            )
+        if self.periodic_y:
+            raise InvalidParameterError(
+                "periodic_y = True: periodic boundaries are not in the engine yet"
+            )
+        if not 0 < self.stop_fraction <= 1:
+            raise InvalidParameterError(f"stop_fraction = {self.stop_fraction}: must be in (0, 1]")
+
+
+QUICK = SiloConfig(
+    width=20e-3,
+    depth=4e-3,
+    orifice_width=8e-3,
+    n_particles=420,
+    truncate_height=36e-3,
+    settle_time=0.12,
+    after_truncation_time=0.03,
+    max_discharge_time=1.0,
+    stop_fraction=0.9,
+    dt=0.0,
+    sample_every=200,
+    checkpoint_every=0,
+)
+
+
+@dataclass
+class SiloCase:
+    label: str
+    particles: int  # in the bed at the opening
+    initial_mass: float
+    bulk_density: float
+    times: NDArray[np.float64]  # since the opening
+    discharged_mass: NDArray[np.float64]
+    mass_in_bed: NDArray[np.float64]  # from the positions at each sample
+    leaked: int
+    flow_rate: float
+    flow_linearity: float
+    flow_window: tuple[float, float]
+    snapshots: dict[float, dict[str, NDArray[np.float64]]]
+    orifice_width: float
+    wall_seconds: float
+    steps: int
+    dt: float
+
+
+def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
+    v = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
+    return v, [[0, 1, 2], [0, 2, 3]]
+
+
+def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
+    """The filled box before settling: world, wall ids, the shape's bounding radius."""
+    cfg.validate()
+    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    rho = cfg.ms8_density if label.removesuffix(" adv") == "MS(8)" else None
+    mp, mw = materials.setup(w, density=rho)
+    w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
+    w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw)
+    if label.endswith(" adv"):
+        w.ms_rule = "advanced"
+    shape = study_shape(label, cfg.edge)
+    sid = w.add_shape(shape)
+    rb = shape.bounding_radius
+    rng = np.random.default_rng(cfg.seed)
+    top = cfg.truncate_height
+    while True:
+        pos = lattice_fill(
+            (0, 0, 0),
+            (cfg.width, cfg.depth, top),
+            rb,
+            rng,
+            cfg.lattice_margin,
+            n_max=cfg.n_particles,
+        )
+        if pos.shape[0] >= cfg.n_particles:
+            break
+        top *= 1.3
+    w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
+    ids = {"particle_material": mp}
+    ids["x0"] = w.add_plane((0, 0, 0), (1, 0, 0), mw)
+    ids["x1"] = w.add_plane((cfg.width, 0, 0), (-1, 0, 0), mw)
+    ids["y0"] = w.add_plane((0, 0, 0), (0, 1, 0), mw)
+    ids["y1"] = w.add_plane((0, cfg.depth, 0), (0, -1, 0), mw)
+    ext = 2 * rb  # the floor reaches beyond the side planes so no particle sees its edge
+    v, t = _rect(-ext, cfg.width + ext, -ext, cfg.depth + ext)
+    ids["closed_floor"] = w.add_mesh(v, t, mw)
+    a = 0.5 * (cfg.width - cfg.orifice_width)
+    b = 0.5 * (cfg.width + cfg.orifice_width)
+    v1, t1 = _rect(-ext, a, -ext, cfg.depth + ext)
+    v2, t2 = _rect(b, cfg.width + ext, -ext, cfg.depth + ext)
+    ids["slotted_floor"] = w.add_mesh(
+        np.vstack([v1, v2]), np.vstack([np.array(t1), np.array(t2) + 4]), mw
+    )
+    w.set_wall_active(ids["slotted_floor"], False)
+    if not cfg.dt:
+        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    return w, ids, rb
+
+
+def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> SiloCase:
+    """(label, config, progress, checkpoint dir, resume) → one discharge."""
+    label, cfg, progress, ckpt_dir, resume = args
+    t0 = time.perf_counter()
+    w, ids, rb = build(label, cfg)
+    n = w.n_particles
+    lot = ParkingLot((1.1 * rb, 1.1 * rb, -0.3), (cfg.width - 2.2 * rb, cfg.depth - 2.2 * rb), rb)
+    path = Path(ckpt_dir) / f"silo_{_slug(label)}.npz" if ckpt_dir is not None else None
+    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    rec: dict[str, Any] = {
+        "parked": np.zeros(n, dtype=bool),
+        "exit_time": np.full(n, np.inf),
+        "leaked": np.zeros(n, dtype=bool),
+        "times": np.zeros(0),
+        "bed_mass": np.zeros(0),
+        "t_open": np.array(0.0),
+        "lot_used": np.array(0),
+    }
+    if state is not None:
+        _restore(w, state)
+        for k in rec:
+            rec[k] = state[k]
+        lot.used = int(rec["lot_used"])
+        gone = np.flatnonzero(rec["parked"])
+        if gone.size:
+            w.set_locks(gone, (True, True, True), rotation=True)
+    runner = StageRunner(
+        w,
+        path,
+        cfg.checkpoint_every,
+        label if progress else False,
+        extra=lambda: rec | {"lot_used": np.array(lot.used)},
+        state=state,
+    )
+    build_seconds = time.perf_counter() - t0
+    runner.run("settle", int(round(cfg.settle_time / w.dt)), 1000)
+    if not runner.finished("truncate", 1):
+        over = np.flatnonzero((w.positions[:, 2] > cfg.truncate_height) & ~rec["parked"])
+        rec["parked"][over] = True
+        lot.park(w, over)
+        runner.done["truncate"] = 1
+    runner.run("after_truncation", int(round(cfg.after_truncation_time / w.dt)), 1000)
+    bed = np.flatnonzero(~rec["parked"])
+    masses = w.masses
+    m0 = float(masses[bed].sum())
+    rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
+    in_bed0 = np.zeros(n, dtype=bool)
+    in_bed0[bed] = True
+    w.set_wall_active(ids["closed_floor"], False)
+    w.set_wall_active(ids["slotted_floor"], True)
+    a = 0.5 * (cfg.width - cfg.orifice_width) - rb
+    b = 0.5 * (cfg.width + cfg.orifice_width) + rb
+    snaps: dict[float, dict[str, NDArray[np.float64]]] = {}
+    dis_steps = runner.done.get("discharge", 0)
+
+    def catch() -> None:
+        nonlocal dis_steps
+        dis_steps = runner.done.get("discharge", 0)
+        t = dis_steps * w.dt
+        p = w.positions
+        below = np.flatnonzero((p[:, 2] < -cfg.catch_depth) & in_bed0 & ~rec["parked"])
+        through = (p[below, 0] >= a) & (p[below, 0] <= b)
+        rec["exit_time"][below[through]] = t
+        rec["leaked"][below[~through]] = True
+        rec["parked"][below] = True
+        lot.park(w, below)
+        above = in_bed0 & ~rec["parked"]
+        rec["times"] = np.append(rec["times"], t)
+        # Independent of the exit log: the bed's particles still inside the box (walls and
+        # floor to the catch plane), from their positions.
+        box = (
+            (p[:, 0] >= 0)
+            & (p[:, 0] <= cfg.width)
+            & (p[:, 1] >= 0)
+            & (p[:, 1] <= cfg.depth)
+            & (p[:, 2] >= -cfg.catch_depth)
+        )
+        rec["bed_mass"] = np.append(rec["bed_mass"], masses[above & box].sum())
+        gone = float(masses[np.isfinite(rec["exit_time"])].sum()) / m0
+        for f in SNAPSHOT_FRACTIONS:
+            if f not in snaps and gone >= f:
+                snaps[f] = {
+                    "time": np.array(t),
+                    "positions": p[above],
+                    "velocities": w.velocities[above],
+                }
+
+    if rec["times"].size == 0:
+        catch()
+    n_max = int(round(cfg.max_discharge_time / w.dt))
+    while runner.done.get("discharge", 0) < n_max:
+        goal = min(n_max, runner.done.get("discharge", 0) + 20 * cfg.sample_every)
+        runner.run("discharge", goal, cfg.sample_every, catch)
+        if float(masses[np.isfinite(rec["exit_time"])].sum()) >= cfg.stop_fraction * m0:
+            break
+    times = rec["times"]
+    dm = cumulative_discharge(times, rec["exit_time"], masses)
+    try:
+        fr = steady_flow_rate(times, dm)
+        rate, lin, win = fr.rate, fr.linearity, (fr.t_start, fr.t_end)
+    except InvalidParameterError:  # too little discharged (a jammed orifice)
+        rate, lin, win = float("nan"), float("nan"), (float("nan"), float("nan"))
+    return SiloCase(
+        label=label,
+        particles=int(bed.size),
+        initial_mass=m0,
+        bulk_density=rho_b,
+        times=times,
+        discharged_mass=dm,
+        mass_in_bed=rec["bed_mass"],
+        leaked=int(rec["leaked"].sum()),
+        flow_rate=rate,
+        flow_linearity=lin,
+        flow_window=win,
+        snapshots=snaps,
+        orifice_width=cfg.orifice_width,
+        wall_seconds=runner.wall_seconds + build_seconds,
+        steps=runner.steps_run,
+        dt=w.dt,
+    )
+
+
+def _slug(label: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
+
+
+@dataclass
+class SiloResult:
+    cases: dict[str, list[SiloCase]]  # per shape, one case per orifice width
+    config: dict[str, Any] = field(default_factory=dict)
+    wall_seconds: float = 0.0
+    beverloo: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def table(self) -> str:
+        lines = [
+            f"{'shape':<10}{'D0 mm':>7}{'N':>7}{'M0 g':>8}{'rho_b':>8}{'W g/s':>9}"
+            f"{'lin %':>7}{'k d mm':>8}{'leaked':>7}{'wall s':>8}"
+        ]
+        for lb, cs in self.cases.items():
+            kd = self.beverloo.get(lb, {}).get("kd_m", float("nan"))
+            for c in cs:
+                lines.append(
+                    f"{lb:<10}{c.orifice_width * 1e3:>7.1f}{c.particles:>7d}"
+                    f"{c.initial_mass * 1e3:>8.2f}{c.bulk_density:>8.0f}{c.flow_rate * 1e3:>9.3f}"
+                    f"{c.flow_linearity * 100:>7.2f}{kd * 1e3:>8.2f}{c.leaked:>7d}"
+                    f"{c.wall_seconds:>8.1f}"
+                )
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        first = [cs[0] for cs in self.cases.values()]
+        fig = plt.figure(figsize=(14, 8))
+        a1 = fig.add_subplot(2, 2, 1)
+        for lb, cs in self.cases.items():
+            for c in cs:
+                a1.plot(
+                    c.times,
+                    c.discharged_mass * 1e3,
+                    label=f"{lb} D0 = {c.orifice_width * 1e3:g} mm",
+                )
+        a1.set(xlabel="t since opening (s)", ylabel="discharged mass (g)", title="discharge")
+        a1.legend(fontsize=7)
+        a1.grid(alpha=0.3)
+        a2 = fig.add_subplot(2, 2, 2)
+        a2.bar(range(len(first)), [c.flow_rate * 1e3 for c in first])
+        a2.set_xticks(range(len(first)), [c.label for c in first], fontsize=8)
+        a2.set(ylabel="mass flow rate (g/s)", title="steady flow rate (20–80 %)")
+        a2.grid(alpha=0.3)
+        c0 = first[0]
+        for k, f in enumerate(SNAPSHOT_FRACTIONS):
+            a = fig.add_subplot(2, 3, 4 + k)
+            sn = c0.snapshots.get(f)
+            if sn is not None:
+                p = sn["positions"]
+                a.scatter(
+                    p[:, 0] * 1e3, p[:, 2] * 1e3, s=2, c=np.linalg.norm(sn["velocities"], axis=1)
+                )
+                a.set_title(f"{c0.label}: {f:.0%} discharged, t = {float(sn['time']):.2f} s")
+            a.set(xlabel="x (mm)", ylabel="z (mm)", aspect="equal")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+        return fig
+
+    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        out = Path(out_dir)
+        results: dict[str, Any] = {}
+        for lb, cs in self.cases.items():
+            results[lb] = {
+                "beverloo": self.beverloo.get(lb),
+                "orifices": [
+                    {
+                        "orifice_width_m": c.orifice_width,
+                        "particles": c.particles,
+                        "initial_mass_kg": c.initial_mass,
+                        "bulk_density_kg_m3": c.bulk_density,
+                        "flow_rate_kg_s": c.flow_rate,
+                        "flow_linearity": c.flow_linearity,
+                        "flow_window_s": c.flow_window,
+                        "leaked_particles": c.leaked,
+                        "times_s": c.times,
+                        "discharged_mass_kg": c.discharged_mass,
+                        "mass_in_box_kg": c.mass_in_bed,
+                        "snapshots": {
+                            f"{f:.0%}": {k: v for k, v in sn.items()}
+                            for f, sn in c.snapshots.items()
+                        },
+                        "dt_s": c.dt,
+                        "wall_seconds": c.wall_seconds,
+                    }
+                    for c in cs
+                ],
+            }
+        timing = {
+            "wall_seconds": self.wall_seconds,
+            "steps": {lb: [c.steps for c in cs] for lb, cs in self.cases.items()},
+            "particles": {lb: [c.particles for c in cs] for lb, cs in self.cases.items()},
+        }
+        j = write_json(out / "silo.json", "silo", results, self.config, timing)
+        p = out / "silo.png"
+        self.plot(p)
+        return j, p
+
+
+def silo(
+    labels: list[str] | None = None,
+    quick: bool = False,
+    orifice_widths: list[float] | None = None,
+    config: SiloConfig | None = None,
+    processes: int | None = None,
+    progress: bool = True,
+    checkpoint_dir: str | Path | None = None,
+    resume: bool = False,
+    **overrides: Any,
+) -> SiloResult:
+    """Discharge for each shape and orifice width (independent cases on spawned processes).
+    Beverloo (slot form, L = depth): with one width, k d for C = ``beverloo_C``; with several,
+    C and k d. Quick: spheres, box 20 × 4 mm, slot 8 mm, 420 filled, truncated at 36 mm."""
+    labels = labels or (QUICK_LABELS if quick else LABELS)
+    cfg = config or (QUICK if quick else SiloConfig())
+    if overrides:
+        cfg = replace(cfg, **overrides)
+    widths = orifice_widths or [cfg.orifice_width]
+    t0 = time.perf_counter()
+    ck = None if checkpoint_dir is None else str(checkpoint_dir)
+    one = processes == 1 and progress
+    cases = [(lb, replace(cfg, orifice_width=d), one, ck, resume) for lb in labels for d in widths]
+    if len(widths) > 1 and ck is not None:
+        cases = [
+            (lb, c, pr, str(Path(ck) / f"D0_{c.orifice_width * 1e3:g}mm"), rs)
+            for lb, c, pr, _, rs in cases
+        ]
+    res = run_cases(silo_case, cases, processes, "silo" if progress else False)
+    by: dict[str, list[SiloCase]] = {}
+    for c in res:
+        by.setdefault(c.label, []).append(c)
+    bev: dict[str, dict[str, Any]] = {}
+    for lb, cs in by.items():
+        ok = [c for c in cs if np.isfinite(c.flow_rate) and c.flow_rate > 0]
+        if not ok:
+            continue
+        d0 = np.array([c.orifice_width for c in ok])
+        rate = np.array([c.flow_rate for c in ok])
+        rho = float(np.mean([c.bulk_density for c in ok]))
+        several = np.unique(d0).size >= 2
+        try:
+            fit = beverloo_fit(
+                d0,
+                rate,
+                rho,
+                form="slot",
+                length=cfg.depth,
+                C=None if several else cfg.beverloo_C,
+                particle_size=cfg.edge,
+            )
+        except InvalidParameterError as e:
+            bev[lb] = {"error": str(e)}
+            continue
+        bev[lb] = {
+            "form": "slot: W = C rho_b sqrt(g) L (D0 - k d)^(3/2), L = depth",
+            "C": fit.C,
+            "C_fitted": fit.fitted_C,
+            "kd_m": fit.kd,
+            "k": fit.k,
+            "rms_relative_residual": fit.rms_relative_residual,
+        }
+    conf = asdict(cfg) | {"labels": labels, "orifice_widths": widths, "quick": quick}
+    conf["fill"] = "jittered lattice (scenes/_bulk.py), settled, truncated (parked)"
+    conf["y_boundaries"] = "plane walls at y = 0 and y = depth (periodic_y = False; TODO)"
+    conf["discharge"] = "particles below the floor by catch_depth are logged and parked"
+    return SiloResult(by, conf, time.perf_counter() - t0, bev)
