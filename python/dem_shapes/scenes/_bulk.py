@@ -129,16 +129,16 @@ def save_state(path: Path, w: World, **extra: Any) -> Path:
     atomically (a crash mid-write leaves the previous checkpoint)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp.npz")
-    np.savez(
-        tmp,
-        positions=w.positions,
-        quaternions=w.quaternions,
-        velocities=w.velocities,
-        angular_velocities=w.angular_velocities,
-        world_time=w.time,
-        world_steps=w.steps,
-        **{k: np.asarray(v) for k, v in extra.items()},
-    )
+    arrays: dict[str, Any] = {
+        "positions": w.positions,
+        "quaternions": w.quaternions,
+        "velocities": w.velocities,
+        "angular_velocities": w.angular_velocities,
+        "world_time": np.array(w.time),
+        "world_steps": np.array(w.steps),
+    }
+    arrays.update({k: np.asarray(v) for k, v in extra.items()})
+    np.savez(tmp, allow_pickle=False, **arrays)
     tmp.replace(path)
     return path
 

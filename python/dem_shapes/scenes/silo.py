@@ -338,7 +338,8 @@ class SiloResult:
 
         first = [cs[0] for cs in self.cases.values()]
         fig = plt.figure(figsize=(14, 8))
-        a1 = fig.add_subplot(2, 2, 1)
+        gs = fig.add_gridspec(2, 6)
+        a1 = fig.add_subplot(gs[0, :3])
         for lb, cs in self.cases.items():
             for c in cs:
                 a1.plot(
@@ -349,14 +350,14 @@ class SiloResult:
         a1.set(xlabel="t since opening (s)", ylabel="discharged mass (g)", title="discharge")
         a1.legend(fontsize=7)
         a1.grid(alpha=0.3)
-        a2 = fig.add_subplot(2, 2, 2)
+        a2 = fig.add_subplot(gs[0, 3:])
         a2.bar(range(len(first)), [c.flow_rate * 1e3 for c in first])
         a2.set_xticks(range(len(first)), [c.label for c in first], fontsize=8)
         a2.set(ylabel="mass flow rate (g/s)", title="steady flow rate (20–80 %)")
         a2.grid(alpha=0.3)
         c0 = first[0]
         for k, f in enumerate(SNAPSHOT_FRACTIONS):
-            a = fig.add_subplot(2, 3, 4 + k)
+            a = fig.add_subplot(gs[1, 2 * k : 2 * k + 2])
             sn = c0.snapshots.get(f)
             if sn is not None:
                 p = sn["positions"]

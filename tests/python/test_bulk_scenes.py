@@ -1,0 +1,146 @@
+"""The bulk scenes' quick variants (scenes 6–8) and their shared machinery."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import dem_shapes as ds
+from dem_shapes import materials
+from dem_shapes.scenes import _bulk
+from dem_shapes.scenes.jenike import QUICK as JQ
+from dem_shapes.scenes.jenike import JenikeResult, jenike_case
+from dem_shapes.scenes.repose import repose
+from dem_shapes.scenes.silo import silo
+
+
+def test_lattice_fill_is_overlap_free_and_inside():
+    rng = np.random.default_rng(3)
+    rb = 1.7e-3
+
+    def inside(p):
+        return np.hypot(p[:, 0], p[:, 1]) <= 20e-3 - rb * 1.05
+
+    pos = _bulk.lattice_fill((-20e-3, -20e-3, 0), (20e-3, 20e-3, 30e-3), rb, rng, 0.05, inside)
+    assert pos.shape[0] > 100
+    from scipy.spatial.distance import pdist
+
+    assert pdist(pos).min() >= 2 * rb
+    assert np.hypot(pos[:, 0], pos[:, 1]).max() <= 20e-3 - rb
+    assert pos[:, 2].min() >= rb and pos[:, 2].max() <= 30e-3 - rb
+
+
+def test_parking_and_resume_reproduce_an_uninterrupted_run(tmp_path):
+    """A free fall (no contacts, so nothing the checkpoint leaves out) interrupted by a
+    checkpoint and resumed on a rebuilt world ends where the uninterrupted run ends."""
+
+    def build():
+        w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
+        mp, _ = materials.setup(w)
+        s = w.add_shape(ds.Sphere(1e-3))
+        w.add_particles(s, mp, [[0, 0, 1.0], [0.01, 0, 1.0]], velocities=[[0.1, 0, 0]] * 2)
+        return w
+
+    ref = build()
+    _bulk.StageRunner(ref).run("fall", 3000, 500)
+    lot = _bulk.ParkingLot((0.5, 0, 0), (0.1, 0.1), 1e-3)
+    w = build()
+    path = tmp_path / "ck.npz"
+    _bulk.StageRunner(w, path, every=1000).run("fall", 1000, 500)  # "crash" after 1000
+    w2 = build()
+    state = _bulk.load_state(path)
+    _bulk.restore_particles(w2, state)
+    r2 = _bulk.StageRunner(w2, path, state=state)
+    assert r2.finished("fall", 1000) and not r2.finished("fall", 3000)
+    r2.run("fall", 3000, 500)
+    assert r2.steps_run == 2000
+    np.testing.assert_allclose(w2.positions, ref.positions, rtol=0, atol=1e-12)
+    lot.park(w2, np.array([1]))
+    p = w2.positions[1].copy()
+    w2.step(100)
+    np.testing.assert_array_equal(w2.positions[1], p)  # parked: locked and at rest
+
+
+@pytest.fixture(scope="module")
+def heap():
+    # Spheres without rolling resistance roll flat on the smooth floor (the heap has no angle);
+    # rolling friction (EPSD, 0.3) gives them a heap, at the cost of a sphere run.
+    return repose(
+        labels=["sphere"], quick=True, progress=False, rolling="epsd", rolling_friction=0.3
+    )
+
+
+def test_repose_heap_angle_positive_and_profile_monotone(heap, tmp_path):
+    c = heap.cases["sphere"]
+    assert c.on_heap > 0.9 * c.particles  # the funnel emptied onto the floor
+    assert 5.0 < c.angle_deg < 45.0
+    r = c.profile_r[c.profile_used]
+    z = c.profile_z[c.profile_used]
+    assert r.size >= 4
+    assert np.all(np.diff(z) > 0)
+    assert np.all(np.diff(r) <= 0), r  # the surface line narrows upwards
+    j, p = heap.save(tmp_path)
+    doc = json.loads(j.read_text())
+    assert doc["results"]["sphere"]["cost_relative_to_sphere"] == pytest.approx(1.0)
+    assert doc["timing"]["wall_seconds"] > 0 and p.exists()
+
+
+@pytest.fixture(scope="module")
+def shear():
+    cfg = JQ
+    return {pk: jenike_case(("sphere", pk, cfg, False, None, False)) for pk in ("dense", "loose")}
+
+
+def test_jenike_servo_holds_normal_stress_during_consolidation(shear):
+    for c in shear.values():
+        # The load read from the wall forces (not the servo's own state), last half of the
+        # consolidation stage: within 2 % of σ_v A at every sample.
+        half = c.consolidation_load[c.consolidation_load.size // 2 :]
+        dev = np.abs(half / c.target_force - 1.0)
+        assert dev.max() < 0.02, (c.packing, dev.max())
+        assert c.target_force == pytest.approx(JQ.normal_stress * JQ.area)
+
+
+def test_jenike_dense_packs_tighter_than_loose(shear):
+    d, lo = shear["dense"], shear["loose"]
+    assert d.porosity_initial < lo.porosity_initial
+    # Both are physical sphere packings (random close ~0.36 to loose ~0.45, plus wall voids).
+    assert 0.3 < d.porosity_initial < lo.porosity_initial < 0.6
+    # Mass in the sample = N × the sphere's mass.
+    m1 = 4100 * 4 / 3 * np.pi * 1e-3**3
+    assert d.mass == pytest.approx(d.particles * m1, rel=1e-9)
+    assert d.displacement[-1] == pytest.approx(JQ.shear_displacement, rel=0.02)
+    assert np.all(d.rotation >= 0) and d.rotation.max() > 0
+
+
+def test_jenike_result_writes_json(shear, tmp_path):
+    res = JenikeResult({("sphere", k): c for k, c in shear.items()}, {"quick": True}, 1.0)
+    j, p = res.save(tmp_path)
+    doc = json.loads(j.read_text())
+    assert set(doc["results"]["sphere"]) == {"dense", "loose"} and p.exists()
+
+
+@pytest.fixture(scope="module")
+def discharge():
+    return silo(quick=True, progress=False, processes=1)
+
+
+def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
+    c = discharge.cases["sphere"][0]
+    # Initial bed mass from the shape, independently of the engine's masses.
+    m1 = 4100 * 4 / 3 * np.pi * 1e-3**3
+    assert c.initial_mass == pytest.approx(c.particles * m1, rel=1e-9)
+    assert c.leaked == 0
+    # In the box (from the positions) + discharged (from the exit log) = initial, throughout.
+    np.testing.assert_allclose(c.mass_in_bed + c.discharged_mass, c.initial_mass, rtol=1e-9)
+    assert c.discharged_mass[-1] > 0.85 * c.initial_mass
+    assert np.all(np.diff(c.discharged_mass) >= 0)
+    # Steady in the middle: cumulative mass within 5 % of a line between 20 % and 80 %.
+    assert c.flow_rate > 0
+    assert c.flow_linearity < 0.05
+    assert set(c.snapshots) == {0.1, 0.3, 0.6}
+    assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
+    j, _ = discharge.save(tmp_path)
+    assert json.loads(j.read_text())["config"]["periodic_y"] is False
