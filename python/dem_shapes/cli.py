@@ -19,6 +19,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("--quick", action="store_true", help="the small variant used by the tests")
     run.add_argument("--out", default="results", help="output directory (default: results)")
     run.add_argument("--no-progress", action="store_true")
+    run.add_argument(
+        "--resume",
+        action="store_true",
+        help="repose/jenike/silo: continue each case from its last checkpoint in OUT/checkpoints",
+    )
     bench = sub.add_parser("bench", help="benchmarks: cost (Fig. 15) or accuracy against cost")
     bench.add_argument("name", choices=["cost", "accuracy"])
     bench.add_argument("--out", default="results", help="output directory (default: results)")
@@ -58,7 +63,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if args.command == "run":
         scene: Any = SCENES[args.scene]
-        result = scene(quick=args.quick, progress=not args.no_progress)
+        kwargs: dict[str, Any] = {}
+        if args.scene in ("repose", "jenike", "silo") and not args.quick:
+            from pathlib import Path
+
+            kwargs = {"checkpoint_dir": Path(args.out) / "checkpoints", "resume": args.resume}
+        result = scene(quick=args.quick, progress=not args.no_progress, **kwargs)
         print(result.table())
         j, p = result.save(args.out)
         print(f"wrote {j} and {p}")

@@ -123,8 +123,16 @@ def test_jenike_result_writes_json(shear, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def discharge():
-    return silo(quick=True, progress=False, processes=1)
+def discharge(tmp_path_factory):
+    # Interrupted after 0.25 s of discharge and resumed from the checkpoint: the balance and the
+    # steady rate below hold across the resume too.
+    ck = tmp_path_factory.mktemp("silo_ck")
+    kw = {"quick": True, "progress": False, "processes": 1, "checkpoint_dir": ck}
+    first = silo(max_discharge_time=0.25, checkpoint_every=5000, **kw)
+    assert (
+        first.cases["sphere"][0].discharged_mass[-1] < 0.5 * first.cases["sphere"][0].initial_mass
+    )
+    return silo(resume=True, checkpoint_every=5000, **kw)
 
 
 def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):

@@ -198,6 +198,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         "bed_mass": np.zeros(0),
         "t_open": np.array(0.0),
         "lot_used": np.array(0),
+        "in_bed0": np.zeros(n, dtype=bool),
     }
     if state is not None:
         _restore(w, state)
@@ -223,12 +224,13 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         lot.park(w, over)
         runner.done["truncate"] = 1
     runner.run("after_truncation", int(round(cfg.after_truncation_time / w.dt)), 1000)
-    bed = np.flatnonzero(~rec["parked"])
+    if not rec["in_bed0"].any():  # the bed at the opening (kept in the checkpoint)
+        rec["in_bed0"] = ~rec["parked"]
+    in_bed0 = rec["in_bed0"]
+    bed = np.flatnonzero(in_bed0)
     masses = w.masses
     m0 = float(masses[bed].sum())
     rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
-    in_bed0 = np.zeros(n, dtype=bool)
-    in_bed0[bed] = True
     w.set_wall_active(ids["closed_floor"], False)
     w.set_wall_active(ids["slotted_floor"], True)
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
