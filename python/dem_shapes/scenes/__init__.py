@@ -3,7 +3,10 @@
 
 from .impact import IMPACT_LABELS, ImpactResult, impact
 from .interlocking import InterlockingResult, interlocking
+from .jenike import JenikeResult, jenike
 from .plates import PlateResult, plate1, plate2
+from .repose import ReposeResult, repose
+from .silo import SiloResult, silo
 from .sliding import SlidingResult, sliding
 
 SCENES = {
@@ -12,6 +15,9 @@ SCENES = {
     "sliding": sliding,
     "plate1": plate1,
     "plate2": plate2,
+    "repose": repose,
+    "jenike": jenike,
+    "silo": silo,
 }
 
 __all__ = [
@@ -19,11 +25,17 @@ __all__ = [
     "SCENES",
     "ImpactResult",
     "InterlockingResult",
+    "JenikeResult",
     "PlateResult",
+    "ReposeResult",
+    "SiloResult",
     "SlidingResult",
     "impact",
     "interlocking",
+    "jenike",
     "plate1",
     "plate2",
+    "repose",
+    "silo",
     "sliding",
 ]
