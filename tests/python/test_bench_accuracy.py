@@ -23,5 +23,8 @@ def test_bench_accuracy_quick_writes_the_report(tmp_path, capsys, monkeypatch):
     assert sq[0]["wall_contact_error_mean_r"] > sq[-1]["wall_contact_error_mean_r"]
     # SQ(N2) is the inscribed sphere: V = (4/3)π r³ against (2r)³, exactly
     assert abs(sq[0]["volume_error"] - (1 - 3.141592653589793 / 6)) < 1e-9
-    assert res["pending_hooks"]
+    # The plate II and sliding scenes exist now: nothing is pending, and their errors (which run
+    # whole scenes) are left out of the quick report.
+    assert res["pending_hooks"] == {}
+    assert "sliding_work_vs_1" not in res
     assert "Newton tolerance" in capsys.readouterr().out

@@ -18,7 +18,7 @@ from ..output import finish, subplots, write_json
 from ..shapes import EDGE
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle, three_particles
 
-LABELS = SQ_LABELS + MS_LABELS + ["sphere"]
+LABELS = SQ_LABELS + MS_LABELS  # a sphere rolls off its neighbours: not meaningful
 QUICK_LABELS = ["SQ(N4)", "SQ(N8)", "MS(8)"]
 
 
