@@ -153,7 +153,9 @@ pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (
     (ng.h - 1.0, grad)
 }
 
-/// Value, gradient and Hessian together (one pass).
+/// Value, gradient and Hessian together (one pass). This keeps the nested two-level form even
+/// for n1 = n2: a single-level Hessian (equal to round-off) left some flat-face-on-flat-face N8
+/// solves of the hard-case corpus unconverged, the nested one converges them all.
 pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> GaugeEval {
     let mut u = p.x.abs() * inv_half.x;
     let mut v = p.y.abs() * inv_half.y;
@@ -169,27 +171,6 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
     }
     // On the z axis the xy-level Hessian is a 0/0 limit; evaluate it along a diagonal instead
     // (exact for n2 = 2, and a measure-zero set otherwise).
-    if l1.n == l2.n {
-        let (h, d, e) = norm3(&scaled_abs(p, inv_half), l1);
-        let sg = Vec3::new(
-            p.x.signum() * inv_half.x,
-            p.y.signum() * inv_half.y,
-            p.z.signum() * inv_half.z,
-        );
-        let c = (l1.n - 1.0) / h;
-        let mut hess = Mat3::zeros();
-        for i in 0..3 {
-            for j in 0..3 {
-                let delta = if i == j { e[i] } else { 0.0 };
-                hess[(i, j)] = sg[i] * sg[j] * c * (delta - d[i] * d[j]);
-            }
-        }
-        return GaugeEval {
-            value: h - 1.0,
-            grad: d.component_mul(&sg),
-            hess,
-        };
-    }
     let tiny = 1e-13 * scale;
     if u.max(v) < tiny {
         u = tiny;
