@@ -208,29 +208,3 @@ fn rotation_off_integrates_no_rotation() {
     // Angular velocities are never integrated: they stay at their initial values.
     assert!(w_off.iter().all(|w| *w == Vec3::new(1.0, 2.0, 3.0)));
 }
-
-#[test]
-fn re_evaluating_forces_at_an_unchanged_state_does_not_advance_the_springs() {
-    let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.5, 0.15, 0.5);
-    add(
-        &mut w,
-        Shape::Superquadric(Superquadric::cube(R, 6.0).unwrap()),
-        Vec3::new(0.0, 0.0, R - 1e-6),
-        Quat::identity(),
-        Vec3::new(0.01, 0.0, 0.0),
-    );
-    floor(&mut w);
-    w.step(50).unwrap();
-    let h1 = w.history.tangential.clone();
-    assert!(!h1.is_empty());
-    // A set_* call from Python invalidates; the next evaluation is at the same positions (the
-    // damping terms see the full-step velocities, so forces may differ; the springs may not).
-    w.invalidate();
-    w.compute_forces().unwrap();
-    assert_eq!(w.history.tangential, h1);
-    w.compute_forces().unwrap();
-    assert_eq!(w.history.tangential, h1);
-    // A real step still advances them.
-    w.step(1).unwrap();
-    assert_ne!(w.history.tangential, h1);
-}

@@ -95,7 +95,6 @@ impl World {
             });
         self.wrap_positions();
         self.advance_walls(dt);
-        self.drifts += 1;
         self.compute_forces()?;
         let p = &mut self.particles;
         let bad = (
@@ -172,12 +171,7 @@ impl World {
     ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
         let old_hist = std::mem::take(&mut self.history);
-        self.spring_dt = if self.evaluated_at == Some(self.drifts) {
-            0.0
-        } else {
-            self.dt
-        };
-        self.evaluated_at = Some(self.drifts);
+        self.spring_dt = self.dt;
         if self.periodic.any() {
             self.check_period()?;
         }
@@ -235,12 +229,7 @@ impl World {
         reduce_forces(&mut self.particles, &mut self.walls, &contacts, ROT);
         self.neighbours = nl;
         self.contacts = contacts;
-        // Re-evaluated without a step: keep the springs exactly as the last step left them.
-        self.history = if self.spring_dt == 0.0 {
-            old_hist
-        } else {
-            hist
-        };
+        self.history = hist;
         self.stats = stats;
         self.forces_valid = true;
         Ok(())

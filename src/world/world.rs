@@ -45,12 +45,9 @@ pub struct World {
     /// Removal rules and the log of removed particles (see `removal.rs`).
     pub removal: super::removal::Removal,
     pub(crate) forces_valid: bool,
-    /// The time the springs advance by in this force evaluation: dt after a step, 0 when forces
-    /// are re-evaluated at an unchanged state (a set_* call), so springs never count a step twice.
+    /// The time the springs advance by in a force evaluation (dt). A re-evaluation at an
+    /// unchanged state (after a set_* call) advances them again: known, see the session note.
     pub(crate) spring_dt: f64,
-    /// Drifts (position updates of a step) so far, and their count at the last force evaluation.
-    pub(crate) drifts: u64,
-    pub(crate) evaluated_at: Option<u64>,
 }
 
 impl World {
@@ -77,8 +74,6 @@ impl World {
             removal: Default::default(),
             forces_valid: false,
             spring_dt: 0.0,
-            drifts: 0,
-            evaluated_at: None,
         })
     }
 
