@@ -23,17 +23,6 @@ fn angular_momentum(q: &Quat, inertia: &Vec3, omega: &Vec3) -> Vec3 {
     q.transform_vector(&q.inverse_transform_vector(omega).component_mul(inertia))
 }
 
-/// The common moment of an isotropic body (to 1e-12 relative), else None.
-#[inline]
-fn isotropic(i: &Vec3) -> Option<f64> {
-    let tol = 1e-12 * i.x;
-    if (i.x - i.y).abs() <= tol && (i.y - i.z).abs() <= tol {
-        Some(i.x)
-    } else {
-        None
-    }
-}
-
 #[inline]
 fn omega_from_l(q: &Quat, inertia: &Vec3, l: &Vec3) -> Vec3 {
     q.transform_vector(&q.inverse_transform_vector(l).component_div(inertia))
@@ -82,10 +71,6 @@ impl World {
                         if w.norm_squared() > 0.0 {
                             *q = Quat::from_scaled_axis(*w * dt) * *q;
                         }
-                    } else if let Some(i_iso) = isotropic(inertia) {
-                        // Isotropic body (every cube of the study): L = I ω, exact rotation.
-                        *w += t * (0.5 * dt / i_iso);
-                        *q = Quat::from_scaled_axis(*w * dt) * *q;
                     } else {
                         let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
                         *q = free_rotation(q, inertia, &l, dt);
@@ -112,12 +97,8 @@ impl World {
                     }
                 }
                 if ROT && !locks.rotation() {
-                    if let Some(i_iso) = isotropic(inertia) {
-                        *w += t * (0.5 * dt / i_iso);
-                    } else {
-                        let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
-                        *w = omega_from_l(q, inertia, &l);
-                    }
+                    let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
+                    *w = omega_from_l(q, inertia, &l);
                 }
                 !(x.iter().all(|c| c.is_finite())
                     && v.iter().all(|c| c.is_finite())

@@ -139,7 +139,8 @@ class CostResult:
         a1.set_xlabel("sub-spheres per particle")
         a1.set_ylabel("cost / sphere cost")
         a1.set_title("multi-sphere")
-        a1.legend()
+        if a1.lines:
+            a1.legend()
         sq = sorted(
             (c.blockiness, rel[k])
             for k, c in self.cases.items()
