@@ -27,6 +27,7 @@ pub(crate) fn candidate_pairs(world: &World, skin: f64) -> Vec<(u32, u32)> {
     let keys: Vec<Cell> = cells.iter().map(|c| c.0).collect();
     let per_particle: Vec<Vec<(u32, u32)>> = (0..n)
         .into_par_iter()
+        .with_min_len(64)
         .map(|i| {
             let (block, nb) = grid.block(&grid.cell(&p.pos[i]));
             let mut out = Vec::new();

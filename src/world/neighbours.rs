@@ -36,6 +36,7 @@ impl NeighbourList {
         let per = &w.periodic;
         (&p.pos, &p.image, &self.ref_pos)
             .into_par_iter()
+            .with_min_len(super::step::PARTICLES_PER_TASK)
             .any(|(a, im, b)| (per.unwrap(a, im) - b).norm_squared() > lim2)
     }
 

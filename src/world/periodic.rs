@@ -243,6 +243,7 @@ impl World {
         p.pos
             .par_iter_mut()
             .zip(p.image.par_iter_mut())
+            .with_min_len(super::step::PARTICLES_PER_TASK)
             .for_each(|(x, im)| per.wrap(x, im));
     }
 

@@ -42,6 +42,7 @@ pub(crate) fn reduce_forces(
     let pos = &p.pos;
     (&mut p.force, &mut p.torque)
         .into_par_iter()
+        .with_min_len(super::step::PARTICLES_PER_TASK)
         .enumerate()
         .for_each(|(k, (f, t))| {
             let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());

@@ -30,7 +30,14 @@ fn omega_from_l(q: &Quat, inertia: &Vec3, l: &Vec3) -> Vec3 {
 
 impl World {
     /// Advance `n` steps.
+    ///
+    /// The whole loop runs on a worker of rayon's pool: a parallel loop started from outside the
+    /// pool (the Python thread) hands its work over and blocks on a latch, a cross-thread
+    /// wake-up per loop that cost ~50 µs a step, more than a few-particle scene's whole work.
     pub fn step(&mut self, n: u64) -> DemResult<()> {
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.step(n));
+        }
         if !self.forces_valid {
             self.compute_forces()?;
         }
@@ -59,6 +66,7 @@ impl World {
             (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks),
         )
             .into_par_iter()
+            .with_min_len(PARTICLES_PER_TASK)
             .for_each(|(x, q, v, w, (f, t, m, inertia, locks))| {
                 for k in 0..3 {
                     if !locks.translation(k) {
@@ -90,6 +98,7 @@ impl World {
             ),
         )
             .into_par_iter()
+            .with_min_len(PARTICLES_PER_TASK)
             .map(|(v, w, (x, q, f, t, m, inertia, locks))| {
                 for k in 0..3 {
                     if !locks.translation(k) {
@@ -121,6 +130,9 @@ impl World {
     /// Detect contacts and compute all forces and torques at the current state, with the kernel
     /// specialised to the scene's effects.
     pub fn compute_forces(&mut self) -> DemResult<()> {
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.compute_forces());
+        }
         macro_rules! with_rot {
             ($t:ty, $r:expr) => {
                 if self.effects.rotation {
@@ -219,6 +231,11 @@ impl World {
 
 /// Candidate pairs per parallel task: large enough to amortise the task's buffers.
 const CHUNK: usize = 256;
+
+/// Particles per parallel task in the cheap per-particle loops (integration, reduction, the
+/// displacement check): below this a loop runs on the calling worker without a split, so small
+/// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
+pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
 type Concat = (
     Vec<ContactRecord>,
