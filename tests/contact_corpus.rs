@@ -246,6 +246,8 @@ proptest! {
         let g = solve(&a, &b).geometry.expect("in contact");
         prop_assert!((g.overlap - depth * R).abs() <= 1e-10 * R,
             "overlap {:e} vs {:e}", g.overlap, depth * R);
-        prop_assert!((g.normal + Vec3::z()).norm() <= 1e-9, "normal {:?}", g.normal);
+        // A corner on the flat middle of a blocky plate is a slowly converging (flat) case: the
+        // solver may stop on the loose criterion, which holds the normal to √tol (1e-5).
+        prop_assert!((g.normal + Vec3::z()).norm() <= 2e-5, "normal {:?}", g.normal);
     }
 }

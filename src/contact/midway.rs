@@ -17,7 +17,9 @@ use crate::math::{Matrix4, Vec3, Vector4};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MidwaySettings {
-    /// Convergence when |L(∇F_A + λ∇F_B)| ≤ tol and |F_A − F_B| ≤ tol.
+    /// Convergence when |L(∇F_A + λ∇F_B)| ≤ tol and |F_A − F_B| ≤ tol; after
+    /// [`LOOSE_AFTER`] iterations the tangential part of L(∇F_A + λ∇F_B) (≈ the angle between
+    /// the two normals, in radians) need only be ≤ √tol.
     pub tolerance: f64,
     pub max_iterations: u32,
 }
@@ -75,6 +77,35 @@ fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     }
 }
 
+/// Iterations after which the tangential residual is held to √tol only (see [`Eval::converged`]).
+pub const LOOSE_AFTER: u32 = 8;
+
+impl Eval {
+    /// Strict: every component of the scaled residual ≤ tol. Loose (after [`LOOSE_AFTER`]
+    /// iterations): the tangential part of the gradient residual — the normals' misalignment,
+    /// which moves the overlap only to second order — need only be ≤ √tol. Without it flat
+    /// face-on-face contacts of blocky SQs (N ≥ 8) spent the whole iteration budget every step:
+    /// there the tangential residual falls like the (N−1)-th power of the distance to the face
+    /// centre, a root Newton approaches only linearly, while overlap and normal no longer change.
+    #[inline]
+    fn converged(&self, tol: f64, loose: bool) -> bool {
+        if self.r.amax() <= tol {
+            return true;
+        }
+        if !loose || self.r[3].abs() > tol {
+            return false;
+        }
+        let r1 = Vec3::new(self.r[0], self.r[1], self.r[2]);
+        let gg = self.gb.norm_squared();
+        if !(gg > 0.0 && gg.is_finite()) {
+            return r1.amax() <= tol;
+        }
+        let rn = r1.dot(&self.gb) / gg.sqrt();
+        let rt2 = (r1.norm_squared() - rn * rn).max(0.0);
+        rn.abs() <= tol && rt2 <= tol
+    }
+}
+
 /// λ that best makes ∇F_A + λ∇F_B vanish at a point (least squares, kept positive).
 #[inline]
 pub fn lambda_guess(ga: &Vec3, gb: &Vec3) -> f64 {
@@ -102,7 +133,7 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     let mut it = 0;
     let mut converged = false;
     while it < s.max_iterations {
-        if e.r.amax() <= s.tolerance {
+        if e.converged(s.tolerance, it >= LOOSE_AFTER) {
             converged = true;
             break;
         }
@@ -166,7 +197,7 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             break; // stalled: report not converged at the best point found
         }
     }
-    if !converged && e.r.amax() <= s.tolerance {
+    if !converged && e.converged(s.tolerance, true) {
         converged = true;
     }
     MidwaySolution {

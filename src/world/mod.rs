@@ -10,6 +10,7 @@ mod kernel;
 mod mesh;
 mod mesh_contacts;
 mod narrow;
+mod narrow_ms;
 mod narrow_wall;
 mod neighbours;
 mod particles;

@@ -4,6 +4,7 @@
 
 use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
+use super::narrow_ms::{ms_ms_subs, Cluster};
 use super::settings::StepStats;
 use super::World;
 use crate::contact::{
@@ -215,6 +216,40 @@ pub(super) fn pair_geometry(
                 pos,
                 rot,
             },
+            Body::Ms {
+                centres: c2,
+                radii: r2,
+                pos: p2,
+                rot: q2,
+            },
+        ) => {
+            let bounding = |k: usize| w.shapes[w.particles.shape[k] as usize].bounding_radius;
+            ms_ms_subs(
+                &Cluster {
+                    centres,
+                    radii,
+                    pos: *pos,
+                    rot: *rot,
+                    bounding_radius: bounding(i),
+                },
+                &Cluster {
+                    centres: c2,
+                    radii: r2,
+                    pos: *p2,
+                    rot: *q2,
+                    bounding_radius: bounding(j),
+                },
+                key,
+                out,
+            );
+        }
+        (
+            Body::Ms {
+                centres,
+                radii,
+                pos,
+                rot,
+            },
             other,
         ) => {
             let (ro, co) = (
@@ -243,21 +278,7 @@ pub(super) fn pair_geometry(
                         out,
                         st,
                     ),
-                    Body::Ms {
-                        centres: c2,
-                        radii: r2,
-                        pos: p2,
-                        rot: q2,
-                    } => {
-                        for t in 0..c2.len() {
-                            let bb = world_ball(c2, r2, p2, q2, t);
-                            ball_sub(
-                                key(s, t),
-                                contact_ball_ball(&ba.centre, ba.radius, &bb.centre, bb.radius),
-                                out,
-                            );
-                        }
-                    }
+                    Body::Ms { .. } => unreachable!("MS–MS is handled by the arm above"),
                 }
             }
         }
