@@ -92,6 +92,7 @@ class TiltOutcome:
     mode: str
     moved: bool
     steps: int
+    start_angle_deg: float = 0.0
 
 
 def tilt_until_motion(
@@ -172,7 +173,10 @@ def plate1_case(args: tuple[str, float, float, float, float]) -> TiltOutcome:
 
 
 def plate2_case(args: tuple[str, float, float, float, float]) -> TiltOutcome:
-    """(label, μ_pp, L, start angle [rad], ω) → outcome of rotating plate II (particle 3)."""
+    """(label, μ_pp, L, start angle [rad], ω) → outcome of rotating plate II (particle 3).
+
+    A case started above a flat plate that moves already during the fast approach (its onset
+    within 0.5° of the start angle) is run again from a flat plate."""
     label, mu, length, start, omega = args
     w, mp, mw = _plate_world(1.0, mu, label)
     shape = study_shape(label)
@@ -185,7 +189,13 @@ def plate2_case(args: tuple[str, float, float, float, float]) -> TiltOutcome:
     settle(w, 0.1)
     table = motion_table(start, omega)
     w.set_wall_motion(plate, table=table, axis_point=list(axis))
-    return tilt_until_motion(w, plate, axis, 2, r, monitor_from=w.time + table[-1, 0])
+    out = tilt_until_motion(w, plate, axis, 2, r, monitor_from=w.time + table[-1, 0])
+    out.start_angle_deg = math.degrees(start)
+    if start > 0 and out.moved and out.critical_angle_deg < out.start_angle_deg + 0.5:
+        again = plate2_case((label, mu, length, 0.0, omega))
+        again.steps += out.steps
+        return again
+    return out
 
 
 @dataclass
@@ -252,6 +262,7 @@ class PlateResult:
                 "critical_angle_deg": c.critical_angle_deg,
                 "mode": c.mode,
                 "sliding_angle_deg": math.degrees(math.atan(mu)),
+                "start_angle_deg": c.start_angle_deg,
             }
         steps = sum(c.steps for c in self.cases.values())
         particles = 1 if self.scene == "plate1" else 3
@@ -273,6 +284,7 @@ def _run(
     processes: int | None,
     progress: bool,
     quick_margin_deg: float = 3.0,
+    full_margin_deg: float | None = None,
 ) -> PlateResult:
     t0 = time.perf_counter()
     cases = []
@@ -282,6 +294,9 @@ def _run(
                 start = math.radians(start_deg)
             elif quick:  # start below the sliding angle (plate I: μ_pw; plate II: μ_pp)
                 start = max(0.0, math.atan(mu) - math.radians(quick_margin_deg))
+            elif full_margin_deg is not None:
+                start = max(0.0, math.atan(mu) - math.radians(full_margin_deg))
+                start = start if start >= 0.06 else 0.0  # motion_table's shortest approach
             else:
                 start = 0.0
             cases.append((lb, mu, length, start, OMEGA))
@@ -332,7 +347,10 @@ def plate2(
     processes: int | None = None,
     progress: bool = True,
 ) -> PlateResult:
-    """Rotating plate II for each shape and particle–particle friction."""
+    """Rotating plate II for each shape and particle–particle friction. The quick variant starts
+    4° below arctan μ_pp; the full one turns fast (0.3 rad/s) to 12° below arctan μ_pp and at the
+    study's ω from there (a case that moves already on the approach is rerun from a flat plate):
+    a turn from flat at ω would be 4 million steps of the costliest three-particle set-ups."""
     labels = labels or (["SQ(N10)"] if quick else PLATE2_LABELS)
     frictions = frictions or ([0.3, 0.56] if quick else PLATE2_FRICTIONS)
     return _run(
@@ -346,4 +364,5 @@ def plate2(
         processes,
         progress,
         quick_margin_deg=4.0,
+        full_margin_deg=12.0,
     )
