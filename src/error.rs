@@ -22,6 +22,9 @@ pub enum DemError {
     /// The simulation state became non-finite; the step is refused rather than propagating NaN.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A checkpoint that cannot be written or read (I/O, truncated, corrupt, other version).
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint { path: String, reason: String },
 }
 
 pub type DemResult<T> = Result<T, DemError>;

@@ -3,7 +3,7 @@
 use crate::error::{check_positive, check_range, DemError, DemResult};
 
 /// An elastic material. Walls have materials too (their density is unused).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Material {
     pub density: f64,
     pub young: f64,
@@ -34,7 +34,7 @@ impl Material {
 }
 
 /// What the user sets per material pair.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairSpec {
     pub restitution: f64,
     pub friction: f64,
@@ -65,7 +65,7 @@ impl PairSpec {
 }
 
 /// Derived constants of one material pair, precomputed for the force loop.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairParams {
     /// Effective Young's modulus Y*.
     pub y_eff: f64,
@@ -98,7 +98,7 @@ impl PairParams {
 }
 
 /// Materials and the symmetric table of pair parameters.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct MaterialTable {
     pub materials: Vec<Material>,
     specs: Vec<Option<PairSpec>>,

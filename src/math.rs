@@ -21,7 +21,7 @@ pub fn tangent_basis(n: &Vec3) -> (Vec3, Vec3) {
 }
 
 /// `t^k` for a non-negative base, with integer fast path when the exponent is integral.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Power {
     pub value: f64,
     int: Option<i32>,

@@ -18,6 +18,11 @@ class NumericalError(DemShapesError, ArithmeticError):
     """The simulation became non-finite (the step is refused instead of propagating NaN)."""
 
 
+class CheckpointError(DemShapesError, OSError):
+    """A checkpoint that cannot be written or read: I/O failure, truncated or corrupt file, or a
+    file of another format version. Loading a bad checkpoint leaves the world unchanged."""
+
+
 class TimeStepWarning(UserWarning):
     """The time step exceeds the stable fraction of the Rayleigh time; the message suggests one."""
 
@@ -27,5 +32,6 @@ __all__ = [
     "InvalidParameterError",
     "UnknownIndexError",
     "NumericalError",
+    "CheckpointError",
     "TimeStepWarning",
 ]

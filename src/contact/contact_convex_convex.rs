@@ -10,7 +10,7 @@ use super::ContactGeometry;
 use crate::math::{Mat3, Vec3};
 
 /// The previous step's midway point in A's body frame, and λ.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct WarmStart {
     pub x_body_a: Vec3,
     pub lambda: f64,

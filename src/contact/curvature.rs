@@ -1,7 +1,7 @@
 //! The radius of curvature a contact's force law uses for a non-spherical body.
 
 /// Which curvature measure turns the principal curvatures κ1, κ2 into a radius.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CurvatureMode {
     /// R = 2 / (κ1 + κ2)
     Mean,
@@ -11,7 +11,7 @@ pub enum CurvatureMode {
 
 /// R = min(R_curv, limit_factor × R_eq); limit_factor = 0 uses R_eq itself. A floor of
 /// 1e-3 R_eq keeps sharp corners from making the contact infinitely soft.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CurvatureRule {
     pub mode: CurvatureMode,
     pub limit_factor: f64,

@@ -15,7 +15,7 @@
 use super::convex::ConvexGauge;
 use crate::math::{Matrix4, Vec3, Vector4};
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MidwaySettings {
     /// Convergence when |L(∇F_A + λ∇F_B)| ≤ tol and |F_A − F_B| ≤ tol; after
     /// [`LOOSE_AFTER`] iterations the tangential part of L(∇F_A + λ∇F_B) (≈ the angle between

@@ -33,7 +33,7 @@ pub use support_gauge::{
 use crate::math::Vec3;
 
 /// Geometry of one contact, world frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactGeometry {
     /// Contact point: midway between the two surface points on the normal line.
     pub point: Vec3,

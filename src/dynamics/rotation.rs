@@ -2,7 +2,7 @@ use crate::math::{Quat, Unit, Vec3};
 
 /// Per-particle degree-of-freedom locks: translation along each world axis, and all rotation.
 /// A locked component keeps its current (prescribed) velocity.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct DofLocks(pub u8);
 
 impl DofLocks {

@@ -22,6 +22,7 @@ pub(crate) fn to_py_err(e: DemError) -> PyErr {
             DemError::InvalidParameter { .. } => "InvalidParameterError",
             DemError::UnknownIndex { .. } => "UnknownIndexError",
             DemError::Numerical(_) => "NumericalError",
+            DemError::Checkpoint { .. } => "CheckpointError",
         };
         let msg = e.to_string();
         match py

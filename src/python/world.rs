@@ -560,4 +560,17 @@ impl PyWorld {
         let w = &mut self.w;
         detach(py, move || w.compute_forces())
     }
+    /// Write the whole state to `path` (atomically); see `World.load_checkpoint`.
+    fn save_checkpoint(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let w = &self.w;
+        detach(py, move || w.save_checkpoint(&path))
+    }
+    /// Replace this world's whole state by the checkpoint at `path`. The file is read and
+    /// checked completely first: a missing, truncated or corrupt file raises `CheckpointError`
+    /// and leaves the world as it was.
+    fn load_checkpoint(&mut self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let loaded = detach(py, move || World::load_checkpoint(&path))?;
+        self.w = loaded;
+        Ok(())
+    }
 }

@@ -18,7 +18,7 @@ pub use superquadric::Superquadric;
 use crate::math::{Mat3, Vec3};
 
 /// A particle shape. Every particle refers to one shape by id; mixtures are allowed.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub enum Shape {
     Sphere(Sphere),
     Superquadric(Superquadric),

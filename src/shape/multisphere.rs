@@ -11,7 +11,7 @@ const MASS_QUADRATURE_ORDER: usize = 24;
 /// (mass properties of the *union* of the spheres, so overlaps count once). `centres` are then
 /// body-frame positions; `frame_rotation` maps body-frame vectors back to the input frame and
 /// `frame_offset` is the input-frame centre of mass.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct MultiSphere {
     pub centres: Vec<Vec3>,
     pub radii: Vec<f64>,

@@ -3,7 +3,7 @@ use crate::math::Vec3;
 use std::f64::consts::PI;
 
 /// A sphere of radius `radius` (the baseline shape, "MS(1)").
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sphere {
     pub radius: f64,
 }

@@ -19,7 +19,7 @@ pub struct GaugeEval {
 }
 
 /// Exponent data of one nesting level of the gauge.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Level {
     pub n: f64,
     /// t ↦ t^n

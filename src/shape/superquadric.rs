@@ -9,7 +9,7 @@ pub const MAX_BLOCKINESS: f64 = 50.0;
 
 /// Superquadric SQ(a, b, c, n1, n2):
 /// f = (|x/a|^n2 + |y/b|^n2)^(n1/n2) + |z/c|^n1 − 1, evaluated through its gauge (see sq_gauge).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Superquadric {
     pub half: Vec3,
     pub n1: f64,

@@ -7,7 +7,9 @@ pub const WALL_FLAG: u32 = 1 << 31;
 /// Identifies one (sub-)contact across steps: particle a < particle b (or a wall), and the
 /// sub-sphere indices of multi-spheres (0 otherwise). Ordered, so contact lists sort
 /// deterministically.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub struct ContactKey {
     pub a: u32,
     pub b: u32,
@@ -26,7 +28,7 @@ impl ContactKey {
 
 /// One live contact: geometry, the force on body B, and the SQ warm start carried to the next
 /// step. (Spring histories live in [`HistoryStore`], only when the effect needs them.)
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ContactRecord {
     pub key: ContactKey,
     pub geom: ContactGeometry,
@@ -47,7 +49,7 @@ pub struct ContactRecord {
 
 /// Per-contact springs, sorted by key, stored only for the models that have them: the tangential
 /// spring ξ (Mindlin with history) and the elastic rolling torque (EPSD).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct HistoryStore {
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,

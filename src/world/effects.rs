@@ -6,7 +6,7 @@
 use crate::error::{check_range, DemResult};
 
 /// Tangential (friction) model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Tangential {
     /// No tangential force at all; no history stored.
     None,
@@ -19,7 +19,7 @@ pub enum Tangential {
 }
 
 /// Rolling resistance model (Ai et al. 2011).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Rolling {
     #[default]
     None,
@@ -32,7 +32,7 @@ pub enum Rolling {
 /// The effects of a scene. Defaults follow the study's Table 1: Mindlin friction with history,
 /// no rolling resistance, free rotation. (Gravity is the world's vector; a zero vector skips the
 /// gravity update entirely.)
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Effects {
     pub tangential: Tangential,
     pub rolling: Rolling,

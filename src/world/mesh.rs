@@ -7,7 +7,7 @@ use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 
 /// A triangle mesh in its wall-local frame.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct MeshWall {
     pub mesh: TriMesh,
     /// Unit face normals (wall-local), from the vertex winding.

@@ -3,6 +3,7 @@
 
 mod apparatus;
 mod broadphase;
+mod checkpoint;
 mod contacts;
 mod effects;
 mod insertion;

@@ -7,7 +7,7 @@ use super::World;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
     pub pairs: Vec<(u32, u32)>,
     /// (particle, wall) pairs within the skin, valid while every wall stays static and keeps

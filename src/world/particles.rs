@@ -2,7 +2,7 @@ use crate::dynamics::DofLocks;
 use crate::math::{Quat, Vec3};
 
 /// Particle state, structure of arrays. Index = particle id.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     pub pos: Vec<Vec3>,
     pub quat: Vec<Quat>,

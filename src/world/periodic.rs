@@ -14,7 +14,7 @@ use crate::math::Vec3;
 use rayon::prelude::*;
 
 /// The periodic axes of a world: `Some((lo, hi))` per periodic axis.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Periodic {
     pub axes: [Option<(f64, f64)>; 3],
 }

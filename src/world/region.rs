@@ -5,7 +5,7 @@ use crate::error::{check_finite_vec, DemError, DemResult};
 use crate::math::Vec3;
 
 /// A region of space. Cylinders and frusta are vertical (axis along z through `centre`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Region {
     /// The axis-aligned box [lo, hi].
     Box { lo: Vec3, hi: Vec3 },

@@ -16,7 +16,7 @@ use super::World;
 use crate::error::{DemError, DemResult};
 
 /// Remove particles whose centre is inside (or outside) `region`, every `every` steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RemovalRule {
     pub region: Region,
     /// true: remove centres inside the region; false: remove centres outside it.
@@ -25,7 +25,7 @@ pub struct RemovalRule {
 }
 
 /// The log of removals: one row per removal event that removed at least one particle.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RemovalLog {
     pub time: Vec<f64>,
     pub mass: Vec<f64>,
@@ -37,7 +37,7 @@ pub struct RemovalLog {
     pub total_mass: f64,
 }
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Removal {
     pub rules: Vec<RemovalRule>,
     pub log: RemovalLog,

@@ -1,7 +1,7 @@
 use crate::contact::{CurvatureRule, MidwaySettings};
 
 /// How the sub-contacts of a multi-sphere pair combine.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum MsRule {
     /// Sum of the sub-contact forces ("standard MS").
     #[default]
@@ -12,7 +12,7 @@ pub enum MsRule {
 }
 
 /// Contact-detection and force-law choices of a scene.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactSettings {
     pub midway: MidwaySettings,
     pub curvature: CurvatureRule,
@@ -33,7 +33,7 @@ impl Default for ContactSettings {
 }
 
 /// Counters of the last force evaluation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepStats {
     pub candidate_pairs: usize,
     pub contacts: usize,

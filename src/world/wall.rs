@@ -8,7 +8,7 @@ use parry3d_f64::shape::HalfSpace;
 use std::sync::Arc;
 
 /// Wall geometry in the wall's local frame (`Wall::pose` maps it to the world).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub enum WallKind {
     /// The half-space behind the local origin with unit local `normal` pointing into the domain.
     Plane { normal: Vec3, shape: HalfSpace },
@@ -27,7 +27,7 @@ pub enum WallKind {
     Mesh(Arc<MeshWall>),
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Wall {
     pub kind: WallKind,
     pub material: u32,

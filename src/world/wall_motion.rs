@@ -5,7 +5,7 @@ use crate::math::Vec3;
 
 /// One row of a wall's motion table: from `time` on, the translation velocity and the angular
 /// velocity (about the wall's axis point) interpolate linearly to the next row.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MotionKey {
     pub time: f64,
     pub velocity: Vec3,
@@ -14,7 +14,7 @@ pub struct MotionKey {
 
 /// Piecewise-linear velocity vs time; constant before the first and after the last row. An
 /// empty table is a fixed wall; one row is a constant rate.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WallMotion {
     pub keys: Vec<MotionKey>,
 }
@@ -91,7 +91,7 @@ impl WallMotion {
 /// direction the error pushes, nor while the wall carries no load (no contact yet), so an
 /// approach through empty space does not wind it up. The state (integral, last error, speed)
 /// is world state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Servo {
     pub axis: Vec3,
     pub target_force: f64,

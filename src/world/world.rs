@@ -10,7 +10,7 @@ use crate::math::{Quat, Vec3};
 use crate::shape::Shape;
 
 /// A shape registered in a world, with what the loops need precomputed.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ShapeEntry {
     pub shape: Shape,
     pub volume: f64,
@@ -20,7 +20,7 @@ pub struct ShapeEntry {
 }
 
 /// The simulation world.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
     pub dt: f64,
     pub time: f64,

@@ -1,0 +1,137 @@
+//! Checkpoint and restart: a run resumed from a checkpoint is bit-identical to the run that never
+//! stopped; a truncated or altered checkpoint is refused with a clear error.
+
+mod common;
+use common::*;
+use dem_shapes::error::DemError;
+use dem_shapes::math::{Quat, Vec3};
+use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
+use dem_shapes::world::{Servo, Wall, WallMotion, World};
+
+/// A mixed bed (SQ, MS, spheres) in a box, a servo-driven lid and a sliding floor: contacts with
+/// spring histories and warm starts, a moving wall and servo state all matter to the future.
+fn scene() -> World {
+    let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.45, 0.15, 0.56);
+    let shapes = [
+        w.add_shape(Shape::Superquadric(Superquadric::cube(1e-3, 6.0).unwrap())),
+        w.add_shape(Shape::MultiSphere(
+            MultiSphere::cube(2, 2e-3, false).unwrap(),
+        )),
+        w.add_shape(Shape::Sphere(Sphere::new(1e-3).unwrap())),
+    ];
+    let mut k = 0u32;
+    for i in 0..3 {
+        for j in 0..3 {
+            for l in 0..3 {
+                let h = |s: u32| ((k * 7919 + s * 104729) % 1000) as f64 / 1000.0 - 0.5;
+                let pos = Vec3::new(
+                    i as f64 * 2.2e-3 + 2e-3,
+                    j as f64 * 2.2e-3 + 2e-3,
+                    l as f64 * 2.1e-3 + 1.2e-3,
+                ) + Vec3::new(h(1), h(2), h(3)) * 2e-4;
+                let q = Quat::from_scaled_axis(Vec3::new(h(4), h(5), h(6)) * 3.0);
+                w.add_particle(
+                    shapes[(k % 3) as usize],
+                    0,
+                    pos,
+                    q,
+                    Vec3::zeros(),
+                    Vec3::zeros(),
+                )
+                .unwrap();
+                k += 1;
+            }
+        }
+    }
+    let floor = w
+        .add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), 1))
+        .unwrap();
+    for (p, n) in [
+        (Vec3::zeros(), Vec3::x()),
+        (Vec3::zeros(), Vec3::y()),
+        (Vec3::repeat(8.6e-3), -Vec3::x()),
+        (Vec3::repeat(8.6e-3), -Vec3::y()),
+    ] {
+        w.add_wall(Wall::plane(p, n, 1)).unwrap();
+    }
+    let lid = w
+        .add_wall(Wall::plane(Vec3::new(0.0, 0.0, 7.5e-3), -Vec3::z(), 1))
+        .unwrap();
+    w.set_wall_servo(
+        lid,
+        Some(Servo::new(-Vec3::z(), 0.05, 1.0, 50.0, 0.0, 0.05).unwrap()),
+    )
+    .unwrap();
+    w.set_wall_motion(
+        floor,
+        WallMotion::constant(Vec3::new(2e-3, 0.0, 0.0), Vec3::zeros()),
+        Vec3::zeros(),
+    )
+    .unwrap();
+    w
+}
+
+fn state(w: &World) -> Vec<u64> {
+    let p = &w.particles;
+    let mut v: Vec<u64> = Vec::new();
+    for k in 0..p.len() {
+        v.extend(p.pos[k].iter().map(|x| x.to_bits()));
+        v.extend(p.quat[k].coords.iter().map(|x| x.to_bits()));
+        v.extend(p.vel[k].iter().map(|x| x.to_bits()));
+        v.extend(p.omega[k].iter().map(|x| x.to_bits()));
+        v.extend(p.force[k].iter().map(|x| x.to_bits()));
+    }
+    for wall in &w.walls {
+        v.extend(wall.pose.translation.vector.iter().map(|x| x.to_bits()));
+        v.extend(wall.force.iter().map(|x| x.to_bits()));
+    }
+    v.push(w.time.to_bits());
+    v.push(w.steps);
+    v.push(w.contacts.len() as u64);
+    v
+}
+
+#[test]
+fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
+    let mut w = scene();
+    w.step(1500).unwrap();
+    assert!(w.contacts.len() > 8, "{} contacts", w.contacts.len());
+    assert!(!w.history.tangential.is_empty(), "springs must be loaded");
+    let dir = std::env::temp_dir().join(format!("dem_ckpt_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bed.ckpt");
+    w.save_checkpoint(&path).unwrap();
+    w.step(1500).unwrap();
+    let mut r = World::load_checkpoint(&path).unwrap();
+    assert_ne!(state(&r), state(&w), "the checkpoint is the earlier state");
+    r.step(1500).unwrap();
+    assert_eq!(state(&r), state(&w));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn truncated_or_altered_checkpoints_are_refused() {
+    let mut w = scene();
+    w.step(50).unwrap();
+    let bytes = w.checkpoint_bytes().unwrap();
+    let p = std::path::Path::new("x.ckpt");
+    assert!(World::from_checkpoint_bytes(&bytes, p).is_ok());
+    let msg = |r: Result<World, DemError>| match r {
+        Err(DemError::Checkpoint { reason, .. }) => reason,
+        Err(e) => panic!("wrong error {e}"),
+        Ok(_) => panic!("accepted a bad checkpoint"),
+    };
+    assert!(msg(World::from_checkpoint_bytes(&bytes[..bytes.len() - 7], p)).contains("truncated"));
+    assert!(msg(World::from_checkpoint_bytes(&bytes[..10], p)).contains("header"));
+    let mut bad = bytes.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 0x10;
+    assert!(msg(World::from_checkpoint_bytes(&bad, p)).contains("checksum"));
+    let mut other = bytes.clone();
+    other[8] = 99;
+    assert!(msg(World::from_checkpoint_bytes(&other, p)).contains("version"));
+    let missing = msg(World::load_checkpoint(std::path::Path::new(
+        "/nonexistent/x.ckpt",
+    )));
+    assert!(missing.contains("No such file"), "{missing}");
+}
