@@ -7,7 +7,9 @@ use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
 use dem_shapes::world::{Region, World};
 use std::time::Instant;
 
-fn main() {
+/// (shape, particles inserted, contacts right after insertion, seconds) for `n` of each family.
+pub fn run(n: usize) -> Vec<(String, usize, usize, f64)> {
+    let mut rows = Vec::new();
     let shapes = [
         ("sphere", Shape::Sphere(Sphere::new(1e-3).unwrap())),
         (
@@ -23,7 +25,6 @@ fn main() {
         let mut w = World::new(1e-6, Vec3::zeros()).unwrap();
         let m = w.add_material(Material::from_shear(4100.0, 1e7, 0.25).unwrap());
         let s = w.add_shape(shape);
-        let n = 20_000;
         let v = w.shapes[s].volume;
         // Box side for ~25 % solid fraction over the volume the centres may occupy.
         let side = (n as f64 * v / 0.25).cbrt() + 2.0 * w.shapes[s].bounding_radius;
@@ -35,10 +36,13 @@ fn main() {
         w.insert_random(s, m, n, &region, 1, 10_000).unwrap();
         let dt = t.elapsed().as_secs_f64();
         w.compute_forces().unwrap();
-        println!(
-            "{name}: {n} particles in {dt:.2} s (box side {:.1} mm), contacts after insertion: {}",
-            side * 1e3,
-            w.contacts.len()
-        );
+        rows.push((name.to_string(), w.particles.len(), w.contacts.len(), dt));
+    }
+    rows
+}
+
+fn main() {
+    for (name, n, contacts, dt) in run(20_000) {
+        println!("{name}: {n} particles in {dt:.2} s, contacts after insertion: {contacts}");
     }
 }
