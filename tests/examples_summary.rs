@@ -1,4 +1,6 @@
 //! The native examples, run small: each summary is checked against what must hold.
+// Each example includes the shared bed module itself, so it is loaded once per example here.
+#![allow(clippy::duplicate_mod)]
 
 #[path = "../examples/memory.rs"]
 #[allow(dead_code)]
