@@ -277,3 +277,18 @@ def test_particle_average(rng):
     np.testing.assert_allclose(val[some, 0], w1[some] / (w1 + w2)[some])
     np.testing.assert_allclose(val[some, 1], w2[some] / (w1 + w2)[some])
     assert np.all(val[~some] == 0)
+
+
+def test_kernel_wraps_along_a_periodic_grid_axis():
+    # a simple cubic lattice filling a box periodic in x: the density is uniform up to the box's
+    # ends in x only if the kernel wraps; without periodic, the ends see about half the mass
+    d, nx = 1e-3, 12
+    L = nx * d
+    ax = (np.arange(nx) + 0.5) * d
+    pos = np.stack(np.meshgrid(ax, ax, ax, indexing="ij"), axis=-1).reshape(-1, 3)
+    snap = Snapshot(pos, np.zeros_like(pos), np.ones(pos.shape[0]))
+    g = Grid.regular((0.0, 0.5 * L), (L, 0.5 * L + d), (13, 2), dims=(0, 2), depth=L)
+    wrapped = coarse_grain(g, snap, "lucy", width=1.5 * d, periodic=(L, None, None))
+    np.testing.assert_allclose(wrapped.density, 1.0 / d**3, rtol=1e-3)
+    plain = coarse_grain(g, snap, "lucy", width=1.5 * d)
+    assert plain.density[0, 0] < 0.6 / d**3

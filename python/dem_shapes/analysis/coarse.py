@@ -247,9 +247,10 @@ def coarse_grain(
     """Coarse-grain one or several (time-averaged) snapshots on ``grid``. ``kernel``:
     "gaussian" or "lucy" with ``width`` (and ``cutoff`` x width for the Gaussian), or a
     :class:`Kernel` of the grid's dimension. ``periodic``: the box length along each world axis
-    that is periodic (None for the others); branch vectors then take the minimum image. The kernel
-    itself is not wrapped, so a periodic axis should be one the grid averages over (y in the
-    silo)."""
+    that is periodic (None for the others); branch vectors then take the minimum image, and along
+    a periodic axis that is a grid axis the kernel wraps (every source also acts through its
+    images at ± the period). A periodic axis the grid averages over (y in the silo) needs no
+    wrapping: the depth integral already holds all of it."""
     snaps = [snapshots] if isinstance(snapshots, Snapshot) else list(snapshots)
     if not snaps:
         raise InvalidParameterError("snapshots must hold at least one Snapshot")
@@ -274,6 +275,16 @@ def coarse_grain(
                 for k, L in enumerate(periodic)
             ]
         )
+    wrap = [] if period is None else [k for k, c in enumerate(cols) if period[c] > 0]
+
+    def smooth(pts: NDArray[np.float64], vals: NDArray[np.float64]) -> NDArray[np.float64]:
+        for k in wrap:
+            shift = np.zeros(len(cols))
+            shift[k] = period[cols[k]]  # type: ignore[index]
+            pts = np.concatenate([pts, pts + shift, pts - shift])
+            vals = np.concatenate([vals, vals, vals])
+        return _smooth(grid, kern, pts, vals)
+
     n_nodes = int(np.prod(grid.shape))
     acc = np.zeros((n_nodes, 1 + 3 + 9))
     sc = np.zeros((n_nodes, 9))
@@ -284,11 +295,11 @@ def coarse_grain(
         m = _checks.array("masses", snap.masses, ndim=1, length=n)
         vv = (vel[:, :, None] * vel[:, None, :]).reshape(n, 9)
         vals = np.concatenate([m[:, None], m[:, None] * vel, m[:, None] * vv], axis=1)
-        acc += _smooth(grid, kern, pos[:, cols], vals)
+        acc += smooth(pos[:, cols], vals)
         if snap.contacts is not None:
             qp, qv = _branch_sources(pos, snap.contacts, nq, period)
             if qp.shape[0]:
-                sc += _smooth(grid, kern, qp[:, cols], qv)
+                sc += smooth(qp[:, cols], qv)
     acc /= len(snaps)
     sc /= len(snaps)
     rho = acc[:, 0]
