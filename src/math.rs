@@ -25,17 +25,25 @@ pub fn tangent_basis(n: &Vec3) -> (Vec3, Vec3) {
 pub struct Power {
     pub value: f64,
     int: Option<i32>,
+    /// value = num / den with den ∈ {2, 3, 4}: t^value = (t^(1/den))^num by sqrt / cbrt.
+    frac: Option<(i32, u8)>,
 }
 
 impl Power {
     pub fn new(value: f64) -> Self {
-        let r = value.round();
-        let int = if (value - r).abs() < 1e-12 && r.abs() < 1000.0 {
-            Some(r as i32)
-        } else {
-            None
+        let near_int = |x: f64| {
+            let r = x.round();
+            ((x - r).abs() < 1e-12 && r.abs() < 1000.0).then_some(r as i32)
         };
-        Power { value, int }
+        let int = near_int(value);
+        let frac = if int.is_some() {
+            None
+        } else {
+            [2u8, 3, 4]
+                .into_iter()
+                .find_map(|den| near_int(value * den as f64).map(|num| (num, den)))
+        };
+        Power { value, int, frac }
     }
     /// The exponent when it is an integer.
     #[inline]
@@ -49,6 +57,15 @@ impl Power {
             Some(1) => t,
             Some(2) => t * t,
             Some(k) => t.powi(k),
+            None if self.frac.is_some() => {
+                let (num, den) = self.frac.unwrap_or((1, 1));
+                let root = match den {
+                    2 => t.sqrt(),
+                    3 => t.cbrt(),
+                    _ => t.sqrt().sqrt(),
+                };
+                root.powi(num)
+            }
             None => {
                 if t == 0.0 {
                     if self.value > 0.0 {

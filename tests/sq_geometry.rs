@@ -88,11 +88,14 @@ proptest! {
     /// The closed-form support point beats every sampled surface point in its direction.
     #[test]
     fn support_point_is_the_farthest(
-        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0, n in 2.0f64..10.0,
+        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0,
+        n in prop_oneof![Just(4.0), Just(5.0), 2.0f64..10.0], equal in any::<bool>(),
     ) {
         let d = Vec3::new(dx, dy, dz);
         prop_assume!(d.norm() > 1e-3);
-        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n, 0.5 * n + 1.0).unwrap();
+        // n1 = n2 takes the one-norm path, n1 ≠ n2 the nested one.
+        let n2 = if equal { n } else { 0.5 * n + 1.0 };
+        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n, n2).unwrap();
         let sp = s.support_point(&d);
         prop_assert!(s.value(&sp).abs() < 1e-12);
         let best = d.dot(&sp);
@@ -105,6 +108,32 @@ proptest! {
                 prop_assert!(d.dot(&x) <= best + 1e-12);
             }
         }
+    }
+}
+
+proptest! {
+    /// The one-norm support function of the n1 = n2 case equals d · (the support point) (the
+    /// point is projected onto the surface through the gauge; the farthest-point property of
+    /// that point is checked against sampled surface points above).
+    #[test]
+    fn support_value_is_d_dot_support_point(
+        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0,
+        n in prop_oneof![Just(2.0), Just(3.0), Just(4.0), Just(5.0), Just(8.0), Just(10.0), 2.0f64..20.0],
+    ) {
+        let d = Vec3::new(dx, dy, dz);
+        prop_assume!(d.norm() > 1e-3);
+        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n, n).unwrap();
+        let h = s.support_value(&d);
+        let hp = d.dot(&s.support_point(&d));
+        prop_assert!((h - hp).abs() <= 1e-12 * d.norm(), "N{n}: {h} vs {hp}");
+    }
+
+    /// Power's sqrt / cbrt paths for exponents k/2, k/3, k/4 agree with powf.
+    #[test]
+    fn fractional_powers_match_powf(t in 0.0f64..1.0, num in 1i32..40, den in 2u32..5) {
+        let e = num as f64 / den as f64;
+        let p = dem_shapes::math::Power::new(e);
+        prop_assert!((p.pow(t) - t.powf(e)).abs() <= 4e-16 * (1.0 + t.powf(e)) * num as f64);
     }
 }
 

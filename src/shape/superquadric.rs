@@ -1,7 +1,7 @@
 use super::sq_gauge::{gauge_full, gauge_grad, gauge_value, GaugeEval, Level};
 use super::sq_mass::{sq_inertia, sq_volume};
 use crate::error::{check_positive, check_range, DemResult};
-use crate::math::{tangent_basis, Vec3};
+use crate::math::{tangent_basis, Power, Vec3};
 
 /// Largest blockiness accepted. The scaled evaluation is exact far beyond this; the limit keeps
 /// the Newton solve's conditioning within what the tests cover.
@@ -17,6 +17,11 @@ pub struct Superquadric {
     pub(crate) inv_half: Vec3,
     pub(crate) l1: Level,
     pub(crate) l2: Level,
+    /// The dual exponent n/(n−1) of the n1 = n2 support function, and its inverse.
+    dual: Power,
+    dual_inv: Power,
+    /// 1/(n−1) = dual − 1: the support point's exponent.
+    dual_m1: Power,
     volume: f64,
     inertia: Vec3,
     bounding_radius: f64,
@@ -36,6 +41,9 @@ impl Superquadric {
             inv_half: Vec3::new(1.0 / half.x, 1.0 / half.y, 1.0 / half.z),
             l1: Level::new(n1),
             l2: Level::new(n2),
+            dual: Power::new(n1 / (n1 - 1.0)),
+            dual_inv: Power::new((n1 - 1.0) / n1),
+            dual_m1: Power::new(1.0 / (n1 - 1.0)),
             volume: sq_volume(&half, n1, n2),
             inertia: sq_inertia(&half, n1, n2),
             bounding_radius: 0.0,
@@ -111,9 +119,43 @@ impl Superquadric {
         dir / g1
     }
 
+    /// Support function h(d) = max over the surface of d · x (body frame): the dual norm of
+    /// (a d_x, b d_y, c d_z). For n1 = n2 one p-norm with p = n/(n−1) (sqrt / cbrt fast paths
+    /// for N = 2, 3, 4, 5 …), else through the support point.
+    pub fn support_value(&self, d: &Vec3) -> f64 {
+        if self.n1 != self.n2 {
+            return d.dot(&self.support_point(d));
+        }
+        let t = Vec3::new(
+            self.half.x * d.x.abs(),
+            self.half.y * d.y.abs(),
+            self.half.z * d.z.abs(),
+        );
+        let m = t.x.max(t.y).max(t.z);
+        if m <= 0.0 {
+            return 0.0;
+        }
+        let s = self.dual.pow(t.x / m) + self.dual.pow(t.y / m) + self.dual.pow(t.z / m);
+        m * self.dual_inv.pow(s)
+    }
+
     /// Support point: the surface point farthest along body-frame direction `d` (closed form
     /// from the dual norm; exponents p = n/(n−1)).
     pub fn support_point(&self, d: &Vec3) -> Vec3 {
+        if self.n1 == self.n2 {
+            // One p-norm: x_i = sign(d_i) half_i (t_i / h)^(1/(n−1)), t_i = half_i |d_i|.
+            let h = self.support_value(d);
+            if h.is_nan() || h <= 0.0 {
+                return Vec3::zeros();
+            }
+            let c = |di: f64, hi: f64| di.signum() * hi * self.dual_m1.pow(hi * di.abs() / h);
+            let s = Vec3::new(
+                c(d.x, self.half.x),
+                c(d.y, self.half.y),
+                c(d.z, self.half.z),
+            );
+            return self.radial_point(&s);
+        }
         let (p1, p2) = (self.n1 / (self.n1 - 1.0), self.n2 / (self.n2 - 1.0));
         let al = self.half.x * d.x.abs();
         let be = self.half.y * d.y.abs();

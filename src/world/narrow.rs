@@ -125,8 +125,8 @@ fn separated_on_centre_line(a: &SqPose, b: &SqPose) -> bool {
     let u = d / dist;
     let ua = a.rot.tr_mul(&u);
     let ub = b.rot.tr_mul(&(-u));
-    let ha = ua.dot(&a.shape.support_point(&ua));
-    let hb = ub.dot(&b.shape.support_point(&ub));
+    let ha = a.shape.support_value(&ua);
+    let hb = b.shape.support_value(&ub);
     ha + hb < dist
 }
 

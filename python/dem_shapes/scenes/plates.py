@@ -68,13 +68,14 @@ def motion_table(
     start_angle: float, omega: float, fast: float = 0.3, ramp: float = 0.1
 ) -> np.ndarray:
     """Rows [t, v, ω] turning the plate about −y: quickly (``fast`` rad/s, with ``ramp`` s ramps)
-    to ``start_angle``, then at ``omega``. A zero start angle turns at ``omega`` from t = 0."""
+    to ``start_angle``, then at ``omega``. A zero start angle ramps up to ``omega`` over
+    ``ramp`` s (0.18° at the study's ω; the critical angle is monitored after the ramp)."""
 
     def row(t: float, w: float) -> list[float]:
         return [t, 0.0, 0.0, 0.0, 0.0, -w, 0.0]
 
-    if start_angle <= 0:
-        return np.array([row(0.0, omega)])
+    if start_angle <= 0:  # ramp up to ω (a jump start jolts particle 3 of plate II off)
+        return np.array([row(0.0, 0.0), row(ramp, omega)])
     ramps = 0.5 * fast * ramp + 0.5 * (fast + omega) * ramp
     if start_angle < ramps:
         raise InvalidParameterError(
