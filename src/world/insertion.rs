@@ -129,7 +129,7 @@ impl World {
                             continue;
                         }
                         subs.clear();
-                        pair_geometry(self, &[], k, m, &shift, &mut subs, &mut stats);
+                        pair_geometry(self, &[], k, m, &shift, &mut subs, &mut stats, None);
                         if !subs.is_empty() {
                             clash = true;
                             break 'cells;

@@ -146,6 +146,8 @@ pub(crate) struct Out {
     pub recs: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
+    /// Separating axes of SQ–SQ pairs found apart (see `narrow_sep.rs`).
+    pub separations: Vec<(ContactKey, Vec3)>,
     pub stats: super::settings::StepStats,
 }
 

@@ -12,6 +12,7 @@ mod mesh;
 mod mesh_contacts;
 mod narrow;
 mod narrow_ms;
+mod narrow_sep;
 mod narrow_wall;
 mod neighbours;
 mod particles;

@@ -5,6 +5,7 @@
 use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
+use super::narrow_sep::{axis_from_solve, cached_axis, separated_along};
 use super::settings::StepStats;
 use super::World;
 use crate::contact::{
@@ -83,7 +84,7 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     r_eq: (f64, f64),
     out: &mut Vec<Sub>,
     stats: &mut StepStats,
-) {
+) -> Option<WarmStart> {
     let warm = lookup(old, &key).map(|r| r.warm);
     let c = contact_convex_convex(
         a,
@@ -101,7 +102,10 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     if c.fallback {
         stats.newton_fallbacks += 1;
     }
-    if let Some(geom) = c.geometry {
+    let Some(geom) = c.geometry else {
+        return Some(c.warm);
+    };
+    {
         out.push(Sub {
             key,
             geom,
@@ -111,6 +115,7 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
             newton: true,
         });
     }
+    None
 }
 
 /// Exact support test along the line of centres: if the two support half-widths along it do not
@@ -138,7 +143,9 @@ fn sq_obb(sq: &SqPose) -> Obb {
     }
 }
 
-/// Particle–particle geometry for i < j, with j seen at its image `pos[j] + shift`.
+/// Particle–particle geometry for i < j, with j seen at its image `pos[j] + shift`; SQ–SQ pairs
+/// proven apart leave their separating axis in `seps`.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn pair_geometry(
     w: &World,
     old: &[ContactRecord],
@@ -147,6 +154,7 @@ pub(super) fn pair_geometry(
     shift: &Vec3,
     out: &mut Vec<Sub>,
     st: &mut StepStats,
+    seps: Option<&mut Vec<(ContactKey, Vec3)>>,
 ) {
     let (bi, bj) = (body(w, i), body_at(w, j, shift));
     let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
@@ -168,18 +176,29 @@ pub(super) fn pair_geometry(
             out,
         ),
         (Body::Sq(a), Body::Sq(b)) => {
-            if obb_overlap(&sq_obb(a), &sq_obb(b)) && !separated_on_centre_line(a, b) {
-                convex_sub(
-                    w,
-                    old,
-                    key(0, 0),
-                    a,
-                    b,
-                    (&a.pos, &a.rot),
-                    (req_i, req_j),
-                    out,
-                    st,
-                );
+            if !obb_overlap(&sq_obb(a), &sq_obb(b)) {
+                return;
+            }
+            let k = key(0, 0);
+            let cache = w.settings.separation_cache;
+            if cache {
+                if let Some(u) = cached_axis(&w.separations, &k) {
+                    if separated_along(a, b, &u) {
+                        if let Some(s) = seps {
+                            s.push((k, u));
+                        }
+                        return;
+                    }
+                }
+            }
+            if separated_on_centre_line(a, b) {
+                return;
+            }
+            let apart = convex_sub(w, old, k, a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+            if let (true, Some(warm), Some(s)) = (cache, apart, seps) {
+                if let Some(u) = axis_from_solve(a, b, &warm) {
+                    s.push((k, u));
+                }
             }
         }
         (Body::Ball(a), Body::Sq(b)) => {
@@ -267,17 +286,19 @@ pub(super) fn pair_geometry(
                         contact_ball_ball(&ba.centre, ba.radius, &b.centre, b.radius),
                         out,
                     ),
-                    Body::Sq(b) => convex_sub(
-                        w,
-                        old,
-                        key(s, 0),
-                        &ba,
-                        b,
-                        (&ba.centre, rot),
-                        (req_i, req_j),
-                        out,
-                        st,
-                    ),
+                    Body::Sq(b) => {
+                        convex_sub(
+                            w,
+                            old,
+                            key(s, 0),
+                            &ba,
+                            b,
+                            (&ba.centre, rot),
+                            (req_i, req_j),
+                            out,
+                            st,
+                        );
+                    }
                     Body::Ms { .. } => unreachable!("MS–MS is handled by the arm above"),
                 }
             }
@@ -306,17 +327,19 @@ pub(super) fn pair_geometry(
                         contact_ball_ball(&a.centre, a.radius, &bb.centre, bb.radius),
                         out,
                     ),
-                    Body::Sq(a) => convex_sub(
-                        w,
-                        old,
-                        key(0, t),
-                        a,
-                        &bb,
-                        (&a.pos, &a.rot),
-                        (req_i, req_j),
-                        out,
-                        st,
-                    ),
+                    Body::Sq(a) => {
+                        convex_sub(
+                            w,
+                            old,
+                            key(0, t),
+                            a,
+                            &bb,
+                            (&a.pos, &a.rot),
+                            (req_i, req_j),
+                            out,
+                            st,
+                        );
+                    }
                     Body::Ms { .. } => unreachable!("MS–MS is handled by the arm above"),
                 }
             }
@@ -357,7 +380,16 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     if d.norm_squared() >= rr * rr {
         return;
     }
-    pair_geometry(w, old, i, j, &shift, subs, &mut out.stats);
+    pair_geometry(
+        w,
+        old,
+        i,
+        j,
+        &shift,
+        subs,
+        &mut out.stats,
+        Some(&mut out.separations),
+    );
     if subs.is_empty() {
         return;
     }

@@ -154,6 +154,7 @@ impl World {
         self.history.tangential.retain_mut(|h| remap(&mut h.0));
         self.history.rolling.retain_mut(|h| remap(&mut h.0));
         self.neighbours.remap(&map);
+        self.separations.clear(); // keyed by index: rebuilt by the next evaluation
         if self.forces_valid {
             reduce_forces(
                 &mut self.particles,

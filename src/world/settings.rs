@@ -19,6 +19,8 @@ pub struct ContactSettings {
     pub ms_rule: MsRule,
     /// Neighbour-list skin as a fraction of the largest bounding radius.
     pub skin_factor: f64,
+    /// Keep the separating axis of SQ–SQ pairs proven apart and test it first next step.
+    pub separation_cache: bool,
 }
 
 impl Default for ContactSettings {
@@ -28,6 +30,7 @@ impl Default for ContactSettings {
             curvature: CurvatureRule::default(),
             ms_rule: MsRule::default(),
             skin_factor: 0.3,
+            separation_cache: true,
         }
     }
 }

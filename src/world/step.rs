@@ -202,8 +202,8 @@ impl World {
             neighbour_rebuild: rebuilt,
             ..Default::default()
         };
-        let (pairs, pt, pr) = concat(pair_chunks, &mut stats);
-        let (walls, wt, wr) = concat(wall_chunks, &mut stats);
+        let (pairs, pt, pr, seps) = concat(pair_chunks, &mut stats);
+        let (walls, wt, wr, _) = concat(wall_chunks, &mut stats);
         // Both lists are in key order; wall keys sort after particle keys of the same body A.
         let contacts = merge_by(pairs, walls, |c| c.key);
         let hist = HistoryStore {
@@ -223,6 +223,7 @@ impl World {
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
+        self.separations = seps;
         self.stats = stats;
         self.forces_valid = true;
         Ok(())
@@ -241,15 +242,17 @@ type Concat = (
     Vec<ContactRecord>,
     Vec<(ContactKey, Vec3)>,
     Vec<(ContactKey, Vec3)>,
+    Vec<(ContactKey, Vec3)>,
 );
 
 fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
     let mut recs = Vec::with_capacity(chunks.iter().map(|c| c.recs.len()).sum());
-    let (mut t, mut r) = (Vec::new(), Vec::new());
+    let (mut t, mut r, mut s) = (Vec::new(), Vec::new(), Vec::new());
     for c in chunks {
         recs.extend(c.recs);
         t.extend(c.tangential);
         r.extend(c.rolling);
+        s.extend(c.separations);
         stats.newton_solves += c.stats.newton_solves;
         stats.newton_iterations += c.stats.newton_iterations;
         stats.newton_max_iterations = stats
@@ -257,7 +260,7 @@ fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
             .max(c.stats.newton_max_iterations);
         stats.newton_fallbacks += c.stats.newton_fallbacks;
     }
-    (recs, t, r)
+    (recs, t, r, s)
 }
 
 /// Merge two lists sorted by `key` (linear; stable).

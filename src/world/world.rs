@@ -1,4 +1,4 @@
-use super::contacts::{ContactRecord, HistoryStore};
+use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::effects::Effects;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
@@ -36,6 +36,9 @@ pub struct World {
     pub contacts: Vec<ContactRecord>,
     /// Spring histories of the last force evaluation (only for models that have them).
     pub history: HistoryStore,
+    /// Separating axes (world frame) of the SQ–SQ pairs the last evaluation proved apart, sorted
+    /// by key: next step the pair is first tested along its axis (see `narrow_sep.rs`).
+    pub separations: Vec<(ContactKey, Vec3)>,
     pub stats: StepStats,
     pub neighbours: super::neighbours::NeighbourList,
     /// Periodic axes (see `periodic.rs`).
@@ -67,6 +70,7 @@ impl World {
             walls: Vec::new(),
             contacts: Vec::new(),
             history: HistoryStore::default(),
+            separations: Vec::new(),
             stats: StepStats::default(),
             neighbours: Default::default(),
             periodic: Default::default(),

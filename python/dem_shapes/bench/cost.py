@@ -10,6 +10,7 @@ dt = 2e-6 s; settle, then time. The sphere baseline has the volume of the cube (
 from __future__ import annotations
 
 import math
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -206,57 +207,83 @@ def cost_case(
     progress: bool = False,
     variants: list[str] | None = None,
 ) -> dict[str, CostCase]:
-    """Settle the bed once with the full model, then time each effect variant in turn on it
-    (the packing barely changes over the timed steps)."""
-    t0 = time.perf_counter()
-    w = cost_bed(label, dims, seed)
-    w.run(settle_steps, progress=f"settle {label}" if progress else False)
-    settle_s = time.perf_counter() - t0
-    out = {}
-    for v in variants or ["full"]:
+    """Settle the bed once with the full model and checkpoint it; then, ``repeats`` times in
+    turn, every effect variant resumes from that checkpoint and is timed over
+    ``timed_steps // repeats`` steps. Every variant thus starts from the same packing (a bed
+    still compacting would otherwise give the later variants more contacts), and machine noise
+    falls on all of them alike; each timing is the median of its repeats."""
+    variants = variants or ["full"]
+    for v in variants:
         if v not in EFFECT_VARIANTS:
             raise InvalidParameterError(
                 f"variant = {v!r} is out of range: must be one of {list(EFFECT_VARIANTS)}"
             )
-        w.set_effects(**EFFECT_VARIANTS[v])
-        if v == "epsd":
-            w.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
-            w.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
-        out[v] = _timed(w, label, timed_steps, repeats, settle_s)
-    return out
+    t0 = time.perf_counter()
+    w = cost_bed(label, dims, seed)
+    w.run(settle_steps, progress=f"settle {label}" if progress else False)
+    settle_s = time.perf_counter() - t0
+    windows: dict[str, list[_Window]] = {v: [] for v in variants}
+    per_run = max(1, timed_steps // repeats)
+    with tempfile.TemporaryDirectory() as tmp:
+        ckpt = Path(tmp) / "settled.ckpt"
+        w.save_checkpoint(ckpt)
+        for _ in range(repeats):
+            for v in variants:
+                w.load_checkpoint(ckpt)
+                w.set_effects(**EFFECT_VARIANTS[v])
+                if v == "epsd":
+                    w.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
+                    w.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
+                windows[v].append(_window(w, per_run))
+    return {v: _case(label, w.n_particles, windows[v], settle_s) for v in variants}
 
 
-def _timed(w: World, label: str, timed_steps: int, repeats: int, settle_s: float) -> CostCase:
-    kind, par, _ = parse_label(label)
+@dataclass
+class _Window:
+    us: float
+    contacts: list[float]
+    it_sum: int
+    solves: int
+    it_max: int
+    fallbacks: int
+
+
+def _window(w: World, steps: int) -> _Window:
+    """Time ``steps`` steps (in ten chunks, reading the counters between them)."""
     n = w.n_particles
-    chunk = max(1, timed_steps // (10 * repeats))
-    runs, contacts, it_sum, solves, it_max, fallbacks = [], [], 0, 0, 0, 0
-    per_run = timed_steps // repeats
-    for _ in range(repeats):
-        elapsed, done = 0.0, 0
-        while done < per_run:
-            k = min(chunk, per_run - done)
-            t = time.perf_counter()
-            w.step(k)
-            elapsed += time.perf_counter() - t
-            done += k
-            st = w.stats()
-            contacts.append(st["contacts"] / n)
-            it_sum += st["newton_iterations"]
-            solves += st["newton_solves"]
-            it_max = max(it_max, st["newton_max_iterations"])
-            fallbacks += st["newton_fallbacks"]
-        runs.append(elapsed / (n * per_run) * 1e6)
+    chunk = max(1, steps // 10)
+    win = _Window(0.0, [], 0, 0, 0, 0)
+    elapsed, done = 0.0, 0
+    while done < steps:
+        k = min(chunk, steps - done)
+        t = time.perf_counter()
+        w.step(k)
+        elapsed += time.perf_counter() - t
+        done += k
+        st = w.stats()
+        win.contacts.append(st["contacts"] / n)
+        win.it_sum += st["newton_iterations"]
+        win.solves += st["newton_solves"]
+        win.it_max = max(win.it_max, st["newton_max_iterations"])
+        win.fallbacks += st["newton_fallbacks"]
+    win.us = elapsed / (n * steps) * 1e6
+    return win
+
+
+def _case(label: str, n: int, wins: list[_Window], settle_s: float) -> CostCase:
+    kind, par, _ = parse_label(label)
+    runs = [x.us for x in wins]
+    solves = sum(x.solves for x in wins)
     shape = _shape(label)
     return CostCase(
         label=label,
         particles=n,
         us_per_particle_step=float(np.median(runs)),
         us_per_particle_step_runs=runs,
-        contacts_per_particle=float(np.mean(contacts)),
-        newton_iterations_mean=it_sum / solves if solves else 0.0,
-        newton_iterations_max=it_max,
-        newton_fallbacks=fallbacks,
+        contacts_per_particle=float(np.mean([c for x in wins for c in x.contacts])),
+        newton_iterations_mean=sum(x.it_sum for x in wins) / solves if solves else 0.0,
+        newton_iterations_max=max(x.it_max for x in wins),
+        newton_fallbacks=sum(x.fallbacks for x in wins),
         sub_spheres=getattr(shape, "n_spheres", 1),
         blockiness=par if kind == "sq" else 0.0,
         settle_seconds=settle_s,
