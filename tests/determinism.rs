@@ -3,44 +3,12 @@
 mod common;
 use common::*;
 use dem_shapes::math::{Quat, Vec3};
-use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
 use dem_shapes::world::{Wall, World};
 
 fn bed() -> World {
     let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.45, 0.15, 0.56);
-    let shapes = [
-        w.add_shape(Shape::Superquadric(Superquadric::cube(1e-3, 6.0).unwrap())),
-        w.add_shape(Shape::MultiSphere(
-            MultiSphere::cube(2, 2e-3, false).unwrap(),
-        )),
-        w.add_shape(Shape::Sphere(Sphere::new(1e-3).unwrap())),
-    ];
-    let mut k = 0;
-    for i in 0..4 {
-        for j in 0..4 {
-            for l in 0..4 {
-                // Deterministic pseudo-random offsets and orientations; spacing < 2 bounding radii
-                // so that neighbours overlap and push apart from the first step on.
-                let h = |s: u32| ((k * 7919 + s * 104729) % 1000) as f64 / 1000.0 - 0.5;
-                let pos = Vec3::new(
-                    i as f64 * 2.2e-3 + 2e-3,
-                    j as f64 * 2.2e-3 + 2e-3,
-                    l as f64 * 2.2e-3 + 1.5e-3,
-                ) + Vec3::new(h(1), h(2), h(3)) * 2e-4;
-                let q = Quat::from_scaled_axis(Vec3::new(h(4), h(5), h(6)) * 3.0);
-                w.add_particle(
-                    shapes[(k % 3) as usize],
-                    0,
-                    pos,
-                    q,
-                    Vec3::zeros(),
-                    Vec3::zeros(),
-                )
-                .unwrap();
-                k += 1;
-            }
-        }
-    }
+    // Spacing < 2 bounding radii: neighbours overlap and push apart from the first step on.
+    mixed_lattice(&mut w, 4, 2.2e-3, 1.5e-3);
     w.add_wall(Wall::plane(Vec3::zeros(), Vec3::z(), 1))
         .unwrap();
     w.add_wall(Wall::plane(Vec3::zeros(), Vec3::x(), 1))

@@ -3,7 +3,7 @@
 
 use dem_shapes::material::{Material, PairSpec};
 use dem_shapes::math::{Quat, Vec3};
-use dem_shapes::shape::Shape;
+use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
 use dem_shapes::world::{Wall, World};
 
 /// A world with the study's particle and wall materials (ids 0 and 1).
@@ -43,4 +43,41 @@ pub fn run_through_contact(w: &mut World, max: usize) -> (usize, f64) {
         }
     }
     (n, peak)
+}
+
+/// An n × n × n lattice of SQ(N6) cubes, MS(8) cubes and spheres in turn (half-size 1 mm),
+/// x and y spacing 2.2 mm from 2 mm, z spacing `dz` from `z0`, with deterministic pseudo-random
+/// offsets (±0.1 mm) and orientations; particle material 0.
+pub fn mixed_lattice(w: &mut World, n: u32, dz: f64, z0: f64) {
+    let shapes = [
+        w.add_shape(Shape::Superquadric(Superquadric::cube(1e-3, 6.0).unwrap())),
+        w.add_shape(Shape::MultiSphere(
+            MultiSphere::cube(2, 2e-3, false).unwrap(),
+        )),
+        w.add_shape(Shape::Sphere(Sphere::new(1e-3).unwrap())),
+    ];
+    let mut k = 0u32;
+    for i in 0..n {
+        for j in 0..n {
+            for l in 0..n {
+                let h = |s: u32| ((k * 7919 + s * 104729) % 1000) as f64 / 1000.0 - 0.5;
+                let pos = Vec3::new(
+                    i as f64 * 2.2e-3 + 2e-3,
+                    j as f64 * 2.2e-3 + 2e-3,
+                    l as f64 * dz + z0,
+                ) + Vec3::new(h(1), h(2), h(3)) * 2e-4;
+                let q = Quat::from_scaled_axis(Vec3::new(h(4), h(5), h(6)) * 3.0);
+                w.add_particle(
+                    shapes[(k % 3) as usize],
+                    0,
+                    pos,
+                    q,
+                    Vec3::zeros(),
+                    Vec3::zeros(),
+                )
+                .unwrap();
+                k += 1;
+            }
+        }
+    }
 }
