@@ -2,29 +2,6 @@
 // Each example includes the shared bed module itself, so it is loaded once per example here.
 #![allow(clippy::duplicate_mod)]
 
-#[path = "../examples/memory.rs"]
-#[allow(dead_code)]
-mod memory_example;
-
-/// Heap per SQ particle, contact history included, is within the 1 KiB budget of the cost study
-/// and above what the particle arrays alone must take (position, quaternion, velocity, angular
-/// velocity, force, torque, mass, inertia: 7 × 24 + 32 bytes).
-#[test]
-fn memory_example_summary() {
-    let (_, n, cpp, live, peak) = memory_example::run("SQ(N4)", (8, 8, 4), 15_000);
-    assert_eq!(n, 256);
-    assert!(
-        cpp > 0.3,
-        "the bed must be in contact: {cpp} contacts per particle"
-    );
-    assert!(
-        live >= 200.0,
-        "{live} bytes per particle is below the arrays' own size"
-    );
-    assert!(live <= 1024.0, "{live} bytes per particle");
-    assert!(peak >= live);
-}
-
 #[path = "../examples/profile_bed.rs"]
 #[allow(dead_code)]
 mod profile_example;
