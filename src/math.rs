@@ -57,26 +57,24 @@ impl Power {
             Some(1) => t,
             Some(2) => t * t,
             Some(k) => t.powi(k),
-            None if self.frac.is_some() => {
-                let (num, den) = self.frac.unwrap_or((1, 1));
-                let root = match den {
-                    2 => t.sqrt(),
-                    3 => t.cbrt(),
-                    _ => t.sqrt().sqrt(),
-                };
-                root.powi(num)
-            }
-            None => {
-                if t == 0.0 {
+            None => match self.frac {
+                Some((num, den)) => {
+                    let root = match den {
+                        2 => t.sqrt(),
+                        3 => t.cbrt(),
+                        _ => t.sqrt().sqrt(),
+                    };
+                    root.powi(num)
+                }
+                None if t == 0.0 => {
                     if self.value > 0.0 {
                         0.0
                     } else {
                         1.0
                     }
-                } else {
-                    t.powf(self.value)
                 }
-            }
+                None => t.powf(self.value),
+            },
         }
     }
 }

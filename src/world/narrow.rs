@@ -122,17 +122,9 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
 /// reach each other the bodies are apart (no Newton solve needed). Cheap next to the solve, and
 /// it removes most near-but-separated pairs of a packed bed.
 fn separated_on_centre_line(a: &SqPose, b: &SqPose) -> bool {
-    let d = b.pos - a.pos;
-    let dist = d.norm();
-    if dist <= 0.0 {
-        return false;
-    }
-    let u = d / dist;
-    let ua = a.rot.tr_mul(&u);
-    let ub = b.rot.tr_mul(&(-u));
-    let ha = a.shape.support_value(&ua);
-    let hb = b.shape.support_value(&ub);
-    ha + hb < dist
+    (b.pos - a.pos)
+        .try_normalize(0.0)
+        .is_some_and(|u| separated_along(a, b, &u))
 }
 
 fn sq_obb(sq: &SqPose) -> Obb {
