@@ -148,6 +148,27 @@ def load_state(path: Path) -> dict[str, Any]:
         return {k: z[k] for k in z.files}
 
 
+def slug(label: str) -> str:
+    """A shape label as a file-name part: "SQ(N4)" → "SQ_N4"."""
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
+
+
+def checkpoint(
+    ckpt_dir: str | None, stem: str, resume: bool
+) -> tuple[Path | None, dict[str, Any] | None]:
+    """The case's checkpoint path ``ckpt_dir/stem.npz`` (None without a directory) and, when
+    resuming from an existing one, its saved state."""
+    path = Path(ckpt_dir) / f"{stem}.npz" if ckpt_dir else None
+    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    return path, state
+
+
+def default_dt(w: World, dt: float) -> None:
+    """A config ``dt`` of 0 means: 0.9 × the stable time step, at most 1e-5 s."""
+    if not dt:
+        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+
+
 def restore_particles(w: World, state: dict[str, Any]) -> None:
     """Set the saved particle state on a rebuilt world with the same particles."""
     n = w.n_particles

@@ -45,11 +45,13 @@ from ..world import World
 from ._bulk import (
     ParkingLot,
     StageRunner,
+    checkpoint,
+    default_dt,
     lattice_fill,
-    load_state,
     particle_volumes,
     random_quaternions,
     restore_particles,
+    slug,
 )
 from ._common import run_cases
 
@@ -186,8 +188,7 @@ def build(
     base = w.add_cylinder((0, 0, 0), (0, 0, 1), r_cell, cfg.base_height, mw, closed_bottom=True)
     mould = max(top, cfg.cell_top) - cfg.base_height + 2 * rb
     ring = w.add_cylinder((ring_x, 0, cfg.base_height), (0, 0, 1), r_cell, mould, mw)
-    if not cfg.dt:
-        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    default_dt(w, cfg.dt)
     return w, {"base": base, "ring": ring, "particle_material": mp, "wall_material": mw}, [shape]
 
 
@@ -197,8 +198,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     if packing not in PACKINGS:
         raise InvalidParameterError(f"packing = {packing!r}: must be one of {PACKINGS}")
     t0 = time.perf_counter()
-    path = Path(ckpt_dir) / f"jenike_{_slug(label)}_{packing}.npz" if ckpt_dir is not None else None
-    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    path, state = checkpoint(ckpt_dir, f"jenike_{slug(label)}_{packing}", resume)
     ring_x = float(state["wall_ring_x"]) if state is not None else 0.0
     w, ids, shapes = build(label, cfg, ring_x)
     mp, mw, ring = ids["particle_material"], ids["wall_material"], ids["ring"]
@@ -333,10 +333,6 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         steps=n_settle + n_cons + n_shear,
         dt=w.dt,
     )
-
-
-def _slug(label: str) -> str:
-    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
 
 
 @dataclass

@@ -31,7 +31,15 @@ from ..errors import InvalidParameterError
 from ..output import write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
-from ._bulk import StageRunner, lattice_fill, load_state, random_quaternions, residual_speeds
+from ._bulk import (
+    StageRunner,
+    checkpoint,
+    default_dt,
+    lattice_fill,
+    random_quaternions,
+    residual_speeds,
+    slug,
+)
 from ._bulk import restore_particles as _restore
 from ._common import run_cases
 
@@ -197,8 +205,7 @@ def build(label: str, cfg: ReposeConfig) -> tuple[World, int, float]:
             mw,
         )
     closure = w.add_plane((0, 0, cfg.outlet_height), (0, 0, 1), mw)
-    if not cfg.dt:
-        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    default_dt(w, cfg.dt)
     return w, closure, fill_top
 
 
@@ -207,8 +214,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     label, cfg, progress, ckpt_dir, resume = args
     t0 = time.perf_counter()
     w, closure, fill_top = build(label, cfg)
-    path = Path(ckpt_dir) / f"repose_{_slug(label)}.npz" if ckpt_dir else None
-    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    path, state = checkpoint(ckpt_dir, f"repose_{slug(label)}", resume)
     speeds = np.array([np.nan, np.nan])
     if state is not None:
         _restore(w, state)
@@ -258,10 +264,6 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         wall_seconds=wall,
         steps=n_settle + n_dis,
     )
-
-
-def _slug(label: str) -> str:
-    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
 
 
 @dataclass

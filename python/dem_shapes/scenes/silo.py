@@ -41,7 +41,15 @@ from ..errors import InvalidParameterError
 from ..output import write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
-from ._bulk import ParkingLot, StageRunner, lattice_fill, load_state, random_quaternions
+from ._bulk import (
+    ParkingLot,
+    StageRunner,
+    checkpoint,
+    default_dt,
+    lattice_fill,
+    random_quaternions,
+    slug,
+)
 from ._bulk import restore_particles as _restore
 from ._common import run_cases
 
@@ -176,8 +184,7 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
         np.vstack([v1, v2]), np.vstack([np.array(t1), np.array(t2) + 4]), mw
     )
     w.set_wall_active(ids["slotted_floor"], False)
-    if not cfg.dt:
-        w.dt = min(1e-5, 0.9 * w.suggested_dt())
+    default_dt(w, cfg.dt)
     return w, ids, rb
 
 
@@ -188,8 +195,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     w, ids, rb = build(label, cfg)
     n = w.n_particles
     lot = ParkingLot((1.1 * rb, 1.1 * rb, -0.3), (cfg.width - 2.2 * rb, cfg.depth - 2.2 * rb), rb)
-    path = Path(ckpt_dir) / f"silo_{_slug(label)}.npz" if ckpt_dir is not None else None
-    state = load_state(path) if (resume and path is not None and path.exists()) else None
+    path, state = checkpoint(ckpt_dir, f"silo_{slug(label)}", resume)
     rec: dict[str, Any] = {
         "parked": np.zeros(n, dtype=bool),
         "exit_time": np.full(n, np.inf),
@@ -303,10 +309,6 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         steps=runner.steps_run,
         dt=w.dt,
     )
-
-
-def _slug(label: str) -> str:
-    return "".join(c if c.isalnum() else "_" for c in label).strip("_")
 
 
 @dataclass
