@@ -45,14 +45,24 @@ def read_json(path: Path) -> dict[str, Any]:
     return json.loads(Path(path).read_text())
 
 
-def subplots(*args: Any, **kwargs: Any) -> tuple[Any, Any]:
-    """matplotlib subplots on the non-interactive Agg backend (scenes run headless)."""
+def _pyplot() -> Any:
+    """matplotlib.pyplot on the non-interactive Agg backend (scenes run headless)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    return plt.subplots(*args, **kwargs)
+    return plt
+
+
+def subplots(*args: Any, **kwargs: Any) -> tuple[Any, Any]:
+    """matplotlib subplots on the Agg backend."""
+    return _pyplot().subplots(*args, **kwargs)  # type: ignore[no-any-return]
+
+
+def figure(**kwargs: Any) -> Any:
+    """An empty matplotlib figure on the Agg backend (for grid-spec layouts)."""
+    return _pyplot().figure(**kwargs)
 
 
 def finish(fig: Any, path: str | Path | None, dpi: int = 130) -> Any:

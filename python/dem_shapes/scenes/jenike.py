@@ -39,7 +39,7 @@ from ..analysis import (
     shear_strength,
 )
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -356,12 +356,7 @@ class JenikeResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(2, 3, figsize=(15, 8))
+        fig, ax = subplots(2, 3, figsize=(15, 8))
         (a_phi, a_lid, a_tau), (a_phip, a_rot, a_cons) = ax
         labels = list(dict.fromkeys(lb for lb, _ in self.cases))
         for j, pk in enumerate(PACKINGS):
@@ -399,11 +394,7 @@ class JenikeResult:
             a.grid(alpha=0.3)
         for a in (a_phi, a_lid, a_tau, a_rot, a_phip):
             a.legend(fontsize=7)
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=120)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

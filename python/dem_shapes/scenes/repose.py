@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from .. import materials
 from ..analysis import angle_of_repose, heap_profile
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -293,12 +293,7 @@ class ReposeResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
+        fig, (a1, a2, a3) = subplots(1, 3, figsize=(14, 4))
         for k, c in self.cases.items():
             ok = c.profile_r > 0
             a1.plot(c.profile_r[ok] * 1e3, c.profile_z[ok] * 1e3, "o-", ms=3, label=k)
@@ -318,11 +313,7 @@ class ReposeResult:
         a3.set_title("cost against shape (Fig. 15)")
         for a in (a1, a2, a3):
             a.grid(alpha=0.3)
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=120)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)

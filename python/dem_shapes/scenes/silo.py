@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from .. import materials
 from ..analysis import beverloo_fit, cumulative_discharge, steady_flow_rate
 from ..errors import InvalidParameterError
-from ..output import write_json
+from ..output import figure, finish, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -335,13 +335,8 @@ class SiloResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         first = [cs[0] for cs in self.cases.values()]
-        fig = plt.figure(figsize=(14, 8))
+        fig = figure(figsize=(14, 8))
         gs = fig.add_gridspec(2, 6)
         a1 = fig.add_subplot(gs[0, :3])
         for lb, cs in self.cases.items():
@@ -370,11 +365,7 @@ class SiloResult:
                 )
                 a.set_title(f"{c0.label}: {f:.0%} discharged, t = {float(sn['time']):.2f} s")
             a.set(xlabel="x (mm)", ylabel="z (mm)", aspect="equal")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
-        return fig
+        return finish(fig, path, dpi=120)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
