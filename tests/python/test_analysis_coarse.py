@@ -31,19 +31,26 @@ def blob(rng, n=150, lo=0.35, hi=0.65):
     return pos, rng.normal(size=(n, 3)), rng.uniform(1.0, 3.0, n)
 
 
-# The Gaussian cut at 3 w jumps by exp(-4.5) of its peak at the cut-off, so a node sum over a
-# grid converges only like h^1.5 (lattice points in a ball): measured 8e-6..1e-5 relative at
-# h = w/3..w/5 in 3-D. Lucy is C2 at its cut-off (measured 1e-7..1e-9), and so is, to 1e-6, a
-# Gaussian cut at 5 w (jump exp(-12.5)).
-MASS_CASES = [("lucy", 3.0, 1e-6), ("gaussian", 5.0, 1e-6), ("gaussian", 3.0, 5e-5)]
+# With the analytic normalisation the node sum converges to the mass as h shrinks. The Gaussian
+# cut at 3 w jumps by exp(-4.5) of its peak at the cut-off, so a node sum over a grid converges
+# only like h^1.5 (lattice points in a ball): measured 8e-6..1e-5 relative at h = w/3..w/5 in
+# 3-D. Lucy is C2 at its cut-off (measured 1e-7..1e-9), and so is, to 1e-6, a Gaussian cut at
+# 5 w (jump exp(-12.5)). The discrete normalisation (default) is exact on any grid.
+MASS_CASES = [
+    ("lucy", 3.0, "analytic", 1e-6),
+    ("gaussian", 5.0, "analytic", 1e-6),
+    ("gaussian", 3.0, "analytic", 5e-5),
+    ("gaussian", 3.0, "discrete", 1e-12),
+    ("lucy", 3.0, "discrete", 1e-12),
+]
 
 
-@pytest.mark.parametrize("kernel,cutoff,tol", MASS_CASES)
-def test_density_integrates_to_mass_3d(rng, kernel, cutoff, tol):
+@pytest.mark.parametrize("kernel,cutoff,norm,tol", MASS_CASES)
+def test_density_integrates_to_mass_3d(rng, kernel, cutoff, norm, tol):
     pos, vel, m = blob(rng)
     w = 0.04
     g = Grid.regular((0, 0, 0), (1, 1, 1), (76, 76, 76))  # h = w / 3
-    f = coarse_grain(g, Snapshot(pos, vel, m), kernel, width=w, cutoff=cutoff)
+    f = coarse_grain(g, Snapshot(pos, vel, m), kernel, width=w, cutoff=cutoff, normalise=norm)
     assert f.total_mass() == pytest.approx(m.sum(), rel=tol)
     # and the momentum to the total momentum
     p = f.momentum.reshape(-1, 3).sum(0) * g.cell_volume
@@ -51,13 +58,34 @@ def test_density_integrates_to_mass_3d(rng, kernel, cutoff, tol):
     np.testing.assert_allclose(p, (m[:, None] * vel).sum(0), rtol=0, atol=tol * scale)
 
 
-@pytest.mark.parametrize("kernel,cutoff,tol", MASS_CASES)
-def test_density_integrates_to_mass_averaged_over_y(rng, kernel, cutoff, tol):
+@pytest.mark.parametrize("kernel,cutoff,norm,tol", MASS_CASES)
+def test_density_integrates_to_mass_averaged_over_y(rng, kernel, cutoff, norm, tol):
     pos, vel, m = blob(rng, n=400)
     g = Grid.regular((0, 0), (1, 1), (201, 201), dims=(0, 2), depth=0.3)  # h = w / 4
-    f = coarse_grain(g, Snapshot(pos, vel, m), kernel, width=0.02, cutoff=cutoff)
+    f = coarse_grain(g, Snapshot(pos, vel, m), kernel, width=0.02, cutoff=cutoff, normalise=norm)
     assert f.total_mass() == pytest.approx(m.sum(), rel=tol)
     assert f.density.shape == (201, 201)
+
+
+def test_discrete_normalisation_is_exact_on_a_coarse_grid(rng):
+    """h = w: the analytic node sum is off by percent, the discrete one holds the mass exactly;
+    a source near the grid's edge loses what falls off the grid in both (it is not inflated)."""
+    pos, vel, m = blob(rng, n=50)
+    g = Grid.regular((0, 0, 0), (1, 1, 1), (26, 26, 26))  # h = 0.04 = w
+    fa = coarse_grain(g, Snapshot(pos, vel, m), "gaussian", width=0.04, normalise="analytic")
+    fd = coarse_grain(g, Snapshot(pos, vel, m), "gaussian", width=0.04)
+    assert fd.total_mass() == pytest.approx(m.sum(), rel=1e-12)
+    assert abs(fa.total_mass() / m.sum() - 1) > 1e-9  # the analytic one is not exact here
+    edge = np.array([[0.0, 0.5, 0.5]])  # on the x = 0 face: about half off the grid
+    fe = coarse_grain(g, Snapshot(edge, np.zeros((1, 3)), np.ones(1)), "lucy", width=0.04)
+    assert 0.5 < fe.total_mass() < 0.75  # x >= 0 nodes: half the kernel plus the x = 0 plane
+
+
+def test_normalise_is_checked(rng):
+    pos, vel, m = blob(rng, n=5)
+    g = Grid.regular((0, 0, 0), (1, 1, 1), (5, 5, 5))
+    with pytest.raises(InvalidParameterError, match="normalise"):
+        coarse_grain(g, Snapshot(pos, vel, m), "lucy", width=0.2, normalise="exact")
 
 
 def test_uniform_motion_has_no_kinetic_stress(rng):
@@ -78,7 +106,11 @@ def test_kinetic_stress_of_opposite_velocities():
     u = np.array([1.0, 2.0, 0.5])
     g = Grid.regular((0.3, 0.3, 0.3), (0.7, 0.7, 0.7), (9, 9, 9))
     f = coarse_grain(
-        g, Snapshot(x, np.array([u, -u]), np.array([2.0, 2.0])), "gaussian", width=0.09
+        g,
+        Snapshot(x, np.array([u, -u]), np.array([2.0, 2.0])),
+        "gaussian",
+        width=0.09,
+        normalise="analytic",  # compared with the continuum kernel below
     )
     phi = gaussian(0.09)(np.linalg.norm(g.nodes() - x[0], axis=-1))
     np.testing.assert_allclose(f.velocity, 0, atol=1e-15)
@@ -197,7 +229,12 @@ def test_periodic_branch_uses_minimum_image():
     c = {"i": [0], "j": [1], "point": np.zeros((1, 3)), "force": [[0.0, 2.0, 0.0]]}
     g = Grid.regular((0.4, 0.4), (0.6, 0.6), (41, 41), dims=(0, 2), depth=L)
     s = coarse_grain(
-        g, Snapshot(pos, 0 * pos, np.ones(2), c), "gaussian", width=0.0213, periodic=(None, L, None)
+        g,
+        Snapshot(pos, 0 * pos, np.ones(2), c),
+        "gaussian",
+        width=0.0213,
+        periodic=(None, L, None),
+        normalise="analytic",  # compared with the continuum kernel below
     )
     # image of particle 1 at y = -0.005: b = (0, 0.01, 0), sigma_yy = -2 * 0.01 * phi_2d / L
     phi = gaussian(0.0213, 2)(np.linalg.norm(g.nodes() - [0.5, 0.5], axis=-1))

@@ -107,9 +107,17 @@ def _stencil(grid: Grid, radius: float) -> NDArray[np.int64]:
 
 
 def _smooth(
-    grid: Grid, kernel: Kernel, pts: NDArray[np.float64], values: NDArray[np.float64]
+    grid: Grid,
+    kernel: Kernel,
+    pts: NDArray[np.float64],
+    values: NDArray[np.float64],
+    discrete: bool = False,
 ) -> NDArray[np.float64]:
     """sum_a values_a phi(r - x_a) on the nodes: (n_nodes, n_columns), divided by the depth.
+
+    ``discrete``: each source's weights are divided by their own node sum x prod(spacing) over
+    its whole stencil (nodes off the grid included), so on the node lattice every source
+    integrates to exactly 1 instead of to the kernel's analytic integral.
 
     Per chunk of sources, the (source, stencil offset) distances are computed densely; the
     pairs within the support form a sparse (node x source) matrix in CSC form directly (the
@@ -140,6 +148,10 @@ def _smooth(
             for k in range(1, h.size):
                 d2 += (off_h[None, :, k] - delta[:, k, None]) ** 2
             ok = d2 < r2
+            if discrete:
+                tot = np.where(ok, kernel.of_squared(np.where(ok, d2, 0.0)), 0.0).sum(axis=1)
+                tot *= float(np.prod(h))
+                scale = np.divide(1.0, tot, out=np.zeros_like(tot), where=tot > 0)
             if not interior[g[0]]:
                 for k in range(h.size):
                     idx = base[:, k, None] + offs[None, :, k]
@@ -148,6 +160,8 @@ def _smooth(
             src = sel // n_off
             node = (base @ strides)[src] + off_flat[sel - src * n_off]
             wgt = kernel.of_squared(d2.ravel()[sel])
+            if discrete:
+                wgt = wgt * scale[src]
             indptr = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=g.size))])
             w = sparse.csc_matrix((wgt, node, indptr), shape=(n_nodes, g.size))
             out += w @ values[g]
@@ -243,6 +257,7 @@ def coarse_grain(
     cutoff: float = 3.0,
     quadrature: int = 4,
     periodic: Sequence[float | None] | None = None,
+    normalise: str = "discrete",
 ) -> CoarseFields:
     """Coarse-grain one or several (time-averaged) snapshots on ``grid``. ``kernel``:
     "gaussian" or "lucy" with ``width`` (and ``cutoff`` x width for the Gaussian), or a
@@ -250,7 +265,12 @@ def coarse_grain(
     that is periodic (None for the others); branch vectors then take the minimum image, and along
     a periodic axis that is a grid axis the kernel wraps (every source also acts through its
     images at ± the period). A periodic axis the grid averages over (y in the silo) needs no
-    wrapping: the depth integral already holds all of it."""
+    wrapping: the depth integral already holds all of it. ``normalise``: "discrete" (default)
+    scales each source (particle or quadrature point) so that its node sum x cell size is
+    exactly 1, so the density integrates to the mass on the grid exactly (to rounding) whatever
+    the spacing; "analytic" keeps the kernel's continuum normalisation (the node sum then
+    converges to the mass as the spacing shrinks: ~1e-5 relative for the Gaussian cut at 3 w at
+    h = w / 3, whose jump at the cut-off makes the node sum converge slowly)."""
     snaps = [snapshots] if isinstance(snapshots, Snapshot) else list(snapshots)
     if not snaps:
         raise InvalidParameterError("snapshots must hold at least one Snapshot")
@@ -264,6 +284,7 @@ def coarse_grain(
             raise InvalidParameterError("width (> 0) must be given with a kernel name")
         kern = make_kernel(kernel, width, dim, cutoff)
     nq = _checks.integer("quadrature", quadrature, 1, 64)
+    discrete = _checks.choice("normalise", normalise, ("discrete", "analytic")) == "discrete"
     cols = list(grid.dims)
     period = None
     if periodic is not None:
@@ -283,7 +304,7 @@ def coarse_grain(
             shift[k] = period[cols[k]]  # type: ignore[index]
             pts = np.concatenate([pts, pts + shift, pts - shift])
             vals = np.concatenate([vals, vals, vals])
-        return _smooth(grid, kern, pts, vals)
+        return _smooth(grid, kern, pts, vals, discrete)
 
     n_nodes = int(np.prod(grid.shape))
     acc = np.zeros((n_nodes, 1 + 3 + 9))
