@@ -32,35 +32,54 @@ def test_lattice_fill_is_overlap_free_and_inside():
     assert pos[:, 2].min() >= rb and pos[:, 2].max() <= 30e-3 - rb
 
 
-def test_parking_and_resume_reproduce_an_uninterrupted_run(tmp_path):
-    """A free fall (no contacts, so nothing the checkpoint leaves out) interrupted by a
-    checkpoint and resumed on a rebuilt world ends where the uninterrupted run ends."""
+def test_stage_runner_resume_is_bit_identical(tmp_path):
+    """A pile with friction history, interrupted by a checkpoint and resumed on a rebuilt world,
+    ends bit-identically where the uninterrupted run ends; the stage records carry over."""
 
     def build():
         w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
-        mp, _ = materials.setup(w)
-        s = w.add_shape(ds.Sphere(1e-3))
-        w.add_particles(s, mp, [[0, 0, 1.0], [0.01, 0, 1.0]], velocities=[[0.1, 0, 0]] * 2)
+        mp, mw = materials.setup(w)
+        s = w.add_shape(ds.Superquadric.cube(1e-3, 4.0))
+        rng = np.random.default_rng(5)
+        pos = _bulk.lattice_fill((-4e-3, -4e-3, 0), (4e-3, 4e-3, 12e-3), 1.8e-3, rng)
+        _bulk.fill_world(w, s, mp, pos, rng)
+        w.add_plane((0, 0, 0), (0, 0, 1), mw)
         return w
 
     ref = build()
     _bulk.StageRunner(ref).run("fall", 3000, 500)
-    lot = _bulk.ParkingLot((0.5, 0, 0), (0.1, 0.1), 1e-3)
+    assert ref.contacts()["i"].size > 0  # the run has contacts (and springs) to carry over
     w = build()
-    path = tmp_path / "ck.npz"
-    _bulk.StageRunner(w, path, every=1000).run("fall", 1000, 500)  # "crash" after 1000
+    path = tmp_path / "ck"
+    _bulk.StageRunner(w, path, every=1000, extra=lambda: {"mine": np.arange(3)}).run(
+        "fall", 1000, 500
+    )  # "crash" after 1000
     w2 = build()
-    state = _bulk.load_state(path)
-    _bulk.restore_particles(w2, state)
+    _, state = _bulk.checkpoint(str(tmp_path), "ck", resume=True)
+    assert state is not None and np.array_equal(state["mine"], np.arange(3))
+    _bulk.restore_world(w2, path, state)
     r2 = _bulk.StageRunner(w2, path, state=state)
     assert r2.finished("fall", 1000) and not r2.finished("fall", 3000)
     r2.run("fall", 3000, 500)
     assert r2.steps_run == 2000
-    np.testing.assert_allclose(w2.positions, ref.positions, rtol=0, atol=1e-12)
-    lot.park(w2, np.array([1]))
-    p = w2.positions[1].copy()
-    w2.step(100)
-    np.testing.assert_array_equal(w2.positions[1], p)  # parked: locked and at rest
+    np.testing.assert_array_equal(w2.positions, ref.positions)
+    np.testing.assert_array_equal(w2.angular_velocities, ref.angular_velocities)
+    assert len(list(tmp_path.glob("ck.*.ckpt"))) == 1  # older engine files are cleaned up
+
+
+def test_restore_refuses_a_mismatched_pair(tmp_path):
+    w = ds.World(dt=1e-5)
+    materials.setup(w)
+    path = tmp_path / "ck"
+    runner = _bulk.StageRunner(w, path)
+    runner.run("a", 10, 5)
+    state = _bulk.load_state(path)
+    state["world_steps"] = np.array(3)
+    with pytest.raises(ds.errors.CheckpointError, match="records"):
+        _bulk.restore_world(ds.World(dt=1e-5), path, state)
+    (tmp_path / str(_bulk.load_state(path)["engine_file"])).unlink()
+    with pytest.raises(ds.errors.CheckpointError, match="missing"):
+        _bulk.restore_world(ds.World(dt=1e-5), path, _bulk.load_state(path))
 
 
 @pytest.fixture(scope="module")
@@ -151,4 +170,4 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     assert set(c.snapshots) == {0.1, 0.3, 0.6}
     assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
     j, _ = discharge.save(tmp_path)
-    assert json.loads(j.read_text())["config"]["periodic_y"] is False
+    assert json.loads(j.read_text())["config"]["periodic_y"] is True

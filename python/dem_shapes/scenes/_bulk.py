@@ -1,22 +1,23 @@
-"""Shared pieces of the bulk scenes (6–8): overlap-free filling, parking particles, checkpoints.
+"""Shared pieces of the bulk scenes (6–8): overlap-free filling, removal, checkpoints.
 
-Filling: until the engine's random insertion lands, regions are filled on the Python side with a
-*jittered lattice*: a simple cubic lattice of spacing s = 2 r_b (1 + margin) (r_b the bounding
-radius) clipped to the region, each centre displaced uniformly by up to ±(s − 2 r_b)/2 per axis
-and each particle given a uniformly random orientation (normalised Gaussian quaternion), all from
-one seeded ``numpy.random.Generator``. Two centres are then at least 2 r_b apart: overlap-free by
-construction, whatever the orientations.
+Filling: regions are filled on the Python side with a *jittered lattice*: a simple cubic lattice
+of spacing s = 2 r_b (1 + margin) (r_b the bounding radius) clipped to the region, each centre
+displaced uniformly by up to ±(s − 2 r_b)/2 per axis and each particle given a uniformly random
+orientation (normalised Gaussian quaternion), all from one seeded ``numpy.random.Generator``. Two
+centres are then at least 2 r_b apart: overlap-free by construction, whatever the orientations.
+It packs the bounding spheres at ~45 % (margin 0.05), where random sequential insertion
+(``World.insert_random``) jams near 30 %: the funnel and the cells then need shorter columns.
 
-Parking: there is no particle removal yet. A removed particle is *parked*: moved to a slot of a
-lattice far from the apparatus (spacing > 2 r_b, so parked particles never touch), all its
-degrees of freedom locked and its velocities zeroed (a locked component keeps its velocity, so it
-stays there). Parked particles are excluded from every measurement.
+Removal: particles leave through the engine's removal (``World.remove_in_region`` for a strike-off,
+``World.add_removal_rule`` for an outlet), which logs the time and mass of each event;
+``World.ids`` keeps each particle's identity across removals.
 
-Checkpoints: there is no engine checkpoint yet. A scene saves what it needs to rebuild its world
-(positions, quaternions, velocities, angular velocities, parked flags, wall offsets, its own
-records) to ``.npz`` every k steps; resuming rebuilds the world and sets those arrays. The contact
-history (tangential springs, SQ warm starts) is not restored: a resumed run restarts every
-tangential spring from zero, a small perturbation of a quasi-static packing.
+Checkpoints: every k steps a scene saves the engine checkpoint (``World.save_checkpoint``: the
+whole state, contact history included) and its own records (stages done, measurements so far)
+beside it (``save_state``); resuming rebuilds the scene's world and loads the engine state into
+it (``restore_world``), so a resumed run continues bit-identically. Structural changes a scene
+makes between stages (a wall added, particles removed) are in the engine checkpoint: on a resume
+the scene skips them for the stages already done.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import InvalidParameterError
+from ..errors import CheckpointError, InvalidParameterError
 from ..world import World
 
 F64 = NDArray[np.float64]
@@ -90,61 +91,33 @@ def fill_world(
     )
 
 
-class ParkingLot:
-    """Slots on a lattice below ``origin`` (going down in z) where removed particles wait, each
-    locked and at rest. ``origin`` must lie inside every plane wall's half-space."""
-
-    def __init__(
-        self,
-        origin: tuple[float, float, float],
-        extent_xy: tuple[float, float],
-        bounding_radius: float,
-    ) -> None:
-        self.origin = np.asarray(origin, dtype=float)
-        self.spacing = 2.2 * bounding_radius
-        self.nx = max(1, int(extent_xy[0] / self.spacing))
-        self.ny = max(1, int(extent_xy[1] / self.spacing))
-        self.used = 0
-
-    def slots(self, n: int) -> F64:
-        k = self.used + np.arange(n)
-        self.used += n
-        per = self.nx * self.ny
-        ix, iy, iz = k % self.nx, (k // self.nx) % self.ny, k // per
-        return self.origin + np.stack(
-            [ix * self.spacing, iy * self.spacing, -iz * self.spacing], axis=1
-        )
-
-    def park(self, w: World, ids: NDArray[np.int64]) -> None:
-        if ids.size == 0:
-            return
-        w.set_locks(ids, (True, True, True), rotation=True)
-        w.set_velocities(ids, np.zeros((ids.size, 3)))
-        w.set_angular_velocities(ids, np.zeros((ids.size, 3)))
-        w.set_positions(ids, self.slots(ids.size))
-
-
 def save_state(path: Path, w: World, **extra: Any) -> Path:
-    """Write the particle state of ``w`` and the scene's ``extra`` arrays to ``path`` (.npz),
-    atomically (a crash mid-write leaves the previous checkpoint)."""
+    """Write the engine checkpoint of ``w`` and the scene's ``extra`` arrays (its records) for
+    the checkpoint ``path`` (no suffix): the engine state to ``path.<steps>.ckpt``, the records
+    (naming that file) to ``path.npz``. Crash-safe: the records are renamed into place only after
+    the engine file is complete, and older engine files are deleted only after that, so the pair
+    on disk is always a matching one."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.npz")
+    engine = path.parent / f"{path.name}.{w.steps}.ckpt"
+    tmp = path.parent / f"{path.name}.tmp.npz"
     arrays: dict[str, Any] = {
-        "positions": w.positions,
-        "quaternions": w.quaternions,
-        "velocities": w.velocities,
-        "angular_velocities": w.angular_velocities,
-        "world_time": np.array(w.time),
+        "engine_file": np.array(engine.name),
         "world_steps": np.array(w.steps),
     }
     arrays.update({k: np.asarray(v) for k, v in extra.items()})
     np.savez(tmp, allow_pickle=False, **arrays)
-    tmp.replace(path)
-    return path
+    w.save_checkpoint(engine)
+    final = path.parent / f"{path.name}.npz"
+    tmp.replace(final)
+    for old in path.parent.glob(f"{path.name}.*.ckpt"):
+        if old.name != engine.name:
+            old.unlink(missing_ok=True)
+    return final
 
 
 def load_state(path: Path) -> dict[str, Any]:
-    with np.load(path, allow_pickle=False) as z:
+    """The records saved by :func:`save_state` for the checkpoint ``path`` (no suffix)."""
+    with np.load(path.parent / f"{path.name}.npz", allow_pickle=False) as z:
         return {k: z[k] for k in z.files}
 
 
@@ -156,31 +129,33 @@ def slug(label: str) -> str:
 def checkpoint(
     ckpt_dir: str | None, stem: str, resume: bool
 ) -> tuple[Path | None, dict[str, Any] | None]:
-    """The case's checkpoint path ``ckpt_dir/stem.npz`` (None without a directory) and, when
-    resuming from an existing one, its saved state."""
-    path = Path(ckpt_dir) / f"{stem}.npz" if ckpt_dir else None
-    state = load_state(path) if (resume and path is not None and path.exists()) else None
-    return path, state
+    """The case's checkpoint path ``ckpt_dir/stem`` (None without a directory) and, when
+    resuming from an existing one, its saved records (restore the world with
+    :func:`restore_world`)."""
+    path = Path(ckpt_dir) / stem if ckpt_dir else None
+    if not (resume and path is not None and (path.parent / f"{path.name}.npz").exists()):
+        return path, None
+    return path, load_state(path)
+
+
+def restore_world(w: World, path: Path, state: dict[str, Any]) -> None:
+    """Load the engine checkpoint the records ``state`` name into ``w`` (the scene's rebuilt
+    world): particles, contact history, walls with their motion and servo state, removal log."""
+    engine = path.parent / str(state["engine_file"])
+    if not engine.exists():
+        raise CheckpointError(f"{engine}: the engine checkpoint named by {path}.npz is missing")
+    w.load_checkpoint(engine)
+    if w.steps != int(state["world_steps"]):
+        raise CheckpointError(
+            f"{engine}: holds step {w.steps}, the records {path}.npz "
+            f"step {int(state['world_steps'])}"
+        )
 
 
 def default_dt(w: World, dt: float) -> None:
     """A config ``dt`` of 0 means: 0.9 × the stable time step, at most 1e-5 s."""
     if not dt:
         w.dt = min(1e-5, 0.9 * w.suggested_dt())
-
-
-def restore_particles(w: World, state: dict[str, Any]) -> None:
-    """Set the saved particle state on a rebuilt world with the same particles."""
-    n = w.n_particles
-    if state["positions"].shape[0] != n:
-        raise InvalidParameterError(
-            f"checkpoint holds {state['positions'].shape[0]} particles, the world {n}"
-        )
-    ids = np.arange(n)
-    w.set_positions(ids, state["positions"])
-    w.set_quaternions(ids, state["quaternions"])
-    w.set_velocities(ids, state["velocities"])
-    w.set_angular_velocities(ids, state["angular_velocities"])
 
 
 def residual_speeds(w: World, ids: NDArray[np.int64] | None = None) -> tuple[float, float]:

@@ -3,7 +3,7 @@
 A split cylindrical cell: a fixed base (cylinder closed at the bottom), a ring on top of it (an
 open cylinder that extends upwards as the filling mould) and a lid (a plane under a servo). The
 cell is filled from a jittered lattice (``_bulk``), the particles settle, those whose centre is
-above the top of the ring are struck off (parked), the lid is put on and held at σ_v by the
+above the top of the ring are struck off (removed), the lid is put on and held at σ_v by the
 servo (consolidation); then the ring moves along x at constant speed for a shear displacement D
 while the lid keeps σ_v. Packings: ``dense`` (μ_pp = 0 while filling, the study's value from
 consolidation on) and ``loose`` (μ_pp throughout).
@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import materials
+from .._core import Region
 from ..analysis import (
     cumulative_rotation,
     distribution,
@@ -43,14 +44,13 @@ from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
-    ParkingLot,
     StageRunner,
     checkpoint,
     default_dt,
     lattice_fill,
     particle_volumes,
     random_quaternions,
-    restore_particles,
+    restore_world,
     slug,
 )
 from ._common import run_cases
@@ -149,10 +149,8 @@ class JenikeCase:
     dt: float
 
 
-def build(
-    label: str, cfg: JenikeConfig, ring_x: float = 0.0
-) -> tuple[World, dict[str, int], list[Any]]:
-    """The filled cell before settling (ring shifted by ``ring_x``): world, wall and material
+def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[Any]]:
+    """The filled cell before settling: world, wall and material
     ids, the shapes by id."""
     cfg.validate()
     w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
@@ -187,7 +185,7 @@ def build(
     w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
     base = w.add_cylinder((0, 0, 0), (0, 0, 1), r_cell, cfg.base_height, mw, closed_bottom=True)
     mould = max(top, cfg.cell_top) - cfg.base_height + 2 * rb
-    ring = w.add_cylinder((ring_x, 0, cfg.base_height), (0, 0, 1), r_cell, mould, mw)
+    ring = w.add_cylinder((0, 0, cfg.base_height), (0, 0, 1), r_cell, mould, mw)
     default_dt(w, cfg.dt)
     return w, {"base": base, "ring": ring, "particle_material": mp, "wall_material": mw}, [shape]
 
@@ -199,15 +197,13 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         raise InvalidParameterError(f"packing = {packing!r}: must be one of {PACKINGS}")
     t0 = time.perf_counter()
     path, state = checkpoint(ckpt_dir, f"jenike_{slug(label)}_{packing}", resume)
-    ring_x = float(state["wall_ring_x"]) if state is not None else 0.0
-    w, ids, shapes = build(label, cfg, ring_x)
+    w, ids, shapes = build(label, cfg)
     mp, mw, ring = ids["particle_material"], ids["wall_material"], ids["ring"]
     e_pp = materials.TABLE1.restitution_pp
     w.set_pair(mp, mp, e_pp, 0.0 if packing == "dense" else cfg.friction_pp)
     rb = shapes[0].bounding_radius
-    lot = ParkingLot((-cfg.diameter / 2, -cfg.diameter / 2, -0.2), (cfg.diameter,) * 2, rb)
     rec: dict[str, Any] = {
-        "parked": np.zeros(w.n_particles, dtype=bool),
+        "lid_id": np.array(-1),
         "lid_z0": np.array(np.nan),
         "lid_at_D0": np.array(np.nan),
         "c_t": np.zeros(0),
@@ -221,22 +217,16 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         "t_prev": np.array(np.nan),
         "z_at_D0": np.zeros(0),
     }
-    walls: dict[str, int] = {}
-    if state is not None:
-        restore_particles(w, state)
+    if path is not None and state is not None:
+        restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
         for k in rec:
             rec[k] = state[k]
-
-    def extra() -> dict[str, Any]:
-        lid_z = w.wall_positions[walls["lid"], 2] if "lid" in walls else np.nan
-        return rec | {"wall_ring_x": w.wall_positions[ring, 0], "wall_lid_z": lid_z}
-
     runner = StageRunner(
         w,
         path,
         cfg.checkpoint_every,
         f"{label} {packing}" if progress else False,
-        extra=extra,
+        extra=lambda: rec,
         state=state,
     )
     build_seconds = time.perf_counter() - t0
@@ -245,28 +235,17 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     n_shear = int(round(cfg.shear_displacement / cfg.ring_speed / w.dt))
     runner.run("settle", n_settle, cfg.chunk)
 
-    # Strike off: park every particle whose centre is above the top of the ring (on a resume
-    # the parked ones are already in their slots: only lock them again).
-    if rec["parked"].any():
-        gone = np.flatnonzero(rec["parked"])
-        w.set_locks(gone, (True, True, True), rotation=True)
-        w.set_velocities(gone, np.zeros((gone.size, 3)))
-        w.set_angular_velocities(gone, np.zeros((gone.size, 3)))
-    else:
-        over = np.flatnonzero(w.positions[:, 2] > cfg.cell_top)
-        rec["parked"][over] = True
-        lot.park(w, over)
-    active = np.flatnonzero(~rec["parked"])
-    if not np.isfinite(rec["lid_z0"]):
-        rec["lid_z0"] = np.array(float(w.positions[active, 2].max() + rb * 1.05))
-    lid_start = float(rec["lid_z0"])
-    if state is not None and np.isfinite(state["wall_lid_z"]):
-        lid_start = float(state["wall_lid_z"])
-    lid = w.add_plane((0, 0, lid_start), (0, 0, -1), mw)
-    walls["lid"] = lid
+    # Strike off every particle whose centre is above the top of the ring, put the lid on and
+    # start its servo (on a resume past this point all of it is in the engine checkpoint).
     target = cfg.normal_stress * cfg.area
-    kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
-    w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+    if int(rec["lid_id"]) < 0:
+        w.remove_in_region(Region.half_space((0, 0, cfg.cell_top), (0, 0, 1)))
+        rec["lid_z0"] = np.array(float(w.positions[:, 2].max() + rb * 1.05))
+        lid = w.add_plane((0, 0, float(rec["lid_z0"])), (0, 0, -1), mw)
+        rec["lid_id"] = np.array(lid)
+        kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
+        w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+    lid = int(rec["lid_id"])
     w.set_pair(mp, mp, e_pp, cfg.friction_pp)  # dense: friction on from consolidation
 
     def sample_consolidation() -> None:
@@ -276,16 +255,17 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     runner.run("consolidate", n_cons, cfg.chunk, sample_consolidation)
     if not np.isfinite(rec["lid_at_D0"]):
         rec["lid_at_D0"] = np.array(float(w.wall_positions[lid, 2]))
-        rec["z_at_D0"] = w.positions[active, 2]
+        rec["z_at_D0"] = w.positions[:, 2]
     # The lid rides with the ring (in a Jenike cell it sits inside the ring and is driven with
     # it through the bracket); its vertical motion is the servo's.
-    w.set_wall_motion(ring, velocity=(cfg.ring_speed, 0.0, 0.0))
-    w.set_wall_motion(lid, velocity=(cfg.ring_speed, 0.0, 0.0))
+    if "shear" not in runner.done:
+        w.set_wall_motion(ring, velocity=(cfg.ring_speed, 0.0, 0.0))
+        w.set_wall_motion(lid, velocity=(cfg.ring_speed, 0.0, 0.0))
     x0 = 0.0
 
     def sample_shear() -> None:
         t = w.wall_positions[ring, 0] / cfg.ring_speed  # survives a resume (w.time restarts)
-        om = w.angular_velocities[active]
+        om = w.angular_velocities
         if rec["theta"].shape[0] == 0:
             rec["theta"] = np.zeros_like(om)
         elif np.isfinite(rec["t_prev"]):
@@ -303,7 +283,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         sample_shear()
     runner.run("shear", n_shear, cfg.sample_every, sample_shear)
 
-    vol = particle_volumes(w, shapes)[active]
+    vol = particle_volumes(w, shapes)
     lid0 = float(rec["lid_at_D0"])
     phi0 = float(porosity_from_lid(vol, cfg.area, lid0))
     phi1 = float(porosity_from_lid(vol, cfg.area, lid0 + float(rec["lid"][-1])))
@@ -312,8 +292,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     return JenikeCase(
         label=label,
         packing=packing,
-        particles=int(active.size),
-        mass=float(w.masses[active].sum()),
+        particles=w.n_particles,
+        mass=float(w.masses.sum()),
         porosity_initial=phi0,
         porosity_final=phi1,
         porosity_change_percent=relative_change_percent(phi0, phi1),
@@ -463,7 +443,7 @@ def jenike(
     res = run_cases(jenike_case, cases, processes, "jenike" if progress else False)
     conf = asdict(cfg) | {"labels": labels, "packings": packings, "quick": quick}
     conf["fill"] = (
-        "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top (parked)"
+        "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top (removed)"
     )
     conf["tau"] = "-(F_x ring + F_x lid) / area; the lid moves with the ring"
     conf["servo_kp"] = cfg.servo_gain / (cfg.area / cfg.edge**2)

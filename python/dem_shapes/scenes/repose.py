@@ -38,9 +38,9 @@ from ._bulk import (
     lattice_fill,
     random_quaternions,
     residual_speeds,
+    restore_world,
     slug,
 )
-from ._bulk import restore_particles as _restore
 from ._common import run_cases
 
 LABELS = [
@@ -216,8 +216,8 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     w, closure, fill_top = build(label, cfg)
     path, state = checkpoint(ckpt_dir, f"repose_{slug(label)}", resume)
     speeds = np.array([np.nan, np.nan])
-    if state is not None:
-        _restore(w, state)
+    if path is not None and state is not None:
+        restore_world(w, path, state)
         speeds = state["settle_speeds"]
     build_seconds = time.perf_counter() - t0
     runner = StageRunner(

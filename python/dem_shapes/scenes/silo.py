@@ -3,20 +3,18 @@
 A box W × L × H (default 100 × 10 × 200 mm = 50d × 5d × 100d) with a slot orifice of width D0
 (default 20 mm = 10d) over the full depth, centred in the floor and closed while filling.
 Particles fill from a jittered lattice (``_bulk``) above the box, settle, those above
-``truncate_height`` (0.2 m) are struck off (parked) so every shape starts with the same bulk
+``truncate_height`` (0.2 m) are struck off (removed) so every shape starts with the same bulk
 volume, then the orifice opens.
 
-Walls: plane walls at x = 0, W and at y = 0, L; the floor is a triangle mesh: while filling one
-rectangle over the whole floor, switched off at the opening while the slotted floor (two
-rectangles) is switched on. TODO(periodic): the study is periodic in y; until the engine's
-periodic boundaries land the y faces are frictional planes (``periodic_y=False`` in the config),
-which adds wall friction and slows the flow of this 5d-deep slice.
+Walls: plane walls at x = 0, W; periodic in y (``periodic_y``, default; plane walls at y = 0, L
+otherwise); the floor is a triangle mesh: while filling one rectangle over the whole floor,
+switched off at the opening while the slotted floor (two rectangles) is switched on.
 
-Discharge: there is no particle removal yet. Every ``sample_every`` steps the particles whose
-centre is more than ``catch_depth`` below the floor are logged (exit time, mass) and parked
-(``_bulk.ParkingLot``, far below). One that left through the floor outside the slot would be
-counted as ``leaked`` (a wall failure; zero in a correct run). Mass balance: mass above the floor
-(from the positions) + discharged mass = initial mass.
+Discharge: a removal rule takes out every particle whose centre is more than ``catch_depth`` below
+the floor and logs its time and mass (``World.removed_log``). At every sample the particles below
+the floor outside the slot are counted as ``leaked`` (a wall failure; zero in a correct run).
+Mass balance: mass in the box (from the positions) + discharged mass (from the removal log) =
+initial mass.
 
 Measured: the cumulative discharged mass M(t), the steady flow rate (slope between 20 % and 80 %
 discharged, ``analysis.discharge``), Beverloo's slot form W = C ρ_b sqrt(g) L (D0 − k d)^(3/2):
@@ -36,26 +34,27 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import materials
+from .._core import Region
 from ..analysis import beverloo_fit, cumulative_discharge, steady_flow_rate
 from ..errors import InvalidParameterError
 from ..output import figure, finish, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
-    ParkingLot,
     StageRunner,
     checkpoint,
     default_dt,
     lattice_fill,
     random_quaternions,
+    restore_world,
     slug,
 )
-from ._bulk import restore_particles as _restore
 from ._common import run_cases
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
 SNAPSHOT_FRACTIONS = (0.1, 0.3, 0.6)
+SNAP_KEYS = ("time", "positions", "velocities")
 MS8_DENSITY = 6279.0  # the study raised MS(8)'s density so its particle mass matches MS(27)
 
 
@@ -66,7 +65,7 @@ class SiloConfig:
     orifice_width: float = 20e-3
     n_particles: int = 21_000
     truncate_height: float = 0.2
-    periodic_y: bool = False  # TODO(periodic): switch on when the engine has periodic boundaries
+    periodic_y: bool = True  # the study's; False: frictional plane walls at y = 0 and depth
     settle_time: float = 1.0
     after_truncation_time: float = 0.1
     max_discharge_time: float = 5.0
@@ -80,6 +79,7 @@ class SiloConfig:
     beverloo_C: float = 1.03
     lattice_margin: float = 0.05
     sample_every: int = 500
+    removal_every: int = 10  # steps between the removal rule's checks
     seed: int = 1
     checkpoint_every: int = 50_000
 
@@ -91,19 +91,15 @@ class SiloConfig:
             raise InvalidParameterError(
                 f"orifice_width = {self.orifice_width}: must be < width = {self.width}"
             )
-        if self.periodic_y:
-            raise InvalidParameterError(
-                "periodic_y = True: periodic boundaries are not in the engine yet"
-            )
         if not 0 < self.stop_fraction <= 1:
             raise InvalidParameterError(f"stop_fraction = {self.stop_fraction}: must be in (0, 1]")
 
 
 QUICK = SiloConfig(
     width=20e-3,
-    depth=4e-3,
+    depth=5e-3,  # the period must hold 2 (2 r + skin) = 4.6 mm
     orifice_width=8e-3,
-    n_particles=420,
+    n_particles=520,
     truncate_height=36e-3,
     settle_time=0.12,
     after_truncation_time=0.03,
@@ -171,9 +167,12 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
     ids = {"particle_material": mp}
     ids["x0"] = w.add_plane((0, 0, 0), (1, 0, 0), mw)
     ids["x1"] = w.add_plane((cfg.width, 0, 0), (-1, 0, 0), mw)
-    ids["y0"] = w.add_plane((0, 0, 0), (0, 1, 0), mw)
-    ids["y1"] = w.add_plane((0, cfg.depth, 0), (0, -1, 0), mw)
-    ext = 2 * rb  # the floor reaches beyond the side planes so no particle sees its edge
+    if cfg.periodic_y:
+        w.set_periodic(1, 0.0, cfg.depth)
+    else:
+        ids["y0"] = w.add_plane((0, 0, 0), (0, 1, 0), mw)
+        ids["y1"] = w.add_plane((0, cfg.depth, 0), (0, -1, 0), mw)
+    ext = 2 * rb  # the floor reaches beyond the box (and the period) so no particle sees its edge
     v, t = _rect(-ext, cfg.width + ext, -ext, cfg.depth + ext)
     ids["closed_floor"] = w.add_mesh(v, t, mw)
     a = 0.5 * (cfg.width - cfg.orifice_width)
@@ -193,113 +192,103 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     label, cfg, progress, ckpt_dir, resume = args
     t0 = time.perf_counter()
     w, ids, rb = build(label, cfg)
-    n = w.n_particles
-    lot = ParkingLot((1.1 * rb, 1.1 * rb, -0.3), (cfg.width - 2.2 * rb, cfg.depth - 2.2 * rb), rb)
     path, state = checkpoint(ckpt_dir, f"silo_{slug(label)}", resume)
     rec: dict[str, Any] = {
-        "parked": np.zeros(n, dtype=bool),
-        "exit_time": np.full(n, np.inf),
-        "leaked": np.zeros(n, dtype=bool),
+        "opened": np.array(False),
+        "t_open": np.array(0.0),
+        "m0": np.array(0.0),
+        "removed_at_open": np.array(0.0),
+        "n0": np.array(0),
+        "events_at_open": np.array(0),
         "times": np.zeros(0),
         "bed_mass": np.zeros(0),
-        "t_open": np.array(0.0),
-        "lot_used": np.array(0),
-        "in_bed0": np.zeros(n, dtype=bool),
+        "leaked_ids": np.zeros(0, dtype=np.uint64),
     }
-    if state is not None:
-        _restore(w, state)
-        for k in rec:
-            rec[k] = state[k]
-        lot.used = int(rec["lot_used"])
-        gone = np.flatnonzero(rec["parked"])
-        if gone.size:
-            w.set_locks(gone, (True, True, True), rotation=True)
+    rec.update({f"snap{f:.2f}_{k}": np.zeros(0) for f in SNAPSHOT_FRACTIONS for k in SNAP_KEYS})
+    if path is not None and state is not None:
+        restore_world(w, path, state)
+        rec.update({k: state[k] for k in rec})
     runner = StageRunner(
-        w,
-        path,
-        cfg.checkpoint_every,
-        label if progress else False,
-        extra=lambda: rec | {"lot_used": np.array(lot.used)},
-        state=state,
+        w, path, cfg.checkpoint_every, label if progress else False, extra=lambda: rec, state=state
     )
     build_seconds = time.perf_counter() - t0
     runner.run("settle", int(round(cfg.settle_time / w.dt)), 1000)
     if not runner.finished("truncate", 1):
-        over = np.flatnonzero((w.positions[:, 2] > cfg.truncate_height) & ~rec["parked"])
-        rec["parked"][over] = True
-        lot.park(w, over)
+        w.remove_in_region(Region.half_space((0, 0, cfg.truncate_height), (0, 0, 1)))
         runner.done["truncate"] = 1
     runner.run("after_truncation", int(round(cfg.after_truncation_time / w.dt)), 1000)
-    if not rec["in_bed0"].any():  # the bed at the opening (kept in the checkpoint)
-        rec["in_bed0"] = ~rec["parked"]
-    in_bed0 = rec["in_bed0"]
-    bed = np.flatnonzero(in_bed0)
-    masses = w.masses
-    m0 = float(masses[bed].sum())
+    if not bool(rec["opened"]):  # open the orifice (on a resume past this: in the checkpoint)
+        rec["opened"] = np.array(True)
+        rec["t_open"] = np.array(w.time)
+        rec["m0"] = np.array(w.total_mass)
+        rec["removed_at_open"] = np.array(w.removed_mass)
+        rec["n0"] = np.array(w.n_particles)
+        rec["events_at_open"] = np.array(w.removed_log()["time"].size)
+        w.set_wall_active(ids["closed_floor"], False)
+        w.set_wall_active(ids["slotted_floor"], True)
+        below = Region.half_space((0, 0, -cfg.catch_depth), (0, 0, -1))
+        w.add_removal_rule(below, inside=True, every=cfg.removal_every)
+    m0 = float(rec["m0"])
+    t_open = float(rec["t_open"])
     rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
-    w.set_wall_active(ids["closed_floor"], False)
-    w.set_wall_active(ids["slotted_floor"], True)
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
-    snaps: dict[float, dict[str, NDArray[np.float64]]] = {}
-    dis_steps = runner.done.get("discharge", 0)
 
-    def catch() -> None:
-        nonlocal dis_steps
-        dis_steps = runner.done.get("discharge", 0)
-        t = dis_steps * w.dt
+    def discharged() -> float:
+        return w.removed_mass - float(rec["removed_at_open"])
+
+    def sample() -> None:
+        t = w.time - t_open
         p = w.positions
-        below = np.flatnonzero((p[:, 2] < -cfg.catch_depth) & in_bed0 & ~rec["parked"])
-        through = (p[below, 0] >= a) & (p[below, 0] <= b)
-        rec["exit_time"][below[through]] = t
-        rec["leaked"][below[~through]] = True
-        rec["parked"][below] = True
-        lot.park(w, below)
-        above = in_bed0 & ~rec["parked"]
+        out = (p[:, 2] < 0) & ((p[:, 0] < a) | (p[:, 0] > b))
+        rec["leaked_ids"] = np.union1d(rec["leaked_ids"], w.ids[out])
         rec["times"] = np.append(rec["times"], t)
-        # Independent of the exit log: the bed's particles still inside the box (walls and
-        # floor to the catch plane), from their positions.
-        box = (
-            (p[:, 0] >= 0)
-            & (p[:, 0] <= cfg.width)
-            & (p[:, 1] >= 0)
-            & (p[:, 1] <= cfg.depth)
-            & (p[:, 2] >= -cfg.catch_depth)
-        )
-        rec["bed_mass"] = np.append(rec["bed_mass"], masses[above & box].sum())
-        gone = float(masses[np.isfinite(rec["exit_time"])].sum()) / m0
+        # Independent of the removal log: the particles still inside the box (walls and floor
+        # to the catch plane), from their positions.
+        box = (p[:, 0] >= 0) & (p[:, 0] <= cfg.width) & (p[:, 2] >= -cfg.catch_depth)
+        if not cfg.periodic_y:
+            box &= (p[:, 1] >= 0) & (p[:, 1] <= cfg.depth)
+        rec["bed_mass"] = np.append(rec["bed_mass"], w.masses[box].sum())
         for f in SNAPSHOT_FRACTIONS:
-            if f not in snaps and gone >= f:
-                snaps[f] = {
-                    "time": np.array(t),
-                    "positions": p[above],
-                    "velocities": w.velocities[above],
-                }
+            key = f"snap{f:.2f}_"
+            if rec[key + "time"].size == 0 and discharged() >= f * m0:
+                rec[key + "time"] = np.array([t])
+                rec[key + "positions"] = p
+                rec[key + "velocities"] = w.velocities
 
     if rec["times"].size == 0:
-        catch()
+        sample()
     n_max = int(round(cfg.max_discharge_time / w.dt))
     while runner.done.get("discharge", 0) < n_max:
         goal = min(n_max, runner.done.get("discharge", 0) + 20 * cfg.sample_every)
-        runner.run("discharge", goal, cfg.sample_every, catch)
-        if float(masses[np.isfinite(rec["exit_time"])].sum()) >= cfg.stop_fraction * m0:
+        runner.run("discharge", goal, cfg.sample_every, sample)
+        if discharged() >= cfg.stop_fraction * m0:
             break
     times = rec["times"]
-    dm = cumulative_discharge(times, rec["exit_time"], masses)
+    log = w.removed_log()
+    k0 = int(rec["events_at_open"])  # the strike-off's events come before
+    dm = cumulative_discharge(times, log["time"][k0:] - t_open, log["mass"][k0:])
     try:
         fr = steady_flow_rate(times, dm)
         rate, lin, win = fr.rate, fr.linearity, (fr.t_start, fr.t_end)
     except InvalidParameterError:  # too little discharged (a jammed orifice)
         rate, lin, win = float("nan"), float("nan"), (float("nan"), float("nan"))
+    snaps = {
+        f: {k: rec[f"snap{f:.2f}_{k}"] for k in SNAP_KEYS}
+        for f in SNAPSHOT_FRACTIONS
+        if rec[f"snap{f:.2f}_time"].size
+    }
+    for sn in snaps.values():
+        sn["time"] = np.array(float(sn["time"][0]))
     return SiloCase(
         label=label,
-        particles=int(bed.size),
+        particles=int(rec["n0"]),
         initial_mass=m0,
         bulk_density=rho_b,
         times=times,
         discharged_mass=dm,
         mass_in_bed=rec["bed_mass"],
-        leaked=int(rec["leaked"].sum()),
+        leaked=int(rec["leaked_ids"].size),
         flow_rate=rate,
         flow_linearity=lin,
         flow_window=win,
@@ -420,7 +409,8 @@ def silo(
 ) -> SiloResult:
     """Discharge for each shape and orifice width (independent cases on spawned processes).
     Beverloo (slot form, L = depth): with one width, k d for C = ``beverloo_C``; with several,
-    C and k d. Quick: spheres, box 20 × 4 mm, slot 8 mm, 420 filled, truncated at 36 mm."""
+    C and k d. Quick: spheres, box 20 × 5 mm (periodic in y), slot 8 mm, 520 filled,
+    truncated at 36 mm."""
     labels = labels or (QUICK_LABELS if quick else LABELS)
     cfg = config or (QUICK if quick else SiloConfig())
     if overrides:
@@ -470,7 +460,9 @@ def silo(
             "rms_relative_residual": fit.rms_relative_residual,
         }
     conf = asdict(cfg) | {"labels": labels, "orifice_widths": widths, "quick": quick}
-    conf["fill"] = "jittered lattice (scenes/_bulk.py), settled, truncated (parked)"
-    conf["y_boundaries"] = "plane walls at y = 0 and y = depth (periodic_y = False; TODO)"
-    conf["discharge"] = "particles below the floor by catch_depth are logged and parked"
+    conf["fill"] = "jittered lattice (scenes/_bulk.py), settled, truncated (removed)"
+    conf["y_boundaries"] = (
+        "periodic in y" if cfg.periodic_y else "plane walls at y = 0 and y = depth"
+    )
+    conf["discharge"] = "a removal rule takes particles below the floor by catch_depth"
     return SiloResult(by, conf, time.perf_counter() - t0, bev)
