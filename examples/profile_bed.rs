@@ -17,6 +17,9 @@ pub fn run(
     let t = std::time::Instant::now();
     w.step(timed).unwrap();
     let dt = t.elapsed().as_secs_f64();
+    if std::env::var_os("PROFILE_BED_STATS").is_some() {
+        eprintln!("{:?} builds {}", w.stats, w.neighbours.builds);
+    }
     let n = w.particles.len() as f64;
     (
         dt / (n * timed as f64) * 1e6,

@@ -243,11 +243,49 @@ proptest! {
         let b = SqPose { shape: &plate, pos: Vec3::zeros(), rot: Mat3::identity() };
         let a = SqPose { shape: &cube, pos: Vec3::z() * (R + reach - depth * R), rot: ra };
         check_pair(&a, &b, depth)?;
-        let g = solve(&a, &b).geometry.expect("in contact");
-        prop_assert!((g.overlap - depth * R).abs() <= 1e-10 * R,
-            "overlap {:e} vs {:e}", g.overlap, depth * R);
+        let c = solve(&a, &b);
+        let g = c.geometry.expect("in contact");
+        prop_assert!((g.overlap - depth * R).abs() <= overlap_tolerance(c.iterations),
+            "overlap {:e} vs {:e} after {} iterations", g.overlap, depth * R, c.iterations);
         // A corner on the flat middle of a blocky plate is a slowly converging (flat) case: the
         // solver may stop on the loose criterion, which holds the normal to √tol (1e-5).
         prop_assert!((g.normal + Vec3::z()).norm() <= 2e-5, "normal {:?}", g.normal);
     }
+}
+
+/// The overlap accuracy of the edge/corner-into-a-face cases: 1e-10 r under the strict
+/// criterion; after 8 iterations the solver may stop on the loose one (normal to ~2e-5), which
+/// leaves an overlap error of second order in the tilt: reach θ² / 2 ≈ 1.6 r (2e-5)² / 2
+/// ≈ 3.2e-10 r.
+fn overlap_tolerance(iterations: u32) -> f64 {
+    if iterations <= 8 {
+        1e-10 * R
+    } else {
+        5e-10 * R
+    }
+}
+
+/// A case proptest found (an N8 edge into an N4 plate at depth 0.05 r, stopped on the loose
+/// criterion after 9 iterations with an overlap error of 1.44e-10 r): pinned.
+#[test]
+fn edge_n8_into_n4_plate_stopped_on_the_loose_criterion() {
+    let (n, depth, spin) = (8.0, 0.05, 1.3685187017006497);
+    let cube = Superquadric::cube(R, n).unwrap();
+    let plate = Superquadric::new(Vec3::new(10.0 * R, 10.0 * R, R), 4.0, 4.0).unwrap();
+    let reach = R * 2f64.sqrt() * 2f64.powf(-1.0 / n);
+    let ra = rot(Vec3::z(), spin) * rot(Vec3::x(), std::f64::consts::FRAC_PI_4);
+    let b = SqPose {
+        shape: &plate,
+        pos: Vec3::zeros(),
+        rot: Mat3::identity(),
+    };
+    let a = SqPose {
+        shape: &cube,
+        pos: Vec3::z() * (R + reach - depth * R),
+        rot: ra,
+    };
+    let c = solve(&a, &b);
+    let g = c.geometry.expect("in contact");
+    assert!((g.overlap - depth * R).abs() <= overlap_tolerance(c.iterations));
+    assert!((g.normal + Vec3::z()).norm() <= 2e-5);
 }

@@ -49,27 +49,33 @@ fn one_and_two_threads_and_reruns_are_bit_identical() {
     assert_eq!(b, c, "rerun");
 }
 
-/// The separating-axis cache only skips solves of SQ pairs it proves apart: the mixed bed evolves
-/// bit for bit the same with and without it, with fewer midway solves.
+/// The separating-axis cache (with its drift budgets) only skips solves of SQ pairs it proves
+/// apart: the mixed bed evolves bit for bit the same with and without it, with fewer midway
+/// solves.
 #[test]
 fn separation_cache_changes_no_result_and_saves_solves() {
     let run = |cache: bool| {
         let mut w = bed();
         w.settings.separation_cache = cache;
-        let mut solves = 0;
+        let (mut solves, mut skips) = (0, 0);
         for _ in 0..1500 {
             w.step(1).unwrap();
             solves += w.stats.newton_solves;
+            skips += w.stats.separation_budget_skips;
         }
         (
             w.particles.pos.clone(),
             w.particles.quat.clone(),
             w.contacts.len(),
             solves,
+            skips,
         )
     };
     let (with, without) = (run(true), run(false));
     assert!(with.2 > 20, "{} contacts", with.2);
+    // The budgets (narrow_sep.rs) were used, and skipped no contact (the runs are equal).
+    assert!(with.4 > 100, "{} budget skips", with.4);
+    assert_eq!(without.4, 0);
     assert_eq!(
         (&with.0, &with.1, with.2),
         (&without.0, &without.1, without.2)

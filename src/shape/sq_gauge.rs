@@ -7,7 +7,7 @@
 //! and is evaluated here as nested p-norms with the largest argument factored out, so every power
 //! is taken of a ratio in [0, 1]: nothing over- or underflows for any exponent.
 
-use crate::math::{Mat3, Power, Vec3};
+use crate::math::{cbrt, Mat3, Power, Vec3};
 
 /// Value, gradient and Hessian of the gauge in the body frame.
 #[derive(Clone, Copy, Debug)]
@@ -44,9 +44,9 @@ impl Level {
     fn root(&self, s: f64) -> f64 {
         match self.p_n.int() {
             Some(2) => s.sqrt(),
-            Some(3) => s.cbrt(),
+            Some(3) => cbrt(s),
             Some(4) => s.sqrt().sqrt(),
-            Some(6) => s.cbrt().sqrt(),
+            Some(6) => cbrt(s).sqrt(),
             Some(8) => s.sqrt().sqrt().sqrt(),
             Some(16) => s.sqrt().sqrt().sqrt().sqrt(),
             _ => s.powf(self.inv_n),

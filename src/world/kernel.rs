@@ -146,8 +146,8 @@ pub(crate) struct Out {
     pub recs: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
-    /// Separating axes of SQ–SQ pairs found apart (see `narrow_sep.rs`).
-    pub separations: Vec<(ContactKey, Vec3)>,
+    /// Separating axes (and budgets) of SQ–SQ pairs found apart (see `narrow_sep.rs`).
+    pub separations: super::narrow_sep::SepOut,
     pub stats: super::settings::StepStats,
 }
 

@@ -5,7 +5,7 @@
 use super::contacts::{ContactKey, ContactRecord, HistoryStore};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
-use super::narrow_sep::{axis_from_solve, cached_axis, separated_along};
+use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};
 use super::settings::StepStats;
 use super::World;
 use crate::contact::{
@@ -121,10 +121,9 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
 /// Exact support test along the line of centres: if the two support half-widths along it do not
 /// reach each other the bodies are apart (no Newton solve needed). Cheap next to the solve, and
 /// it removes most near-but-separated pairs of a packed bed.
-fn separated_on_centre_line(a: &SqPose, b: &SqPose) -> bool {
-    (b.pos - a.pos)
-        .try_normalize(0.0)
-        .is_some_and(|u| separated_along(a, b, &u))
+fn gap_on_centre_line(a: &SqPose, b: &SqPose) -> Option<(Vec3, f64)> {
+    let u = (b.pos - a.pos).try_normalize(0.0)?;
+    gap_along(a, b, &u).map(|g| (u, g))
 }
 
 fn sq_obb(sq: &SqPose) -> Obb {
@@ -146,7 +145,7 @@ pub(super) fn pair_geometry(
     shift: &Vec3,
     out: &mut Vec<Sub>,
     st: &mut StepStats,
-    seps: Option<&mut Vec<(ContactKey, Vec3)>>,
+    seps: Option<&mut SepOut>,
 ) {
     let (bi, bj) = (body(w, i), body_at(w, j, shift));
     let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
@@ -173,23 +172,48 @@ pub(super) fn pair_geometry(
             }
             let k = key(0, 0);
             let cache = w.settings.separation_cache;
+            // The two drifts (see narrow_sep.rs), when this evaluation has them.
+            let drift = match (w.drift.get(i), w.drift.get(j)) {
+                (Some(di), Some(dj)) => di + dj,
+                _ => f64::INFINITY,
+            };
+            let budget = |gap: f64| gap - drift; // −∞ without drifts
+            let mut seps = seps;
             if cache {
-                if let Some(u) = cached_axis(&w.separations, &k) {
-                    if separated_along(a, b, &u) {
+                if let Some(e) = cached_entry(&w.separations, &k) {
+                    let u = w.separations[e].1;
+                    if w.budgets_valid {
+                        let bud = w.separation_budgets[e];
+                        if bud - drift
+                            > 1e-12 * (a.shape.bounding_radius() + b.shape.bounding_radius())
+                        {
+                            if let Some(s) = seps {
+                                s.push(k, u, bud);
+                            }
+                            st.separation_budget_skips += 1;
+                            return;
+                        }
+                    }
+                    st.separation_support_tests += 1;
+                    if let Some(g) = gap_along(a, b, &u) {
                         if let Some(s) = seps {
-                            s.push((k, u));
+                            s.push(k, u, budget(g));
                         }
                         return;
                     }
                 }
             }
-            if separated_on_centre_line(a, b) {
+            st.separation_support_tests += 1;
+            if let Some((u, g)) = gap_on_centre_line(a, b) {
+                if let (true, Some(s)) = (cache, seps.as_deref_mut()) {
+                    s.push(k, u, budget(g));
+                }
                 return;
             }
             let apart = convex_sub(w, old, k, a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
             if let (true, Some(warm), Some(s)) = (cache, apart, seps) {
-                if let Some(u) = axis_from_solve(a, b, &warm) {
-                    s.push((k, u));
+                if let Some((u, g)) = axis_from_solve(a, b, &warm) {
+                    s.push(k, u, budget(g));
                 }
             }
         }

@@ -6,33 +6,62 @@
 //! axis u, checked exactly with the support functions: h_A(u) + h_B(−u) < (c_B − c_A)·u. Kept
 //! for the next step, the same one-axis test (two support values) proves most such pairs apart
 //! again without a solve. The test is a proof, so the contacts found are the same with or without
-//! the cache (a test runs both and compares bit for bit).
+//! the cache (a test runs both and compares bit for bit). Pairs the centre-line test proves apart
+//! are cached with that axis too.
+//!
+//! Budgets: even the one-axis test costs two support values (for N4 six cube roots), every step,
+//! for every pair near but apart. The gap along a fixed axis u can only shrink as fast as the
+//! bodies move: by at most |Δc_A| + |Δc_B| + r_A θ_A + r_B θ_B (Δc the centre's displacement, θ
+//! the rotation angle, r the bounding radius: the support function is r-Lipschitz in the
+//! direction). With each particle's drift D = |c − c_ref| + r θ_ref measured from the neighbour
+//! list's reference configuration (its last build), the gap at any later time is at least
+//! g_0 − D_A(t_0) − D_A(t) − D_B(t_0) − D_B(t): the entry keeps the budget g_0 − D_A(t_0) − D_B(t_0)
+//! and the pair stays proven apart while budget − D_A − D_B > 0, without any support evaluation.
+//! A neighbour-list rebuild moves the reference, so budgets from before it are not used.
 
 use super::contacts::ContactKey;
 use crate::contact::{ConvexGauge, SqPose, WarmStart};
 use crate::math::Vec3;
 
-/// True if the support functions of A and B along the world unit vector `u` (from A towards B)
-/// do not reach each other.
+/// The separations an evaluation proves, for the next one: per SQ–SQ pair apart, its axis and
+/// its *budget* (a lower bound on the gap along the axis, less the two particles' drifts at the
+/// time it was proven; −∞ when there were no drifts).
+#[derive(Default)]
+pub(crate) struct SepOut {
+    pub axes: Vec<(ContactKey, Vec3)>,
+    pub budgets: Vec<f64>,
+}
+
+impl SepOut {
+    pub fn push(&mut self, k: ContactKey, u: Vec3, budget: f64) {
+        self.axes.push((k, u));
+        self.budgets.push(budget);
+    }
+    pub fn extend(&mut self, o: SepOut) {
+        self.axes.extend(o.axes);
+        self.budgets.extend(o.budgets);
+    }
+}
+
+/// The gap h along the world unit vector `u` (from A towards B) between the support planes of
+/// A and B, if positive (then the bodies are apart): (c_B − c_A)·u − h_A(u) − h_B(−u).
 #[inline]
-pub(super) fn separated_along(a: &SqPose, b: &SqPose, u: &Vec3) -> bool {
+pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
     let ha = a.shape.support_value(&a.rot.tr_mul(u));
     let hb = b.shape.support_value(&b.rot.tr_mul(&(-u)));
-    ha + hb < (b.pos - a.pos).dot(u)
+    let gap = (b.pos - a.pos).dot(u) - (ha + hb);
+    (gap > 0.0).then_some(gap)
 }
 
-/// The cached axis of pair `key`, if the last evaluation stored one.
+/// The cached entry of pair `key`, if the last evaluation stored one: its index.
 #[inline]
-pub(super) fn cached_axis(cache: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<Vec3> {
-    cache
-        .binary_search_by(|e| e.0.cmp(key))
-        .ok()
-        .map(|k| cache[k].1)
+pub(super) fn cached_entry(cache: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<usize> {
+    cache.binary_search_by(|e| e.0.cmp(key)).ok()
 }
 
-/// After a solve that found the pair apart: A's normal at the midway point, if it is a
-/// separating axis.
-pub(super) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Option<Vec3> {
+/// After a solve that found the pair apart: A's normal at the midway point and the gap along
+/// it, if it is a separating axis.
+pub(super) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Option<(Vec3, f64)> {
     let x = a.pos + a.rot * warm.x_body_a;
     let (_, g) = a.value_grad(&x);
     let n = g.try_normalize(1e-300)?;
@@ -41,5 +70,5 @@ pub(super) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Optio
     } else {
         -n
     };
-    separated_along(a, b, &u).then_some(u)
+    gap_along(a, b, &u).map(|g| (u, g))
 }

@@ -4,7 +4,7 @@
 
 use super::broadphase::{candidate_pairs, wall_candidates};
 use super::World;
-use crate::math::Vec3;
+use crate::math::{Quat, Vec3};
 use rayon::prelude::*;
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
@@ -15,6 +15,10 @@ pub struct NeighbourList {
     walls: Vec<(u32, u32)>,
     wall_state: Vec<bool>,
     ref_pos: Vec<Vec3>,
+    /// Orientations at the build, for the drifts of the separation budgets (`narrow_sep.rs`);
+    /// not checkpointed (a resumed run has no drifts until the next build).
+    #[serde(skip)]
+    ref_quat: Vec<Quat>,
     skin: f64,
     /// How many times the list was built.
     pub builds: u64,
@@ -64,6 +68,15 @@ impl NeighbourList {
         } else {
             self.ref_pos.clear();
         }
+        if self.ref_quat.len() == map.len() {
+            let mut k = 0;
+            self.ref_quat.retain(|_| {
+                k += 1;
+                map[k - 1] != u32::MAX
+            });
+        } else {
+            self.ref_quat.clear();
+        }
     }
 
     /// Rebuild if stale; returns whether it was rebuilt.
@@ -77,6 +90,7 @@ impl NeighbourList {
             self.walls = wall_candidates(w, skin);
         }
         self.ref_pos = w.unwrapped_positions();
+        self.ref_quat = w.particles.quat.clone();
         self.skin = skin;
         self.builds += 1;
         true
@@ -99,6 +113,34 @@ impl NeighbourList {
             self.wall_state = state;
         }
         std::borrow::Cow::Borrowed(&self.walls)
+    }
+
+    /// Each particle's drift from the reference configuration, an upper bound on how far any
+    /// point of it has moved since the build: |c − c_ref| + r θ (r the bounding radius, θ the
+    /// rotation angle, bounded above by 2 |v| / |w| of the relative quaternion (w, v), since
+    /// tan x ≥ x, or by π). Empty when the list has no reference orientations.
+    pub(crate) fn drifts(&self, w: &World) -> Vec<f64> {
+        let p = &w.particles;
+        if self.ref_quat.len() != p.len() || self.ref_pos.len() != p.len() {
+            return Vec::new();
+        }
+        let per = &w.periodic;
+        (&p.pos, &p.image, &p.quat, &p.shape)
+            .into_par_iter()
+            .zip(self.ref_pos.par_iter().zip(&self.ref_quat))
+            .with_min_len(super::step::PARTICLES_PER_TASK)
+            .map(|((x, im, q, s), (x0, q0))| {
+                let r = q0.inverse() * q;
+                let (wq, v) = (r.scalar().abs(), r.imag().norm());
+                let theta = if wq > 0.5 {
+                    (2.0 * v / wq).min(std::f64::consts::PI)
+                } else {
+                    std::f64::consts::PI
+                };
+                let rb = w.shapes[*s as usize].bounding_radius;
+                (per.unwrap(x, im) - x0).norm() + rb * theta
+            })
+            .collect()
     }
 
     /// Force a rebuild at the next update (positions were set from outside).

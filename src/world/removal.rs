@@ -155,6 +155,7 @@ impl World {
         self.history.rolling.retain_mut(|h| remap(&mut h.0));
         self.neighbours.remap(&map);
         self.separations.clear(); // keyed by index: rebuilt by the next evaluation
+        self.separation_budgets.clear();
         if self.forces_valid {
             reduce_forces(
                 &mut self.particles,

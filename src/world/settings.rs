@@ -45,6 +45,10 @@ pub struct StepStats {
     pub newton_iterations: usize,
     pub newton_max_iterations: u32,
     pub newton_fallbacks: usize,
+    /// SQ–SQ pairs kept apart by their separation budget (no support evaluation) and by an
+    /// exact support test (cached axis or line of centres).
+    pub separation_budget_skips: usize,
+    pub separation_support_tests: usize,
     /// Whether the neighbour list was rebuilt in this evaluation.
     pub neighbour_rebuild: bool,
 }

@@ -9,6 +9,7 @@ use super::kernel::{
     TangentialModel, ViscousTangential,
 };
 use super::narrow::particle_pair;
+use super::narrow_sep::SepOut;
 use super::narrow_wall::particle_wall;
 use super::reduce::reduce_forces;
 use super::settings::StepStats;
@@ -169,8 +170,18 @@ impl World {
             self.check_period()?;
         }
         let mut nl = std::mem::take(&mut self.neighbours);
+        let builds = nl.builds;
         let rebuilt = nl.update(self);
         let wpairs = nl.wall_pairs(self).into_owned();
+        let rebuilt = rebuilt || nl.builds != builds;
+        self.drift = if self.settings.separation_cache {
+            nl.drifts(self)
+        } else {
+            Vec::new()
+        };
+        self.budgets_valid = !rebuilt
+            && !self.drift.is_empty()
+            && self.separation_budgets.len() == self.separations.len();
         let this: &World = self;
         let pair_chunks: Vec<Out> = nl
             .pairs
@@ -223,7 +234,8 @@ impl World {
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
-        self.separations = seps;
+        self.separations = seps.axes;
+        self.separation_budgets = seps.budgets;
         self.stats = stats;
         self.forces_valid = true;
         Ok(())
@@ -242,12 +254,12 @@ type Concat = (
     Vec<ContactRecord>,
     Vec<(ContactKey, Vec3)>,
     Vec<(ContactKey, Vec3)>,
-    Vec<(ContactKey, Vec3)>,
+    SepOut,
 );
 
 fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
     let mut recs = Vec::with_capacity(chunks.iter().map(|c| c.recs.len()).sum());
-    let (mut t, mut r, mut s) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut t, mut r, mut s) = (Vec::new(), Vec::new(), SepOut::default());
     for c in chunks {
         recs.extend(c.recs);
         t.extend(c.tangential);
@@ -259,6 +271,8 @@ fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
             .newton_max_iterations
             .max(c.stats.newton_max_iterations);
         stats.newton_fallbacks += c.stats.newton_fallbacks;
+        stats.separation_budget_skips += c.stats.separation_budget_skips;
+        stats.separation_support_tests += c.stats.separation_support_tests;
     }
     (recs, t, r, s)
 }

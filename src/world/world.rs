@@ -39,6 +39,17 @@ pub struct World {
     /// Separating axes (world frame) of the SQ–SQ pairs the last evaluation proved apart, sorted
     /// by key: next step the pair is first tested along its axis (see `narrow_sep.rs`).
     pub separations: Vec<(ContactKey, Vec3)>,
+    /// The budget of each entry of `separations` (see `narrow_sep.rs`). Not checkpointed: a
+    /// resumed run tests every cached axis exactly once (the same contacts either way).
+    #[serde(skip)]
+    pub(crate) separation_budgets: Vec<f64>,
+    /// Whether this evaluation may use `separation_budgets` (no neighbour rebuild since).
+    #[serde(skip)]
+    pub(crate) budgets_valid: bool,
+    /// Each particle's drift from the neighbour list's reference configuration in this
+    /// evaluation (empty: no budgets).
+    #[serde(skip)]
+    pub(crate) drift: Vec<f64>,
     pub stats: StepStats,
     pub neighbours: super::neighbours::NeighbourList,
     /// Periodic axes (see `periodic.rs`).
@@ -71,6 +82,9 @@ impl World {
             contacts: Vec::new(),
             history: HistoryStore::default(),
             separations: Vec::new(),
+            separation_budgets: Vec::new(),
+            budgets_valid: false,
+            drift: Vec::new(),
             stats: StepStats::default(),
             neighbours: Default::default(),
             periodic: Default::default(),
