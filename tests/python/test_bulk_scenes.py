@@ -171,3 +171,30 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
     j, _ = discharge.save(tmp_path)
     assert json.loads(j.read_text())["config"]["periodic_y"] is True
+
+
+def test_old_format_checkpoint_resumes_particles_only(tmp_path):
+    """A session-2 checkpoint (particle arrays, no engine file) restores the particle state with
+    a warning where the scene allows it, and is refused elsewhere."""
+    from dem_shapes.scenes.repose import QUICK, build
+
+    w, _, _ = build("sphere", QUICK)
+    w.step(200)
+    path = tmp_path / "old"
+    np.savez(
+        tmp_path / "old.npz",
+        positions=w.positions,
+        quaternions=w.quaternions,
+        velocities=w.velocities,
+        angular_velocities=w.angular_velocities,
+        stage_names=np.array(["settle"]),
+        stage_done=np.array([200]),
+    )
+    w2, _, _ = build("sphere", QUICK)
+    state = _bulk.load_state(path)
+    with pytest.warns(UserWarning, match="springs restart"):
+        _bulk.restore_world(w2, path, state, legacy_ok=True)
+    np.testing.assert_array_equal(w2.positions, w.positions)
+    np.testing.assert_array_equal(w2.velocities, w.velocities)
+    with pytest.raises(ds.errors.CheckpointError, match="old-format"):
+        _bulk.restore_world(w2, path, state)

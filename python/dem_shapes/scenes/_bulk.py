@@ -138,9 +138,14 @@ def checkpoint(
     return path, load_state(path)
 
 
-def restore_world(w: World, path: Path, state: dict[str, Any]) -> None:
+def restore_world(w: World, path: Path, state: dict[str, Any], legacy_ok: bool = False) -> None:
     """Load the engine checkpoint the records ``state`` name into ``w`` (the scene's rebuilt
     world): particles, contact history, walls with their motion and servo state, removal log."""
+    if "engine_file" not in state:  # a session-2 checkpoint: particle arrays only
+        if not legacy_ok:
+            raise CheckpointError(f"{path}.npz: an old-format checkpoint this scene cannot resume")
+        _restore_legacy(w, state)
+        return
     engine = path.parent / str(state["engine_file"])
     if not engine.exists():
         raise CheckpointError(f"{engine}: the engine checkpoint named by {path}.npz is missing")
@@ -156,6 +161,26 @@ def default_dt(w: World, dt: float) -> None:
     """A config ``dt`` of 0 means: 0.9 × the stable time step, at most 1e-5 s."""
     if not dt:
         w.dt = min(1e-5, 0.9 * w.suggested_dt())
+
+
+def _restore_legacy(w: World, state: dict[str, Any]) -> None:
+    """Resume from a checkpoint of the session-2 format (positions, orientations and velocities
+    only): the contact history restarts from zero, a small perturbation of a quasi-static
+    packing. Only the repose scene (whose walls do not change between stages) accepts it."""
+    import warnings
+
+    n = w.n_particles
+    if "positions" not in state or state["positions"].shape[0] != n:
+        raise CheckpointError("not a checkpoint of this scene's world (particle count differs)")
+    ids = np.arange(n)
+    w.set_positions(ids, state["positions"])
+    w.set_quaternions(ids, state["quaternions"])
+    w.set_velocities(ids, state["velocities"])
+    w.set_angular_velocities(ids, state["angular_velocities"])
+    warnings.warn(
+        "resumed from a particle-arrays-only checkpoint: tangential springs restart at zero",
+        stacklevel=3,
+    )
 
 
 def residual_speeds(w: World, ids: NDArray[np.int64] | None = None) -> tuple[float, float]:

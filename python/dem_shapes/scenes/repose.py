@@ -217,7 +217,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     path, state = checkpoint(ckpt_dir, f"repose_{slug(label)}", resume)
     speeds = np.array([np.nan, np.nan])
     if path is not None and state is not None:
-        restore_world(w, path, state)
+        restore_world(w, path, state, legacy_ok=True)
         speeds = state["settle_speeds"]
     build_seconds = time.perf_counter() - t0
     runner = StageRunner(
