@@ -134,11 +134,28 @@ def test_jenike_dense_packs_tighter_than_loose(shear):
     assert np.all(d.rotation >= 0) and d.rotation.max() > 0
 
 
+def test_jenike_mid_section_fields(shear):
+    """Figs. 19 and 25's section: compressive in the sample under the lid, the porosity a
+    packing's in the middle and rising towards the walls, a force network inside the cell."""
+    for c in shear.values():
+        s = c.section
+        x, z = s["x"], s["z"]
+        mid = np.ix_(np.abs(x) < 0.25 * JQ.diameter, (z > 0.3 * z.max()) & (z < 0.7 * z.max()))
+        assert (-s["sigma_xx"][mid]).min() > 0 and (-s["sigma_zz"][mid]).min() > 0
+        assert 0.25 < s["porosity"][mid].mean() < 0.6
+        assert s["porosity"][0].mean() > s["porosity"][mid].mean()  # the wall side is looser
+        assert s["chain_force"].size > 10 and np.all(s["chain_force"] > 0)
+        ends = np.vstack([s["chain_a"], s["chain_b"]])
+        assert np.all(np.abs(ends[:, 0]) < 0.5 * JQ.diameter + JQ.shear_displacement)
+        assert np.all((ends[:, 1] > 0) & (ends[:, 1] < JQ.cell_top + JQ.edge))
+
+
 def test_jenike_result_writes_json(shear, tmp_path):
     res = JenikeResult({("sphere", k): c for k, c in shear.items()}, {"quick": True}, 1.0)
     j, p = res.save(tmp_path)
     doc = json.loads(j.read_text())
     assert set(doc["results"]["sphere"]) == {"dense", "loose"} and p.exists()
+    assert (tmp_path / "jenike_fields.png").exists() and (tmp_path / "jenike_fields.npz").exists()
 
 
 @pytest.fixture(scope="module")
@@ -171,6 +188,23 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
     j, _ = discharge.save(tmp_path)
     assert json.loads(j.read_text())["config"]["periodic_y"] is True
+    assert (tmp_path / "silo_fields.png").exists() and (tmp_path / "silo_fields.npz").exists()
+
+
+def test_silo_fields_at_30_percent(discharge):
+    """Fig. 28's fields: compressive in the bed, the vertical pressure growing with depth (the
+    weight above), the solid fraction a packing's, and zero above the bed's surface."""
+    c = discharge.cases["sphere"][0]
+    f = c.fields
+    assert f["sigma_zz"].shape == (f["x"].size, f["z"].size)
+    szz = -f["sigma_zz"].mean(axis=0)  # pressure, averaged over x, against z
+    phi = f["solid_fraction"].mean(axis=0)
+    bed = phi > 0.4
+    assert bed.sum() > 5
+    zb = f["z"][bed]
+    low, high = szz[bed][zb < np.median(zb)], szz[bed][zb >= np.median(zb)]
+    assert low.mean() > high.mean() > 0
+    assert np.all(phi < 0.7) and phi[-1] < 1e-9  # nothing at the top of the box at 30 %
 
 
 def test_old_format_checkpoint_resumes_particles_only(tmp_path):

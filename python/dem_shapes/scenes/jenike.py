@@ -54,6 +54,7 @@ from ._bulk import (
     slug,
 )
 from ._common import run_cases
+from ._fields import draw_field, draw_network, mid_section
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
@@ -79,6 +80,7 @@ class JenikeConfig:
     servo_v_max: float = 0.05
     lattice_margin: float = 0.05
     sample_every: int = 2500
+    cg_width: float = 1.5  # coarse-graining width w / d (d < w < 2 d)
     seed: int = 1
     checkpoint_every: int = 50_000
     chunk: int = 500
@@ -144,6 +146,7 @@ class JenikeCase:
     residual_tau: float
     rotation: NDArray[np.float64]  # |θ_i| at the end, turns
     rotation_heights: NDArray[np.float64]  # z of each particle at D = 0
+    section: dict[str, NDArray[np.float64]]  # mid-section fields at the end (``_fields``)
     wall_seconds: float
     steps: int
     dt: float
@@ -283,7 +286,20 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         sample_shear()
     runner.run("shear", n_shear, cfg.sample_every, sample_shear)
 
+    # Figs. 19 and 25: porosity, horizontal stress and force network in the mid-section y = 0
+    # at the end of shear (one snapshot, computed on the final state, so a resume redoes it).
     vol = particle_volumes(w, shapes)
+    rho_s = float(w.masses[0] / vol[0]) if w.n_particles else 1.0
+    r_cell = 0.5 * cfg.diameter
+    section = mid_section(
+        w,
+        (-r_cell, r_cell + cfg.shear_displacement),
+        (0.0, float(w.wall_positions[lid, 2])),
+        0.5 * cfg.edge,
+        cfg.cg_width * cfg.edge,
+        rho_s,
+        cfg.edge,
+    )
     lid0 = float(rec["lid_at_D0"])
     phi0 = float(porosity_from_lid(vol, cfg.area, lid0))
     phi1 = float(porosity_from_lid(vol, cfg.area, lid0 + float(rec["lid"][-1])))
@@ -309,6 +325,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         residual_tau=st.residual,
         rotation=np.linalg.norm(rec["theta"], axis=1),
         rotation_heights=rec["z_at_D0"],
+        section=section,
         wall_seconds=runner.wall_seconds + build_seconds,
         steps=n_settle + n_cons + n_shear,
         dt=w.dt,
@@ -376,6 +393,17 @@ class JenikeResult:
             a.legend(fontsize=7)
         return finish(fig, path, dpi=120)
 
+    def plot_fields(self, path: str | Path | None = None) -> Any:
+        """Figs. 19 and 25: in the vertical mid-section at the end of shear, the coarse-grained
+        porosity, the horizontal pressure −σ_xx (kPa) and the contact-force network (line width
+        ∝ force); one row per case."""
+        fig, axes = subplots(len(self.cases), 3, figsize=(15, 3.2 * len(self.cases)), squeeze=False)
+        for row, ((lb, pk), c) in zip(axes, self.cases.items(), strict=True):
+            draw_field(row[0], c.section, "porosity", f"{lb} {pk}: porosity")
+            draw_field(row[1], c.section, "sigma_xx", f"{lb} {pk}: −σ_xx (kPa)", -1e-3)
+            draw_network(row[2], c.section, f"{lb} {pk}: contact forces")
+        return finish(fig, path, dpi=110)
+
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
         results: dict[str, Any] = {}
@@ -411,6 +439,13 @@ class JenikeResult:
             "particles": {f"{lb} {pk}": c.particles for (lb, pk), c in self.cases.items()},
         }
         j = write_json(out / "jenike.json", "jenike", results, self.config, timing)
+        arrays: dict[str, Any] = {
+            f"{slug(lb)}_{pk}_{k}": v
+            for (lb, pk), c in self.cases.items()
+            for k, v in c.section.items()
+        }
+        np.savez(out / "jenike_fields.npz", allow_pickle=False, **arrays)
+        self.plot_fields(out / "jenike_fields.png")
         p = out / "jenike.png"
         self.plot(p)
         return j, p

@@ -37,7 +37,7 @@ from .. import materials
 from .._core import Region
 from ..analysis import beverloo_fit, cumulative_discharge, steady_flow_rate
 from ..errors import InvalidParameterError
-from ..output import figure, finish, write_json
+from ..output import figure, finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -50,11 +50,14 @@ from ._bulk import (
     slug,
 )
 from ._common import run_cases
+from ._fields import depth_averaged, draw_field
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
 SNAPSHOT_FRACTIONS = (0.1, 0.3, 0.6)
 SNAP_KEYS = ("time", "positions", "velocities")
+FIELDS_AT = 0.3  # coarse-grained fields at this discharged fraction (Fig. 28)
+FIELD_KEYS = ("time", "x", "z", "sigma_xx", "sigma_zz", "solid_fraction")
 MS8_DENSITY = 6279.0  # the study raised MS(8)'s density so its particle mass matches MS(27)
 
 
@@ -80,6 +83,7 @@ class SiloConfig:
     lattice_margin: float = 0.05
     sample_every: int = 500
     removal_every: int = 10  # steps between the removal rule's checks
+    cg_width: float = 1.5  # coarse-graining width w / d (d < w < 2 d)
     seed: int = 1
     checkpoint_every: int = 50_000
 
@@ -125,6 +129,7 @@ class SiloCase:
     flow_linearity: float
     flow_window: tuple[float, float]
     snapshots: dict[float, dict[str, NDArray[np.float64]]]
+    fields: dict[str, NDArray[np.float64]]  # at FIELDS_AT discharged (empty if not reached)
     orifice_width: float
     wall_seconds: float
     steps: int
@@ -205,6 +210,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         "leaked_ids": np.zeros(0, dtype=np.uint64),
     }
     rec.update({f"snap{f:.2f}_{k}": np.zeros(0) for f in SNAPSHOT_FRACTIONS for k in SNAP_KEYS})
+    rec.update({f"field_{k}": np.zeros(0) for k in FIELD_KEYS})
     if path is not None and state is not None:
         restore_world(w, path, state)
         rec.update({k: state[k] for k in rec})
@@ -231,6 +237,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     m0 = float(rec["m0"])
     t_open = float(rec["t_open"])
     rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
+    rho_s = float(w.masses[0]) / study_shape(label, cfg.edge).volume if w.n_particles else 1.0
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
 
@@ -255,6 +262,19 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
                 rec[key + "time"] = np.array([t])
                 rec[key + "positions"] = p
                 rec[key + "velocities"] = w.velocities
+        if rec["field_time"].size == 0 and discharged() >= FIELDS_AT * m0:
+            fl = depth_averaged(
+                w,
+                (0.0, cfg.width),
+                (0.0, cfg.truncate_height),
+                0.5 * cfg.edge,
+                cfg.depth,
+                cfg.cg_width * cfg.edge,
+                rho_s,
+                (None, cfg.depth, None) if cfg.periodic_y else None,
+            )
+            rec.update({f"field_{k}": v for k, v in fl.items()})
+            rec["field_time"] = np.array([t])
 
     if rec["times"].size == 0:
         sample()
@@ -293,6 +313,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         flow_linearity=lin,
         flow_window=win,
         snapshots=snaps,
+        fields={k: rec[f"field_{k}"] for k in FIELD_KEYS} if rec["field_time"].size else {},
         orifice_width=cfg.orifice_width,
         wall_seconds=runner.wall_seconds + build_seconds,
         steps=runner.steps_run,
@@ -393,7 +414,26 @@ class SiloResult:
         j = write_json(out / "silo.json", "silo", results, self.config, timing)
         p = out / "silo.png"
         self.plot(p)
+        first = {lb: cs[0] for lb, cs in self.cases.items() if cs[0].fields}
+        if first:
+            arrays: dict[str, Any] = {
+                f"{slug(lb)}_{k}": v for lb, c in first.items() for k, v in c.fields.items()
+            }
+            np.savez(out / "silo_fields.npz", allow_pickle=False, **arrays)
+            self.plot_fields(out / "silo_fields.png")
         return j, p
+
+    def plot_fields(self, path: str | Path | None = None) -> Any:
+        """The study's Fig. 28: −σ_zz, −σ_xx (kPa) and the solid fraction, averaged over y, at
+        30 % discharged; one row per shape (the first orifice width)."""
+        first = {lb: cs[0] for lb, cs in self.cases.items() if cs[0].fields}
+        fig, axes = subplots(len(first), 3, figsize=(12, 5 * len(first)), squeeze=False)
+        for row, (lb, c) in zip(axes, first.items(), strict=True):
+            t = float(c.fields["time"][0])
+            draw_field(row[0], c.fields, "sigma_zz", f"{lb}: −σ_zz (kPa), t = {t:.2f} s", -1e-3)
+            draw_field(row[1], c.fields, "sigma_xx", f"{lb}: −σ_xx (kPa)", -1e-3)
+            draw_field(row[2], c.fields, "solid_fraction", f"{lb}: solid fraction")
+        return finish(fig, path, dpi=110)
 
 
 def silo(
