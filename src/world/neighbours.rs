@@ -24,6 +24,20 @@ pub struct NeighbourList {
     pub builds: u64,
 }
 
+/// Keep the per-particle entries of the particles `map` keeps (all cleared if `v` does not hold
+/// one entry per old particle).
+fn keep_mapped<T>(v: &mut Vec<T>, map: &[u32]) {
+    if v.len() != map.len() {
+        v.clear();
+        return;
+    }
+    let mut k = 0;
+    v.retain(|_| {
+        k += 1;
+        map[k - 1] != u32::MAX
+    });
+}
+
 impl NeighbourList {
     /// The skin used for the current list.
     pub fn skin(&self) -> f64 {
@@ -59,24 +73,8 @@ impl NeighbourList {
             *i = a;
             a != u32::MAX
         });
-        if self.ref_pos.len() == map.len() {
-            let mut k = 0;
-            self.ref_pos.retain(|_| {
-                k += 1;
-                map[k - 1] != u32::MAX
-            });
-        } else {
-            self.ref_pos.clear();
-        }
-        if self.ref_quat.len() == map.len() {
-            let mut k = 0;
-            self.ref_quat.retain(|_| {
-                k += 1;
-                map[k - 1] != u32::MAX
-            });
-        } else {
-            self.ref_quat.clear();
-        }
+        keep_mapped(&mut self.ref_pos, map);
+        keep_mapped(&mut self.ref_quat, map);
     }
 
     /// Rebuild if stale; returns whether it was rebuilt.

@@ -11,6 +11,7 @@ Stresses are Cauchy (tension positive); the plots show the pressures −σ_xx an
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -21,49 +22,52 @@ from ..analysis import Grid, Snapshot, coarse_grain
 F64 = NDArray[np.float64]
 
 
+@dataclass(frozen=True)
+class FieldSpec:
+    """Where and how to coarse-grain: the x and z extent, the node spacing, the kernel width
+    and the particles' material density (for the solid fraction)."""
+
+    x_range: tuple[float, float]
+    z_range: tuple[float, float]
+    spacing: float
+    width: float
+    particle_density: float
+
+    def counts(self) -> tuple[int, int]:
+        return tuple(  # type: ignore[return-value]
+            max(2, int(round((hi - lo) / self.spacing)) + 1)
+            for lo, hi in (self.x_range, self.z_range)
+        )
+
+
 def depth_averaged(
     w: Any,
-    x_range: tuple[float, float],
-    z_range: tuple[float, float],
-    spacing: float,
+    spec: FieldSpec,
     depth: float,
-    width: float,
-    particle_density: float,
     periodic: tuple[float | None, float | None, float | None] | None = None,
 ) -> dict[str, F64]:
     """σ_xx, σ_zz and solid fraction on the x–z grid, averaged over the y extent ``depth``."""
-    nx = max(2, int(round((x_range[1] - x_range[0]) / spacing)) + 1)
-    nz = max(2, int(round((z_range[1] - z_range[0]) / spacing)) + 1)
-    g = Grid.regular((x_range[0], z_range[0]), (x_range[1], z_range[1]), (nx, nz), (0, 2), depth)
-    f = coarse_grain(g, Snapshot.from_world(w), "lucy", width=width, periodic=periodic)
+    (x0, x1), (z0, z1) = spec.x_range, spec.z_range
+    g = Grid.regular((x0, z0), (x1, z1), spec.counts(), (0, 2), depth)
+    f = coarse_grain(g, Snapshot.from_world(w), "lucy", width=spec.width, periodic=periodic)
     s = f.stress
     return {
         "x": g.axes[0],
         "z": g.axes[1],
         "sigma_xx": s[..., 0, 0],
         "sigma_zz": s[..., 2, 2],
-        "solid_fraction": f.solid_fraction(particle_density),
+        "solid_fraction": f.solid_fraction(spec.particle_density),
     }
 
 
-def mid_section(
-    w: Any,
-    x_range: tuple[float, float],
-    z_range: tuple[float, float],
-    spacing: float,
-    width: float,
-    particle_density: float,
-    band: float,
-) -> dict[str, F64]:
-    """Porosity and σ_xx in the vertical plane y = 0 (a 3-D grid's middle y layer), and the
+def mid_section(w: Any, spec: FieldSpec, band: float) -> dict[str, F64]:
+    """Porosity, σ_xx and σ_zz in the vertical plane y = 0 (a 3-D grid's middle y layer), and the
     contact-force network of the contacts whose two centres lie within ``band`` of the plane."""
-    nx = max(2, int(round((x_range[1] - x_range[0]) / spacing)) + 1)
-    nz = max(2, int(round((z_range[1] - z_range[0]) / spacing)) + 1)
-    g = Grid.regular(
-        (x_range[0], -spacing, z_range[0]), (x_range[1], spacing, z_range[1]), (nx, 3, nz)
-    )
+    (x0, x1), (z0, z1), h = spec.x_range, spec.z_range, spec.spacing
+    nx, nz = spec.counts()
+    g = Grid.regular((x0, -h, z0), (x1, h, z1), (nx, 3, nz))
     snap = Snapshot.from_world(w)
-    f = coarse_grain(g, snap, "lucy", width=width)
+    f = coarse_grain(g, snap, "lucy", width=spec.width)
     c = snap.contacts or {}
     i = np.asarray(c.get("i", []), dtype=np.int64)
     j = np.asarray(c.get("j", []), dtype=np.int64)
@@ -75,7 +79,7 @@ def mid_section(
     return {
         "x": g.axes[0],
         "z": g.axes[2],
-        "porosity": 1.0 - f.solid_fraction(particle_density)[:, 1, :],
+        "porosity": 1.0 - f.solid_fraction(spec.particle_density)[:, 1, :],
         "sigma_xx": f.stress[:, 1, :, 0, 0],
         "sigma_zz": f.stress[:, 1, :, 2, 2],
         "chain_a": pos[i[near]][:, [0, 2]],

@@ -54,7 +54,7 @@ from ._bulk import (
     slug,
 )
 from ._common import run_cases
-from ._fields import draw_field, draw_network, mid_section
+from ._fields import FieldSpec, draw_field, draw_network, mid_section
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
@@ -291,15 +291,14 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     vol = particle_volumes(w, shapes)
     rho_s = float(w.masses[0] / vol[0]) if w.n_particles else 1.0
     r_cell = 0.5 * cfg.diameter
-    section = mid_section(
-        w,
+    spec = FieldSpec(
         (-r_cell, r_cell + cfg.shear_displacement),
         (0.0, float(w.wall_positions[lid, 2])),
         0.5 * cfg.edge,
         cfg.cg_width * cfg.edge,
         rho_s,
-        cfg.edge,
     )
+    section = mid_section(w, spec, cfg.edge)
     lid0 = float(rec["lid_at_D0"])
     phi0 = float(porosity_from_lid(vol, cfg.area, lid0))
     phi1 = float(porosity_from_lid(vol, cfg.area, lid0 + float(rec["lid"][-1])))

@@ -50,7 +50,7 @@ from ._bulk import (
     slug,
 )
 from ._common import run_cases
-from ._fields import depth_averaged, draw_field
+from ._fields import FieldSpec, depth_averaged, draw_field
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
@@ -263,16 +263,15 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
                 rec[key + "positions"] = p
                 rec[key + "velocities"] = w.velocities
         if rec["field_time"].size == 0 and discharged() >= FIELDS_AT * m0:
-            fl = depth_averaged(
-                w,
+            spec = FieldSpec(
                 (0.0, cfg.width),
                 (0.0, cfg.truncate_height),
                 0.5 * cfg.edge,
-                cfg.depth,
                 cfg.cg_width * cfg.edge,
                 rho_s,
-                (None, cfg.depth, None) if cfg.periodic_y else None,
             )
+            per = (None, cfg.depth, None) if cfg.periodic_y else None
+            fl = depth_averaged(w, spec, cfg.depth, per)
             rec.update({f"field_{k}": v for k, v in fl.items()})
             rec["field_time"] = np.array([t])
 
