@@ -11,7 +11,10 @@ Geometry defaults (scenes.md §6): funnel top inner radius 30 mm, outlet radius 
 60 mm, outlet 60 mm above the floor. The study's 6000 particles do not fit into the funnel as a
 lattice (spacing 2.1 r_b), so the fill column (radius = funnel top radius) extends above the
 funnel as far as needed; its height is reported in the config. The floor is an infinite plane;
-particles that rolled beyond ``floor_radius`` (100 mm) are counted and left out of the heap.
+particles that rolled beyond ``floor_radius`` (100 mm) are counted and left out of the heap, and
+so are particles faster than ``heap_rest_speed`` (0.1 m/s): the stream still falling from a
+funnel that has not emptied within the discharge time (the SQ(N4) full run left a quarter of its
+particles in the funnel at 3 s; counting the stream made the profile a column above the heap).
 """
 
 from __future__ import annotations
@@ -74,6 +77,7 @@ class ReposeConfig:
     rolling: str = "none"  # "none", "cdt" or "epsd" (the study's SQ variant used rolling friction)
     rolling_friction: float = 0.0
     n_discs: int = 20
+    heap_rest_speed: float = 0.1  # m/s: faster particles below the outlet are the stream
     lattice_margin: float = 0.05
     seed: int = 1
     checkpoint_every: int = 50_000
@@ -89,6 +93,8 @@ class ReposeConfig:
             )
         if self.n_particles < 10:
             raise InvalidParameterError(f"n_particles = {self.n_particles}: must be >= 10")
+        if not self.heap_rest_speed > 0:
+            raise InvalidParameterError(f"heap_rest_speed = {self.heap_rest_speed}: must be > 0")
         if self.settle_time < 0 or self.discharge_time <= 0:
             raise InvalidParameterError("settle_time must be >= 0 and discharge_time > 0")
 
@@ -122,6 +128,7 @@ class ReposeCase:
     profile_used: NDArray[np.bool_]
     angle_deg: float
     on_heap: int
+    in_stream: int  # below the outlet, not beyond the floor, faster than heap_rest_speed
     beyond_floor: int
     in_funnel: int
     fill_top: float
@@ -240,7 +247,10 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     r = np.hypot(pos[:, 0], pos[:, 1])
     in_funnel = pos[:, 2] > cfg.outlet_height
     beyond = (~in_funnel) & (r > cfg.floor_radius)
-    heap = (~in_funnel) & (~beyond)
+    # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
+    moving = np.linalg.norm(w.velocities, axis=1) >= cfg.heap_rest_speed
+    stream = (~in_funnel) & (~beyond) & moving
+    heap = (~in_funnel) & (~beyond) & (~moving)
     prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
     try:
         fit = angle_of_repose(prof)
@@ -258,6 +268,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         profile_used=used,
         angle_deg=angle,
         on_heap=int(heap.sum()),
+        in_stream=int(stream.sum()),
         beyond_floor=int(beyond.sum()),
         in_funnel=int(in_funnel.sum()),
         fill_top=fill_top,
@@ -328,6 +339,7 @@ class ReposeResult:
                 "residual_mean_angular_speed_rad_s": c.residual_angular_speed,
                 "particles": c.particles,
                 "particles_on_heap": c.on_heap,
+                "particles_in_stream": c.in_stream,
                 "particles_beyond_floor": c.beyond_floor,
                 "particles_left_in_funnel": c.in_funnel,
                 "fill_top_m": c.fill_top,
