@@ -6,7 +6,8 @@ displaced uniformly by up to ±(s − 2 r_b)/2 per axis and each particle given 
 orientation (normalised Gaussian quaternion), all from one seeded ``numpy.random.Generator``. Two
 centres are then at least 2 r_b apart: overlap-free by construction, whatever the orientations.
 It packs the bounding spheres at ~45 % (margin 0.05), where random sequential insertion
-(``World.insert_random``) jams near 30 %: the funnel and the cells then need shorter columns.
+(``World.insert_random``) jams near 38 % (the jamming limit of random sequential addition),
+so the lattice needs the shorter fill columns.
 
 Removal: particles leave through the engine's removal (``World.remove_in_region`` for a strike-off,
 ``World.add_removal_rule`` for an outlet), which logs the time and mass of each event;
