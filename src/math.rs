@@ -21,7 +21,7 @@ pub fn tangent_basis(n: &Vec3) -> (Vec3, Vec3) {
 }
 
 /// Cube root, within 1 ulp of `f64::cbrt` (tested) and about 1.6× faster than it on this
-/// machine (the toolchain's `cbrt` is the correctly rounded soft one): a bit-level first guess
+/// machine (the toolchain's `cbrt` is the soft libm port in `compiler_builtins`): a bit guess
 /// (the exponent divided by three, ~3 % off), two Halley steps y ← y (y³ + 2x) / (2y³ + x)
 /// (cubic convergence, written as a ratio so y³ never overflows) and one Newton step.
 /// Zero, subnormal and non-finite arguments go to `f64::cbrt`.
