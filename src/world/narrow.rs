@@ -105,16 +105,14 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     let Some(geom) = c.geometry else {
         return Some(c.warm);
     };
-    {
-        out.push(Sub {
-            key,
-            geom,
-            warm: c.warm,
-            iterations: c.iterations,
-            fallback: c.fallback,
-            newton: true,
-        });
-    }
+    out.push(Sub {
+        key,
+        geom,
+        warm: c.warm,
+        iterations: c.iterations,
+        fallback: c.fallback,
+        newton: true,
+    });
     None
 }
 

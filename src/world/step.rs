@@ -174,7 +174,12 @@ impl World {
         let rebuilt = nl.update(self);
         let wpairs = nl.wall_pairs(self).into_owned();
         let rebuilt = rebuilt || nl.builds != builds;
-        self.drift = if self.settings.separation_cache {
+        // Drifts only serve the SQ–SQ separation budgets: no pass over the particles without SQs.
+        let has_sq = self
+            .shapes
+            .iter()
+            .any(|s| matches!(s.shape, crate::shape::Shape::Superquadric(_)));
+        self.drift = if self.settings.separation_cache && has_sq {
             nl.drifts(self)
         } else {
             Vec::new()
