@@ -148,9 +148,9 @@ def _smooth(
             for k in range(1, h.size):
                 d2 += (off_h[None, :, k] - delta[:, k, None]) ** 2
             ok = d2 < r2
-            if discrete:
-                tot = np.where(ok, kernel.of_squared(np.where(ok, d2, 0.0)), 0.0).sum(axis=1)
-                tot *= float(np.prod(h))
+            if discrete:  # the kernel on the whole stencil, once: its sum and the weights
+                phi = np.where(ok, kernel.of_squared(np.where(ok, d2, 0.0)), 0.0)
+                tot = phi.sum(axis=1) * float(np.prod(h))
                 scale = np.divide(1.0, tot, out=np.zeros_like(tot), where=tot > 0)
             if not interior[g[0]]:
                 for k in range(h.size):
@@ -159,9 +159,10 @@ def _smooth(
             sel = np.flatnonzero(ok)
             src = sel // n_off
             node = (base @ strides)[src] + off_flat[sel - src * n_off]
-            wgt = kernel.of_squared(d2.ravel()[sel])
             if discrete:
-                wgt = wgt * scale[src]
+                wgt = phi.ravel()[sel] * scale[src]
+            else:
+                wgt = kernel.of_squared(d2.ravel()[sel])
             indptr = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=g.size))])
             w = sparse.csc_matrix((wgt, node, indptr), shape=(n_nodes, g.size))
             out += w @ values[g]

@@ -92,6 +92,11 @@ def fill_world(
     )
 
 
+def _records_file(path: Path) -> Path:
+    """The scene's records of the checkpoint ``path`` (no suffix): ``path.npz``."""
+    return path.parent / f"{path.name}.npz"
+
+
 def save_state(path: Path, w: World, **extra: Any) -> Path:
     """Write the engine checkpoint of ``w`` and the scene's ``extra`` arrays (its records) for
     the checkpoint ``path`` (no suffix): the engine state to ``path.<steps>.ckpt``, the records
@@ -108,7 +113,7 @@ def save_state(path: Path, w: World, **extra: Any) -> Path:
     arrays.update({k: np.asarray(v) for k, v in extra.items()})
     np.savez(tmp, allow_pickle=False, **arrays)
     w.save_checkpoint(engine)
-    final = path.parent / f"{path.name}.npz"
+    final = _records_file(path)
     tmp.replace(final)
     for old in path.parent.glob(f"{path.name}.*.ckpt"):
         if old.name != engine.name:
@@ -118,7 +123,7 @@ def save_state(path: Path, w: World, **extra: Any) -> Path:
 
 def load_state(path: Path) -> dict[str, Any]:
     """The records saved by :func:`save_state` for the checkpoint ``path`` (no suffix)."""
-    with np.load(path.parent / f"{path.name}.npz", allow_pickle=False) as z:
+    with np.load(_records_file(path), allow_pickle=False) as z:
         return {k: z[k] for k in z.files}
 
 
@@ -134,7 +139,7 @@ def checkpoint(
     resuming from an existing one, its saved records (restore the world with
     :func:`restore_world`)."""
     path = Path(ckpt_dir) / stem if ckpt_dir else None
-    if not (resume and path is not None and (path.parent / f"{path.name}.npz").exists()):
+    if not (resume and path is not None and _records_file(path).exists()):
         return path, None
     return path, load_state(path)
 
@@ -144,16 +149,20 @@ def restore_world(w: World, path: Path, state: dict[str, Any], legacy_ok: bool =
     world): particles, contact history, walls with their motion and servo state, removal log."""
     if "engine_file" not in state:  # a session-2 checkpoint: particle arrays only
         if not legacy_ok:
-            raise CheckpointError(f"{path}.npz: an old-format checkpoint this scene cannot resume")
+            raise CheckpointError(
+                f"{_records_file(path)}: an old-format checkpoint this scene cannot resume"
+            )
         _restore_legacy(w, state)
         return
     engine = path.parent / str(state["engine_file"])
     if not engine.exists():
-        raise CheckpointError(f"{engine}: the engine checkpoint named by {path}.npz is missing")
+        raise CheckpointError(
+            f"{engine}: the engine checkpoint named by {_records_file(path)} is missing"
+        )
     w.load_checkpoint(engine)
     if w.steps != int(state["world_steps"]):
         raise CheckpointError(
-            f"{engine}: holds step {w.steps}, the records {path}.npz "
+            f"{engine}: holds step {w.steps}, the records {_records_file(path)} "
             f"step {int(state['world_steps'])}"
         )
 
