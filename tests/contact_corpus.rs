@@ -16,6 +16,7 @@
 
 use dem_shapes::contact::{
     contact_convex_convex, ConvexContact, ConvexGauge, CurvatureRule, MidwaySettings, SqPose,
+    LOOSE_AFTER,
 };
 use dem_shapes::math::{Mat3, Quat, Vec3};
 use dem_shapes::shape::Superquadric;
@@ -254,22 +255,27 @@ proptest! {
 }
 
 /// The overlap accuracy of the edge/corner-into-a-face cases: 1e-10 r under the strict
-/// criterion; after 8 iterations the solver may stop on the loose one (normal to ~2e-5), which
-/// leaves an overlap error of second order in the tilt: reach θ² / 2 ≈ 1.6 r (2e-5)² / 2
-/// ≈ 3.2e-10 r.
+/// criterion; from `LOOSE_AFTER` (8) iterations on the solver checks the loose one (normal to
+/// ~2e-5), which leaves an overlap error of second order in the tilt: reach θ² / 2
+/// ≈ 1.6 r (2e-5)² / 2 ≈ 3.2e-10 r.
 fn overlap_tolerance(iterations: u32) -> f64 {
-    if iterations <= 8 {
+    if iterations < LOOSE_AFTER {
         1e-10 * R
     } else {
         5e-10 * R
     }
 }
 
-/// A case proptest found (an N8 edge into an N4 plate at depth 0.05 r, stopped on the loose
-/// criterion after 9 iterations with an overlap error of 1.44e-10 r): pinned.
+/// Cases proptest found (an N8 edge into an N4 plate, stopped on the loose criterion after 9
+/// and after 8 iterations with overlap errors of 1.44e-10 r and 1.06e-10 r): pinned.
 #[test]
 fn edge_n8_into_n4_plate_stopped_on_the_loose_criterion() {
-    let (n, depth, spin) = (8.0, 0.05, 1.3685187017006497);
+    edge_n8_into_n4_plate(0.05, 1.3685187017006497);
+    edge_n8_into_n4_plate(0.14852599511405998, 1.8218003559632752);
+}
+
+fn edge_n8_into_n4_plate(depth: f64, spin: f64) {
+    let n = 8.0;
     let cube = Superquadric::cube(R, n).unwrap();
     let plate = Superquadric::new(Vec3::new(10.0 * R, 10.0 * R, R), 4.0, 4.0).unwrap();
     let reach = R * 2f64.sqrt() * 2f64.powf(-1.0 / n);

@@ -25,7 +25,7 @@ pub use contact_sq_plane::contact_sq_plane;
 pub use convex::{BallPose, ConvexGauge, SqPose};
 pub use curvature::{CurvatureMode, CurvatureRule};
 pub use line_surface::line_surface_distance;
-pub use midway::{solve_midway, MidwaySettings, MidwaySolution};
+pub use midway::{solve_midway, MidwaySettings, MidwaySolution, LOOSE_AFTER};
 pub use support_gauge::{
     feature_point_contact, segment_gauge_min, support_plane_contact, SupportGauge,
 };
