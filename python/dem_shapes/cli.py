@@ -62,6 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             quick=args.quick,
             progress=not args.no_progress,
             effects=args.effects,
+            out_dir=args.out,
         )
         print(res.table())
         j, p = res.save(args.out)

@@ -299,10 +299,12 @@ def cost(
     quick: bool = False,
     progress: bool = True,
     effects: bool = False,
+    out_dir: str | Path | None = None,
 ) -> CostResult:
     """Run the cost bed for each shape; timings are medians of ``repeats`` timed runs. With
     ``effects``, each shape is also timed frictionless, without rotation and with EPSD rolling
-    resistance (results keyed ``"LABEL [variant]"``)."""
+    resistance (results keyed ``"LABEL [variant]"``). With ``out_dir``, the table and plot are
+    written after every shape (a long run stopped part-way keeps the shapes it finished)."""
     if size not in SIZES:
         raise InvalidParameterError(
             f"size = {size!r} is out of range: must be one of {list(SIZES)}"
@@ -314,21 +316,8 @@ def cost(
     labels = labels or COST_LABELS
     for lb in labels:
         parse_label(lb)
-    t0 = time.perf_counter()
-    cases: dict[str, CostCase] = {}
-    it: Any = labels
-    if progress:
-        from tqdm.auto import tqdm
-
-        it = tqdm(labels, desc="cost", unit="shape")
-    variants = list(EFFECT_VARIANTS) if effects else ["full"]
-    for lb in it:
-        res = cost_case(
-            lb, dims, settle_steps, timed_steps, repeats, progress=progress, variants=variants
-        )
-        for v, c in res.items():
-            cases[lb if v == "full" else f"{lb} [{v}]"] = c
     config = {
+        "size": "quick" if quick else size,
         "dims": list(dims),
         "settle_steps": settle_steps,
         "timed_steps": timed_steps,
@@ -345,4 +334,20 @@ def cost(
         "labels": labels,
         "quick": quick,
     }
+    t0 = time.perf_counter()
+    cases: dict[str, CostCase] = {}
+    it: Any = labels
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(labels, desc="cost", unit="shape")
+    variants = list(EFFECT_VARIANTS) if effects else ["full"]
+    for lb in it:
+        res = cost_case(
+            lb, dims, settle_steps, timed_steps, repeats, progress=progress, variants=variants
+        )
+        for v, c in res.items():
+            cases[lb if v == "full" else f"{lb} [{v}]"] = c
+        if out_dir is not None:
+            CostResult(dict(cases), config, time.perf_counter() - t0).save(out_dir)
     return CostResult(cases=cases, config=config, wall_seconds=time.perf_counter() - t0)
