@@ -208,3 +208,45 @@ fn rotation_off_integrates_no_rotation() {
     // Angular velocities are never integrated: they stay at their initial values.
     assert!(w_off.iter().all(|w| *w == Vec3::new(1.0, 2.0, 3.0)));
 }
+
+/// A re-evaluation at an unchanged time (what every set_* call causes before the next step) must
+/// not advance the tangential spring. A sphere held in x, y and rotation sits on a floor that
+/// slides along x at v: its spring stretches by exactly v × (time elapsed), whether the run is
+/// one `step(n)` or n single steps with a no-op `set_pair` before each (the spring used to
+/// advance by v dt once more at each re-evaluation: twice the stretch here).
+#[test]
+fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
+    let (v, steps) = (5e-5, 400);
+    let run = |interrupted: bool| {
+        let mut w = rolling_world(Rolling::None, 0.0, Vec3::new(0.0, 0.0, -9.81));
+        settled_sphere(&mut w);
+        w.set_locks(0, dem_shapes::dynamics::DofLocks(0b1011))
+            .unwrap(); // x, y, rotation
+        let motion = dem_shapes::world::WallMotion::constant(Vec3::new(v, 0.0, 0.0), Vec3::zeros());
+        w.set_wall_motion(0, motion, Vec3::zeros()).unwrap();
+        w.step(1).unwrap(); // the spring starts from this evaluation (v_t = 0 before)
+        let h0 = w.history.tangential[0].1.x;
+        let spec = PairSpec::new(0.5, 0.9).unwrap();
+        for _ in 0..steps {
+            if interrupted {
+                w.set_pair(0, 1, spec).unwrap();
+                w.step(1).unwrap();
+            }
+        }
+        if !interrupted {
+            w.step(steps).unwrap();
+        }
+        (w.history.tangential[0].1.x - h0, w)
+    };
+    let expected = v * steps as f64 * 2e-6;
+    for interrupted in [false, true] {
+        let (stretch, w) = run(interrupted);
+        assert!(
+            (stretch.abs() / expected - 1.0).abs() < 1e-6,
+            "interrupted = {interrupted}: spring stretch {stretch} vs v t = {expected}"
+        );
+        // Sticking, not sliding: the spring force stays below the Coulomb limit.
+        let c = &w.contacts[0];
+        assert!(c.force.x.abs() < 0.9 * c.force.z.abs());
+    }
+}

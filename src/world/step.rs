@@ -89,7 +89,7 @@ impl World {
             });
         self.wrap_positions();
         self.advance_walls(dt);
-        self.compute_forces()?;
+        self.evaluate_forces(dt)?;
         let p = &mut self.particles;
         let bad = (
             &mut p.vel,
@@ -129,11 +129,20 @@ impl World {
     }
 
     /// Detect contacts and compute all forces and torques at the current state, with the kernel
-    /// specialised to the scene's effects.
+    /// specialised to the scene's effects. A re-evaluation at the same instant (after a set_*
+    /// call, or on demand): the contact history (tangential springs, rolling springs) is carried
+    /// over, re-projected on the current tangent planes, but not advanced — no time has passed.
     pub fn compute_forces(&mut self) -> DemResult<()> {
+        self.evaluate_forces(0.0)
+    }
+
+    /// The force evaluation, with the springs advanced by `spring_dt` (dt after a step's drift,
+    /// 0 for a re-evaluation at an unchanged time).
+    fn evaluate_forces(&mut self, spring_dt: f64) -> DemResult<()> {
         if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.compute_forces());
+            return rayon::scope(|_| self.evaluate_forces(spring_dt));
         }
+        self.spring_dt = spring_dt;
         macro_rules! with_rot {
             ($t:ty, $r:expr) => {
                 if self.effects.rotation {
@@ -165,7 +174,6 @@ impl World {
     ) -> DemResult<()> {
         let old = std::mem::take(&mut self.contacts);
         let old_hist = std::mem::take(&mut self.history);
-        self.spring_dt = self.dt;
         if self.periodic.any() {
             self.check_period()?;
         }

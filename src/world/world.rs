@@ -59,8 +59,8 @@ pub struct World {
     /// Removal rules and the log of removed particles (see `removal.rs`).
     pub removal: super::removal::Removal,
     pub(crate) forces_valid: bool,
-    /// The time the springs advance by in a force evaluation (dt). A re-evaluation at an
-    /// unchanged state (after a set_* call) advances them again: known, see the session note.
+    /// The time the springs advance by in the current force evaluation: dt in a step, 0 in a
+    /// re-evaluation at an unchanged time (after a set_* call), which must not advance them.
     pub(crate) spring_dt: f64,
 }
 
