@@ -1,5 +1,8 @@
 //! Steps the cost bed of one shape (for profilers):
 //!     cargo run --release --example profile_bed -- SQ(N4) 3000 500
+//! With `PROFILE_BED_CKPT=FILE` the settled bed is loaded from FILE if it exists (the settle
+//! count is then ignored) and saved there otherwise, so that two builds can be compared from
+//! the same packing (e.g. by instruction counts under `perf stat` or callgrind).
 
 #[path = "../benches/common/mod.rs"]
 mod common;
@@ -12,8 +15,19 @@ pub fn run(
     settle: u64,
     timed: u64,
 ) -> (f64, f64, usize, f64) {
-    let mut w = common::bed(label, dims);
-    w.step(settle).unwrap();
+    let ckpt = std::env::var_os("PROFILE_BED_CKPT").map(std::path::PathBuf::from);
+    let mut w = match &ckpt {
+        Some(p) if p.exists() => dem_shapes::world::World::load_checkpoint(p).unwrap(),
+        _ => {
+            let mut w = common::bed(label, dims);
+            w.step(settle).unwrap();
+            if let Some(p) = &ckpt {
+                w.save_checkpoint(p).unwrap();
+            }
+            w
+        }
+    };
+    w.stats = Default::default();
     let t = std::time::Instant::now();
     w.step(timed).unwrap();
     let dt = t.elapsed().as_secs_f64();

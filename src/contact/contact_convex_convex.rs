@@ -103,9 +103,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     if f.is_nan() || f >= 0.0 {
         return out;
     }
-    let (_, ga) = a.value_grad(&sol.x);
-    let (_, gb) = b.value_grad(&sol.x);
-    let (na, nb) = (ga.normalize(), gb.normalize());
+    let (na, nb) = (sol.grad_a.normalize(), sol.grad_b.normalize());
     let mut n = if sol.converged {
         na
     } else {

@@ -44,6 +44,9 @@ pub struct MidwaySolution {
     /// F_A(x) and F_B(x).
     pub f_a: f64,
     pub f_b: f64,
+    /// ∇F_A(x) and ∇F_B(x) (the contact normal comes from them: not evaluated again).
+    pub grad_a: Vec3,
+    pub grad_b: Vec3,
 }
 
 struct Eval {
@@ -208,6 +211,8 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         residual: e.r.amax(),
         f_a: e.fa,
         f_b: e.fb,
+        grad_a: e.ga,
+        grad_b: e.gb,
     }
 }
 
