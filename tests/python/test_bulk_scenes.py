@@ -232,3 +232,17 @@ def test_old_format_checkpoint_resumes_particles_only(tmp_path):
     np.testing.assert_array_equal(w2.velocities, w.velocities)
     with pytest.raises(ds.errors.CheckpointError, match="old-format"):
         _bulk.restore_world(w2, path, state)
+
+
+def test_full_run_script_writes_the_scene_output(tmp_path):
+    # The driver of the study-size runs, on the quick variant: one shape, one packing.
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "scripts" / "full_run.py"
+    args = [sys.executable, str(script), "jenike", "sphere", str(tmp_path), "--quick"]
+    out = subprocess.run([*args, "--packing", "loose"], capture_output=True, text=True, check=True)
+    doc = json.loads((tmp_path / "jenike.json").read_text())
+    assert set(doc["results"]) == {"sphere"} and set(doc["results"]["sphere"]) == {"loose"}
+    assert doc["config"]["packings"] == ["loose"] and "sphere" in out.stdout
