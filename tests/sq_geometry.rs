@@ -128,6 +128,24 @@ proptest! {
         prop_assert!((h - hp).abs() <= 1e-12 * d.norm(), "N{n}: {h} vs {hp}");
     }
 
+    /// The root-only support bound is an upper bound of the support function for every
+    /// blockiness, and within 5 % of it for the study's integer N (the separation test falls
+    /// back to the exact value only for pairs closer than the slack).
+    #[test]
+    fn support_bound_is_above_and_near_the_support_value(
+        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0,
+        n in prop_oneof![(2u32..=10).prop_map(f64::from), 2.0f64..50.0],
+    ) {
+        let d = Vec3::new(dx, dy, dz);
+        prop_assume!(d.norm() > 1e-3);
+        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n, n).unwrap();
+        let (h, hb) = (s.support_value(&d), s.support_value_bound(&d));
+        prop_assert!(hb >= h, "N{n}: bound {hb} below {h}");
+        if n.fract() == 0.0 && n <= 10.0 {
+            prop_assert!(hb <= 1.05 * h, "N{n}: bound {hb} vs {h}");
+        }
+    }
+
     /// Power's sqrt / cbrt paths for exponents k/2, k/3, k/4 agree with powf.
     #[test]
     fn fractional_powers_match_powf(t in 0.0f64..1.0, num in 1i32..40, den in 2u32..5) {

@@ -1,7 +1,7 @@
 use super::sq_gauge::{gauge_full, gauge_grad, gauge_value, GaugeEval, Level};
 use super::sq_mass::{sq_inertia, sq_volume};
 use crate::error::{check_positive, check_range, DemResult};
-use crate::math::{tangent_basis, Power, Vec3};
+use crate::math::{cbrt, tangent_basis, Power, Vec3};
 
 /// Largest blockiness accepted. The scaled evaluation is exact far beyond this; the limit keeps
 /// the Newton solve's conditioning within what the tests cover.
@@ -137,6 +137,58 @@ impl Superquadric {
         }
         let s = self.dual.pow(t.x / m) + self.dual.pow(t.y / m) + self.dual.pow(t.z / m);
         m * self.dual_inv.pow(s)
+    }
+
+    /// An upper bound of the support function h(d), with square and cube roots only (no
+    /// fractional powers). For n1 = n2 = n, h is the dual norm ‖t‖_p of t = (a|d_x|, b|d_y|,
+    /// c|d_z|) with p = n/(n−1) ∈ (1, 2], and Lyapunov's interpolation between the 1- and
+    /// 2-norms gives ‖t‖_p ≤ ‖t‖_1 ρ^θ with ρ = ‖t‖_2/‖t‖_1 ≤ 1 and θ = 2/n; then ρ^θ ≤ ρ^(1/m)
+    /// for the first m ≥ n/2 of 1, 3/2, 2, 3, 4, 6, 8, 12, 16 … (roots by sqrt and cbrt). Equal
+    /// to h for n = 2 and, for n = 3, 4, 6, 8, along directions with equal |t_i|; within 5 % for
+    /// the integer n up to 10 (tests/sq_geometry.rs). For n1 ≠ n2: h itself.
+    #[inline]
+    pub fn support_value_bound(&self, d: &Vec3) -> f64 {
+        if self.n1 != self.n2 {
+            return self.support_value(d);
+        }
+        let t = Vec3::new(
+            self.half.x * d.x.abs(),
+            self.half.y * d.y.abs(),
+            self.half.z * d.z.abs(),
+        );
+        let l1 = t.x + t.y + t.z;
+        if l1 == 0.0 {
+            return 0.0;
+        }
+        let rho = t.norm() / l1;
+        let half_n = 0.5 * self.n1;
+        let f = if half_n <= 1.0 {
+            rho
+        } else if half_n <= 1.5 {
+            let c = cbrt(rho);
+            c * c
+        } else if half_n <= 2.0 {
+            rho.sqrt()
+        } else if half_n <= 3.0 {
+            cbrt(rho)
+        } else if half_n <= 4.0 {
+            rho.sqrt().sqrt()
+        } else if half_n <= 6.0 {
+            cbrt(rho).sqrt()
+        } else if half_n <= 8.0 {
+            rho.sqrt().sqrt().sqrt()
+        } else if half_n <= 12.0 {
+            cbrt(rho).sqrt().sqrt()
+        } else {
+            let (mut f, mut m) = (rho.sqrt().sqrt().sqrt().sqrt(), 16.0);
+            while m < half_n {
+                f = f.sqrt();
+                m *= 2.0;
+            }
+            f
+        };
+        // The margin covers the rounding of both evaluations where the bound is tight.
+        l1 * f * (1.0 + 1e-12)
     }
 
     /// Support point: the surface point farthest along body-frame direction `d` (closed form
