@@ -1,6 +1,10 @@
 //! One step of a ~2000-particle bed per shape, and the same bed with leaner effect sets.
 //!
-//!     cargo bench --bench step            (DEM_BENCH_SETTLE=30000 for a fully settled bed)
+//!     cargo bench --bench step
+//!
+//! The beds are settled 30 000 steps (DEM_BENCH_SETTLE) once and kept under
+//! target/bench_beds/ (see `common::settled_bed`): the first run settles them (minutes per
+//! shape), later runs load them.
 
 mod common;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -10,8 +14,7 @@ fn bench_shapes(c: &mut Criterion) {
     let mut g = c.benchmark_group("step_2025");
     g.sample_size(20);
     for label in ["sphere", "SQ(N2)", "SQ(N4)", "SQ(N8)", "MS(8)", "MS(27)"] {
-        let mut w = common::bed(label, (15, 15, 9));
-        w.step(common::settle_steps()).unwrap();
+        let mut w = common::settled_bed(label, (15, 15, 9));
         g.bench_function(label, |b| b.iter(|| w.step(1).unwrap()));
     }
     g.finish();
@@ -21,8 +24,7 @@ fn bench_effects(c: &mut Criterion) {
     let mut g = c.benchmark_group("effects_2025");
     g.sample_size(20);
     for label in ["sphere", "SQ(N4)"] {
-        let mut base = common::bed(label, (15, 15, 9));
-        base.step(common::settle_steps()).unwrap();
+        let base = common::settled_bed(label, (15, 15, 9));
         let variants = [
             ("full", Effects::default()),
             (

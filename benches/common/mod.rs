@@ -83,10 +83,40 @@ pub fn bed(label: &str, dims: (usize, usize, usize)) -> World {
     w
 }
 
-/// Settling steps before timing (DEM_BENCH_SETTLE, default 6000: the lowest layers have landed).
+/// Settling steps before timing (DEM_BENCH_SETTLE, default 30 000: the cost bed's settle).
 pub fn settle_steps() -> u64 {
     std::env::var("DEM_BENCH_SETTLE")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(6000)
+        .unwrap_or(30_000)
+}
+
+/// The bed of `label` settled `settle_steps()` steps. Settling takes minutes per shape, so the
+/// settled bed is kept as an engine checkpoint under `target/bench_beds/` (DEM_BENCH_BEDS
+/// overrides the folder) and loaded by later runs; a file that no longer loads (format change)
+/// is settled again.
+pub fn settled_bed(label: &str, dims: (usize, usize, usize)) -> World {
+    let steps = settle_steps();
+    let dir = std::env::var_os("DEM_BENCH_BEDS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench_beds")
+        });
+    let name: String = label
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric())
+        .collect();
+    let path = dir.join(format!(
+        "{name}_{}x{}x{}_{steps}.ckpt",
+        dims.0, dims.1, dims.2
+    ));
+    if let Ok(w) = World::load_checkpoint(&path) {
+        return w;
+    }
+    let mut w = bed(label, dims);
+    w.step(steps).unwrap();
+    if std::fs::create_dir_all(&dir).is_ok() {
+        let _ = w.save_checkpoint(&path);
+    }
+    w
 }

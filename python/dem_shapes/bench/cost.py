@@ -197,6 +197,45 @@ EFFECT_VARIANTS: dict[str, dict[str, Any]] = {
 }
 
 
+def _check_variants(variants: list[str]) -> None:
+    for v in variants:
+        if v not in EFFECT_VARIANTS:
+            raise InvalidParameterError(
+                f"variant = {v!r} is out of range: must be one of {list(EFFECT_VARIANTS)}"
+            )
+
+
+@dataclass
+class _Settled:
+    """One shape's bed, settled once with the full model and checkpointed."""
+
+    label: str
+    world: World
+    checkpoint: Path
+    settle_seconds: float
+
+
+def _settle(
+    label: str, dims: tuple[int, int, int], settle_steps: int, seed: int, tmp: Path, progress: bool
+) -> _Settled:
+    t0 = time.perf_counter()
+    w = cost_bed(label, dims, seed)
+    w.run(settle_steps, progress=f"settle {label}" if progress else False)
+    settle_s = time.perf_counter() - t0
+    ckpt = tmp / f"{len(list(tmp.iterdir()))}.ckpt"
+    w.save_checkpoint(ckpt)
+    return _Settled(label, w, ckpt, settle_s)
+
+
+def _time_variant(b: _Settled, v: str, steps: int) -> _Window:
+    b.world.load_checkpoint(b.checkpoint)
+    b.world.set_effects(**EFFECT_VARIANTS[v])
+    if v == "epsd":
+        b.world.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
+        b.world.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
+    return _window(b.world, steps)
+
+
 def cost_case(
     label: str,
     dims: tuple[int, int, int],
@@ -207,35 +246,21 @@ def cost_case(
     progress: bool = False,
     variants: list[str] | None = None,
 ) -> dict[str, CostCase]:
-    """Settle the bed once with the full model and checkpoint it; then, ``repeats`` times in
-    turn, every effect variant resumes from that checkpoint and is timed over
+    """One shape: settle the bed once with the full model and checkpoint it; then, ``repeats``
+    times in turn, every effect variant resumes from that checkpoint and is timed over
     ``timed_steps // repeats`` steps. Every variant thus starts from the same packing (a bed
     still compacting would otherwise give the later variants more contacts), and machine noise
     falls on all of them alike; each timing is the median of its repeats."""
     variants = variants or ["full"]
-    for v in variants:
-        if v not in EFFECT_VARIANTS:
-            raise InvalidParameterError(
-                f"variant = {v!r} is out of range: must be one of {list(EFFECT_VARIANTS)}"
-            )
-    t0 = time.perf_counter()
-    w = cost_bed(label, dims, seed)
-    w.run(settle_steps, progress=f"settle {label}" if progress else False)
-    settle_s = time.perf_counter() - t0
-    windows: dict[str, list[_Window]] = {v: [] for v in variants}
+    _check_variants(variants)
     per_run = max(1, timed_steps // repeats)
     with tempfile.TemporaryDirectory() as tmp:
-        ckpt = Path(tmp) / "settled.ckpt"
-        w.save_checkpoint(ckpt)
+        b = _settle(label, dims, settle_steps, seed, Path(tmp), progress)
+        windows: dict[str, list[_Window]] = {v: [] for v in variants}
         for _ in range(repeats):
             for v in variants:
-                w.load_checkpoint(ckpt)
-                w.set_effects(**EFFECT_VARIANTS[v])
-                if v == "epsd":
-                    w.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
-                    w.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
-                windows[v].append(_window(w, per_run))
-    return {v: _case(label, w.n_particles, windows[v], settle_s) for v in variants}
+                windows[v].append(_time_variant(b, v, per_run))
+    return {v: _case(label, b.world.n_particles, windows[v], b.settle_seconds) for v in variants}
 
 
 @dataclass
@@ -303,8 +328,11 @@ def cost(
 ) -> CostResult:
     """Run the cost bed for each shape; timings are medians of ``repeats`` timed runs. With
     ``effects``, each shape is also timed frictionless, without rotation and with EPSD rolling
-    resistance (results keyed ``"LABEL [variant]"``). With ``out_dir``, the table and plot are
-    written after every shape (a long run stopped part-way keeps the shapes it finished)."""
+    resistance (results keyed ``"LABEL [variant]"``). Every bed is settled first, then the timed
+    windows go round all shapes and variants in turn (``repeats`` rounds of ``timed_steps //
+    repeats`` steps), so the ratios between shapes come from windows measured side by side. With
+    ``out_dir``, the table and plot are written after every round (a long run stopped part-way
+    keeps what it measured; all shapes are settled before the first round)."""
     if size not in SIZES:
         raise InvalidParameterError(
             f"size = {size!r} is out of range: must be one of {list(SIZES)}"
@@ -333,21 +361,42 @@ def cost(
         "jitter_over_bounding_radius": 0.035,
         "labels": labels,
         "quick": quick,
+        "timing": "every bed settled first; then `repeats` rounds over all shapes (and "
+        "variants), timed_steps // repeats steps each; medians",
     }
     t0 = time.perf_counter()
+    variants = list(EFFECT_VARIANTS) if effects else ["full"]
+    per_run = max(1, timed_steps // repeats)
     cases: dict[str, CostCase] = {}
-    it: Any = labels
+    bar: Any = None
     if progress:
         from tqdm.auto import tqdm
 
-        it = tqdm(labels, desc="cost", unit="shape")
-    variants = list(EFFECT_VARIANTS) if effects else ["full"]
-    for lb in it:
-        res = cost_case(
-            lb, dims, settle_steps, timed_steps, repeats, progress=progress, variants=variants
-        )
-        for v, c in res.items():
-            cases[lb if v == "full" else f"{lb} [{v}]"] = c
-        if out_dir is not None:
-            CostResult(dict(cases), config, time.perf_counter() - t0).save(out_dir)
+        bar = tqdm(total=len(labels) * (1 + repeats), desc="cost", unit="stage")
+    # Every shape is settled first; the timed windows then go round the shapes ``repeats``
+    # times, so that a slow spell of the machine falls on all shapes alike (the ratios to the
+    # sphere are the figures that matter), and each timing is the median of its windows.
+    with tempfile.TemporaryDirectory() as tmp:
+        beds = []
+        for lb in labels:
+            beds.append(_settle(lb, dims, settle_steps, 1, Path(tmp), progress))
+            if bar is not None:
+                bar.update()
+        windows: dict[tuple[str, str], list[_Window]] = {}
+        for _ in range(repeats):
+            for b in beds:
+                for v in variants:
+                    windows.setdefault((b.label, v), []).append(_time_variant(b, v, per_run))
+                if bar is not None:
+                    bar.update()
+            for b in beds:
+                for v in variants:
+                    key = b.label if v == "full" else f"{b.label} [{v}]"
+                    cases[key] = _case(
+                        b.label, b.world.n_particles, windows[(b.label, v)], b.settle_seconds
+                    )
+            if out_dir is not None:
+                CostResult(dict(cases), config, time.perf_counter() - t0).save(out_dir)
+    if bar is not None:
+        bar.close()
     return CostResult(cases=cases, config=config, wall_seconds=time.perf_counter() - t0)
