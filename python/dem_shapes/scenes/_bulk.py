@@ -208,6 +208,14 @@ def particle_volumes(w: World, shapes: list[Any]) -> F64:
     return vol[w.shape_ids.astype(np.int64)]
 
 
+def solid_density(w: World, shapes: list[Any]) -> float:
+    """The particles' solid density, mass / volume (one material per bulk scene; MS(8) in the
+    silo has the study's raised density): the density the coarse-grained fields divide by."""
+    if not w.n_particles:
+        return 1.0
+    return float(w.masses[0] / particle_volumes(w, shapes)[0])
+
+
 class StageRunner:
     """Runs a scene's stages (named step counts) in chunks with a progress bar, calling
     ``on_chunk`` after each chunk, and saving a checkpoint every ``every`` steps (and at the end of

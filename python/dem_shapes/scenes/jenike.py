@@ -52,6 +52,7 @@ from ._bulk import (
     random_quaternions,
     restore_world,
     slug,
+    solid_density,
 )
 from ._common import run_cases
 from ._fields import FieldSpec, draw_field, draw_network, mid_section
@@ -289,7 +290,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     # Figs. 19 and 25: porosity, horizontal stress and force network in the mid-section y = 0
     # at the end of shear (one snapshot, computed on the final state, so a resume redoes it).
     vol = particle_volumes(w, shapes)
-    rho_s = float(w.masses[0] / vol[0]) if w.n_particles else 1.0
+    rho_s = solid_density(w, shapes)
     r_cell = 0.5 * cfg.diameter
     spec = FieldSpec(
         (-r_cell, r_cell + cfg.shear_displacement),

@@ -48,6 +48,7 @@ from ._bulk import (
     random_quaternions,
     restore_world,
     slug,
+    solid_density,
 )
 from ._common import run_cases
 from ._fields import FieldSpec, depth_averaged, draw_field
@@ -237,7 +238,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     m0 = float(rec["m0"])
     t_open = float(rec["t_open"])
     rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
-    rho_s = float(w.masses[0]) / study_shape(label, cfg.edge).volume if w.n_particles else 1.0
+    rho_s = solid_density(w, [study_shape(label, cfg.edge)])
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
 
