@@ -1,6 +1,6 @@
 """One full (study-size) bulk-scene run for one shape, resumable (scenes.md §6–8).
 
-    python scripts/full_run.py repose "SQ(N8)" DIR [--resume]
+    python scripts/full_run.py repose "SQ(N8)" DIR [--drain SECONDS] [--resume]
     python scripts/full_run.py jenike "SQ(N4)" DIR [--packing dense|loose] [--resume]
     python scripts/full_run.py silo sphere DIR [--resume]
 
@@ -19,6 +19,13 @@ p.add_argument("scene", choices=["repose", "jenike", "silo"])
 p.add_argument("label", help='shape label, e.g. "SQ(N4)", "MS(27)", sphere')
 p.add_argument("out", type=Path)
 p.add_argument("--packing", choices=["dense", "loose"], default="dense", help="jenike only")
+p.add_argument(
+    "--drain",
+    type=float,
+    default=0.0,
+    help="repose only: after the 3 s discharge, go on for up to this long until the funnel "
+    "is empty and the heap at rest",
+)
 p.add_argument("--resume", action="store_true")
 p.add_argument("--quick", action="store_true", help="the scene's quick variant (a smoke test)")
 a = p.parse_args()
@@ -36,6 +43,8 @@ kw: dict = {
 }
 if a.scene == "jenike":
     kw["packings"] = [a.packing]
+if a.scene == "repose" and a.drain > 0:
+    kw["drain_time"] = a.drain
 res = scene(**kw)
 res.save(a.out)
 print(res.table(), flush=True)

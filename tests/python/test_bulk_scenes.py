@@ -91,6 +91,17 @@ def heap():
     )
 
 
+def test_repose_drain_runs_until_the_funnel_is_empty_and_the_heap_at_rest():
+    kw = {"labels": ["sphere"], "quick": True, "progress": False, "rolling": "epsd"}
+    kw |= {"rolling_friction": 0.3, "discharge_time": 0.1}
+    early = repose(**kw).cases["sphere"]
+    assert early.in_funnel > 0.1 * early.particles  # at 0.1 s the funnel is far from empty
+    c = repose(drain_time=0.6, **kw).cases["sphere"]
+    assert c.in_funnel <= 0.005 * c.particles and c.in_stream == 0
+    assert 0.1 < c.discharge_seconds < 0.7  # stopped on its condition, not at its time limit
+    assert c.on_heap + c.beyond_floor == c.particles - c.in_funnel
+
+
 def test_repose_heap_angle_positive_and_profile_monotone(heap, tmp_path):
     c = heap.cases["sphere"]
     assert c.on_heap > 0.9 * c.particles  # the funnel emptied onto the floor

@@ -277,10 +277,14 @@ class StageRunner:
         n: int,
         chunk: int = 1000,
         on_chunk: Callable[[], None] | None = None,
-    ) -> None:
+        until: Callable[[], bool] | None = None,
+    ) -> int:
+        """Run ``stage`` to ``n`` steps, or, with ``until``, until it returns True after a
+        chunk (the stage then counts as finished: a resume skips it). Returns the steps the
+        stage ran, in this session and the ones it resumes."""
         start = self.done.get(stage, 0)
         if start >= n:
-            return
+            return self.done.get(f"{stage}:ran", start)
         bar: Any = None
         if self.progress:
             from tqdm.auto import tqdm
@@ -300,9 +304,14 @@ class StageRunner:
                     on_chunk()
                 if bar is not None:
                     bar.update(m)
+                if until is not None and until():
+                    self.done[f"{stage}:ran"] = k
+                    self.done[stage] = n
+                    break
                 if self.every > 0 and self._since_save >= self.every:
                     self.save()
         finally:
             if bar is not None:
                 bar.close()
         self.save()
+        return self.done.get(f"{stage}:ran", k)

@@ -70,6 +70,13 @@ class ReposeConfig:
     floor_radius: float = 100e-3
     settle_time: float = 1.0
     discharge_time: float = 3.0
+    # After discharge_time, go on for up to drain_time s until the funnel has emptied (down to
+    # drain_fraction of the particles) and the heap has come to rest (the particles on the
+    # floor: none faster than heap_rest_speed, their mean below drain_rest_speed); 0: the
+    # study's fixed 3 s.
+    drain_time: float = 0.0
+    drain_fraction: float = 0.005
+    drain_rest_speed: float = 0.01
     dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit of the shape)
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
@@ -97,6 +104,14 @@ class ReposeConfig:
             raise InvalidParameterError(f"heap_rest_speed = {self.heap_rest_speed}: must be > 0")
         if self.settle_time < 0 or self.discharge_time <= 0:
             raise InvalidParameterError("settle_time must be >= 0 and discharge_time > 0")
+        if self.drain_time < 0:
+            raise InvalidParameterError(f"drain_time = {self.drain_time}: must be >= 0")
+        if not self.drain_rest_speed > 0:
+            raise InvalidParameterError(f"drain_rest_speed = {self.drain_rest_speed}: must be > 0")
+        if not 0 <= self.drain_fraction < 1:
+            raise InvalidParameterError(
+                f"drain_fraction = {self.drain_fraction}: must be in [0, 1)"
+            )
 
 
 QUICK = ReposeConfig(
@@ -134,6 +149,7 @@ class ReposeCase:
     fill_top: float
     wall_seconds: float
     steps: int
+    discharge_seconds: float = 0.0  # discharge + drain, s
 
     @property
     def us_per_particle_step(self) -> float:
@@ -243,14 +259,31 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         runner.save()
     w.set_wall_active(closure, False)
     runner.run("discharge", n_dis, cfg.chunk)
-    pos = w.positions
-    r = np.hypot(pos[:, 0], pos[:, 1])
-    in_funnel = pos[:, 2] > cfg.outlet_height
-    beyond = (~in_funnel) & (r > cfg.floor_radius)
-    # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
-    moving = np.linalg.norm(w.velocities, axis=1) >= cfg.heap_rest_speed
-    stream = (~in_funnel) & (~beyond) & moving
-    heap = (~in_funnel) & (~beyond) & (~moving)
+
+    def split() -> tuple[Any, Any, Any, Any]:
+        pos = w.positions
+        r = np.hypot(pos[:, 0], pos[:, 1])
+        in_funnel = pos[:, 2] > cfg.outlet_height
+        beyond = (~in_funnel) & (r > cfg.floor_radius)
+        # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
+        moving = np.linalg.norm(w.velocities, axis=1) >= cfg.heap_rest_speed
+        stream = (~in_funnel) & (~beyond) & moving
+        heap = (~in_funnel) & (~beyond) & (~moving)
+        return pos, in_funnel, beyond, (stream, heap)
+
+    def drained() -> bool:
+        _, in_funnel, beyond, _ = split()
+        if in_funnel.sum() > cfg.drain_fraction * w.n_particles:
+            return False
+        floor = ~in_funnel & ~beyond
+        speed = np.linalg.norm(w.velocities[floor], axis=1)
+        return bool(
+            speed.size and speed.max() < cfg.heap_rest_speed and speed.mean() < cfg.drain_rest_speed
+        )
+
+    n_drain = int(round(cfg.drain_time / w.dt))
+    ran = runner.run("drain", n_drain, cfg.chunk, until=drained) if n_drain > 0 else 0
+    pos, in_funnel, beyond, (stream, heap) = split()
     prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
     try:
         fit = angle_of_repose(prof)
@@ -273,7 +306,8 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         in_funnel=int(in_funnel.sum()),
         fill_top=fill_top,
         wall_seconds=wall,
-        steps=n_settle + n_dis,
+        steps=n_settle + n_dis + ran,
+        discharge_seconds=(n_dis + ran) * w.dt,
     )
 
 
@@ -343,6 +377,7 @@ class ReposeResult:
                 "particles_beyond_floor": c.beyond_floor,
                 "particles_left_in_funnel": c.in_funnel,
                 "fill_top_m": c.fill_top,
+                "discharge_seconds": c.discharge_seconds,
                 "wall_seconds": c.wall_seconds,
                 "us_per_particle_step": c.us_per_particle_step,
                 "cost_relative_to_sphere": rel.get(k),
