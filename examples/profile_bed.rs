@@ -3,6 +3,8 @@
 //! With `PROFILE_BED_CKPT=FILE` the settled bed is loaded from FILE if it exists (the settle
 //! count is then ignored) and saved there otherwise, so that two builds can be compared from
 //! the same packing (e.g. by instruction counts under `perf stat` or callgrind).
+//! `PROFILE_BED_DIMS=32,32,20` steps the large (20 480-particle) bed instead; with
+//! `PROFILE_BED_STATS` set the step counters and the neighbour-list builds are printed.
 
 #[path = "../benches/common/mod.rs"]
 mod common;
@@ -48,7 +50,15 @@ fn main() {
     let label = args.get(1).map(String::as_str).unwrap_or("SQ(N4)");
     let settle: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3000);
     let timed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(500);
-    let (us, cpp, solves, its) = run(label, (15, 15, 9), settle, timed);
+    // PROFILE_BED_DIMS=nx,ny,nz for another lattice (the large cost bed: 32,32,20).
+    let dims = std::env::var("PROFILE_BED_DIMS")
+        .ok()
+        .and_then(|s| {
+            let v: Vec<usize> = s.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            (v.len() == 3).then(|| (v[0], v[1], v[2]))
+        })
+        .unwrap_or((15, 15, 9));
+    let (us, cpp, solves, its) = run(label, dims, settle, timed);
     println!(
         "profile_bed: {label} {us:.3} us/particle-step, {cpp:.2} contacts/particle, {solves} newton solves, {its:.2} it/solve"
     );
