@@ -2,6 +2,7 @@
 
     python scripts/full_run.py repose "SQ(N8)" DIR [--drain SECONDS] [--resume]
     python scripts/full_run.py jenike "SQ(N4)" DIR [--packing dense|loose] [--resume]
+        (written to DIR/PACKING, so that both packings can share DIR)
     python scripts/full_run.py silo sphere DIR [--resume]
 
 Writes DIR/SCENE.json and DIR/SCENE.png (and the scenes' field files), keeps engine checkpoints
@@ -29,6 +30,8 @@ p.add_argument(
 p.add_argument("--resume", action="store_true")
 p.add_argument("--quick", action="store_true", help="the scene's quick variant (a smoke test)")
 a = p.parse_args()
+if a.scene == "jenike":
+    a.out = a.out / a.packing
 a.out.mkdir(parents=True, exist_ok=True)
 scene = getattr(importlib.import_module(f"dem_shapes.scenes.{a.scene}"), a.scene)
 kw: dict = {

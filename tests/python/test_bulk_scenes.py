@@ -98,7 +98,7 @@ def test_repose_drain_runs_until_the_funnel_is_empty_and_the_heap_at_rest():
     assert early.in_funnel > 0.1 * early.particles  # at 0.1 s the funnel is far from empty
     c = repose(drain_time=0.6, **kw).cases["sphere"]
     assert c.in_funnel <= 0.005 * c.particles and c.in_stream == 0
-    assert 0.1 < c.discharge_seconds < 0.7  # stopped on its condition, not at its time limit
+    assert c.drained and 0.1 < c.discharge_seconds < 0.7  # stopped on its condition
     assert c.on_heap + c.beyond_floor == c.particles - c.in_funnel
 
 
@@ -254,6 +254,6 @@ def test_full_run_script_writes_the_scene_output(tmp_path):
     script = Path(__file__).resolve().parents[2] / "scripts" / "full_run.py"
     args = [sys.executable, str(script), "jenike", "sphere", str(tmp_path), "--quick"]
     out = subprocess.run([*args, "--packing", "loose"], capture_output=True, text=True, check=True)
-    doc = json.loads((tmp_path / "jenike.json").read_text())
+    doc = json.loads((tmp_path / "loose" / "jenike.json").read_text())
     assert set(doc["results"]) == {"sphere"} and set(doc["results"]["sphere"]) == {"loose"}
     assert doc["config"]["packings"] == ["loose"] and "sphere" in out.stdout

@@ -282,9 +282,11 @@ class StageRunner:
         """Run ``stage`` to ``n`` steps, or, with ``until``, until it returns True after a
         chunk (the stage then counts as finished: a resume skips it). Returns the steps the
         stage ran, in this session and the ones it resumes."""
+        if f"{stage}:ran" in self.done:  # stopped on its condition earlier: finished
+            return self.done[f"{stage}:ran"]
         start = self.done.get(stage, 0)
         if start >= n:
-            return self.done.get(f"{stage}:ran", start)
+            return start
         bar: Any = None
         if self.progress:
             from tqdm.auto import tqdm

@@ -150,6 +150,7 @@ class ReposeCase:
     wall_seconds: float
     steps: int
     discharge_seconds: float = 0.0  # discharge + drain, s
+    drained: bool = False  # the drain stage stopped on its condition (funnel empty, heap at rest)
 
     @property
     def us_per_particle_step(self) -> float:
@@ -257,7 +258,8 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         runner.run("settle", n_settle, cfg.chunk)
         speeds[:] = residual_speeds(w)
         runner.save()
-    w.set_wall_active(closure, False)
+    if "discharge" not in runner.done:  # a resume has it closed already in its checkpoint
+        w.set_wall_active(closure, False)
     runner.run("discharge", n_dis, cfg.chunk)
 
     def split() -> tuple[Any, Any, Any, Any]:
@@ -283,6 +285,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
 
     n_drain = int(round(cfg.drain_time / w.dt))
     ran = runner.run("drain", n_drain, cfg.chunk, until=drained) if n_drain > 0 else 0
+    stopped_drained = "drain:ran" in runner.done
     pos, in_funnel, beyond, (stream, heap) = split()
     prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
     try:
@@ -308,6 +311,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         wall_seconds=wall,
         steps=n_settle + n_dis + ran,
         discharge_seconds=(n_dis + ran) * w.dt,
+        drained=stopped_drained,
     )
 
 
@@ -378,6 +382,7 @@ class ReposeResult:
                 "particles_left_in_funnel": c.in_funnel,
                 "fill_top_m": c.fill_top,
                 "discharge_seconds": c.discharge_seconds,
+                "drained": c.drained,
                 "wall_seconds": c.wall_seconds,
                 "us_per_particle_step": c.us_per_particle_step,
                 "cost_relative_to_sphere": rel.get(k),
