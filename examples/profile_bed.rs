@@ -19,7 +19,17 @@ pub fn run(
 ) -> (f64, f64, usize, f64) {
     let ckpt = std::env::var_os("PROFILE_BED_CKPT").map(std::path::PathBuf::from);
     let mut w = match &ckpt {
-        Some(p) if p.exists() => dem_shapes::world::World::load_checkpoint(p).unwrap(),
+        Some(p) if p.exists() => {
+            let w = dem_shapes::world::World::load_checkpoint(p).unwrap();
+            let n = dims.0 * dims.1 * dims.2;
+            assert_eq!(
+                w.particles.len(),
+                n,
+                "PROFILE_BED_CKPT {p:?} holds another bed ({} particles, not {n})",
+                w.particles.len()
+            );
+            w
+        }
         _ => {
             let mut w = common::bed(label, dims);
             w.step(settle).unwrap();
@@ -51,13 +61,14 @@ fn main() {
     let settle: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3000);
     let timed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(500);
     // PROFILE_BED_DIMS=nx,ny,nz for another lattice (the large cost bed: 32,32,20).
-    let dims = std::env::var("PROFILE_BED_DIMS")
-        .ok()
-        .and_then(|s| {
+    let dims = match std::env::var("PROFILE_BED_DIMS") {
+        Ok(s) => {
             let v: Vec<usize> = s.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-            (v.len() == 3).then(|| (v[0], v[1], v[2]))
-        })
-        .unwrap_or((15, 15, 9));
+            assert!(v.len() == 3, "PROFILE_BED_DIMS = {s:?}: must be nx,ny,nz");
+            (v[0], v[1], v[2])
+        }
+        Err(_) => (15, 15, 9),
+    };
     let (us, cpp, solves, its) = run(label, dims, settle, timed);
     println!(
         "profile_bed: {label} {us:.3} us/particle-step, {cpp:.2} contacts/particle, {solves} newton solves, {its:.2} it/solve"

@@ -91,6 +91,10 @@ pub fn settle_steps() -> u64 {
         .unwrap_or(30_000)
 }
 
+/// Bump when `bed` or the engine's physics change, so that `settled_bed` settles afresh instead
+/// of loading a bed an older build settled.
+pub const BED_VERSION: u32 = 1;
+
 /// The bed of `label` settled `settle_steps()` steps. Settling takes minutes per shape, so the
 /// settled bed is kept as an engine checkpoint under `target/bench_beds/` (DEM_BENCH_BEDS
 /// overrides the folder) and loaded by later runs; a file that no longer loads (format change)
@@ -104,10 +108,10 @@ pub fn settled_bed(label: &str, dims: (usize, usize, usize)) -> World {
         });
     let name: String = label
         .chars()
-        .filter(|c| c.is_ascii_alphanumeric())
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
     let path = dir.join(format!(
-        "{name}_{}x{}x{}_{steps}.ckpt",
+        "{name}_{}x{}x{}_{steps}_v{BED_VERSION}.ckpt",
         dims.0, dims.1, dims.2
     ));
     if let Ok(w) = World::load_checkpoint(&path) {

@@ -139,6 +139,12 @@ impl Superquadric {
         m * self.dual_inv.pow(s)
     }
 
+    /// Whether [`Self::support_value_bound`] is the support value itself (n1 ≠ n2, or n = 2).
+    #[inline]
+    pub fn support_bound_is_exact(&self) -> bool {
+        self.n1 != self.n2 || self.n1 == 2.0
+    }
+
     /// An upper bound of the support function h(d), with square and cube roots only (no
     /// fractional powers). For n1 = n2 = n, h is the dual norm ‖t‖_p of t = (a|d_x|, b|d_y|,
     /// c|d_z|) with p = n/(n−1) ∈ (1, 2], and Lyapunov's interpolation between the 1- and

@@ -56,6 +56,9 @@ pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
     if lower > 0.0 {
         return Some(lower);
     }
+    if a.shape.support_bound_is_exact() && b.shape.support_bound_is_exact() {
+        return None; // the bounds were the exact values
+    }
     let gap = d - (a.shape.support_value(&ua) + b.shape.support_value(&ub));
     (gap > 0.0).then_some(gap)
 }
