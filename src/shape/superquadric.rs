@@ -139,7 +139,8 @@ impl Superquadric {
         m * self.dual_inv.pow(s)
     }
 
-    /// Whether [`Self::support_value_bound`] is the support value itself (n1 ≠ n2, or n = 2).
+    /// Whether [`Self::support_value_bound`] is the support value itself: exactly for n1 ≠ n2,
+    /// up to its 1e-12 relative rounding margin for n = 2 (nothing is gained by the exact pass).
     #[inline]
     pub fn support_bound_is_exact(&self) -> bool {
         self.n1 != self.n2 || self.n1 == 2.0

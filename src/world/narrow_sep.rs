@@ -45,10 +45,10 @@ impl SepOut {
 
 /// The gap h along the world unit vector `u` (from A towards B) between the support planes of
 /// A and B, if positive (then the bodies are apart): (c_B − c_A)·u − h_A(u) − h_B(−u).
-#[inline]
 /// The cheap upper bounds of the support values are tried first (a lower bound of the gap, so
 /// a sound budget); the exact values only where the bounds do not prove the pair apart (they
 /// take fractional powers for N ≥ 5: the `pow` calls were 16 % of an SQ(N8) bed's step).
+#[inline]
 pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
     let (ua, ub) = (a.rot.tr_mul(u), b.rot.tr_mul(&(-u)));
     let d = (b.pos - a.pos).dot(u);
@@ -57,7 +57,7 @@ pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
         return Some(lower);
     }
     if a.shape.support_bound_is_exact() && b.shape.support_bound_is_exact() {
-        return None; // the bounds were the exact values
+        return None; // the bounds were the exact values (to their rounding margin)
     }
     let gap = d - (a.shape.support_value(&ua) + b.shape.support_value(&ub));
     (gap > 0.0).then_some(gap)

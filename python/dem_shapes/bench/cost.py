@@ -197,14 +197,6 @@ EFFECT_VARIANTS: dict[str, dict[str, Any]] = {
 }
 
 
-def _check_variants(variants: list[str]) -> None:
-    for v in variants:
-        if v not in EFFECT_VARIANTS:
-            raise InvalidParameterError(
-                f"variant = {v!r} is out of range: must be one of {list(EFFECT_VARIANTS)}"
-            )
-
-
 @dataclass
 class _Settled:
     """One shape's bed, settled once with the full model and checkpointed."""
@@ -216,13 +208,13 @@ class _Settled:
 
 
 def _settle(
-    label: str, dims: tuple[int, int, int], settle_steps: int, seed: int, tmp: Path, progress: bool
+    label: str, dims: tuple[int, int, int], settle_steps: int, ckpt: Path, progress: bool
 ) -> _Settled:
+    """Build and settle one shape's bed (seed 1) and checkpoint it to ``ckpt``."""
     t0 = time.perf_counter()
-    w = cost_bed(label, dims, seed)
+    w = cost_bed(label, dims, seed=1)
     w.run(settle_steps, progress=f"settle {label}" if progress else False)
     settle_s = time.perf_counter() - t0
-    ckpt = tmp / f"{len(list(tmp.iterdir()))}.ckpt"
     w.save_checkpoint(ckpt)
     return _Settled(label, w, ckpt, settle_s)
 
@@ -234,33 +226,6 @@ def _time_variant(b: _Settled, v: str, steps: int) -> _Window:
         b.world.set_pair(0, 0, 0.5, 0.5, rolling_friction=0.01)
         b.world.set_pair(0, 1, 0.5, 0.5, rolling_friction=0.01)
     return _window(b.world, steps)
-
-
-def cost_case(
-    label: str,
-    dims: tuple[int, int, int],
-    settle_steps: int,
-    timed_steps: int,
-    repeats: int = 3,
-    seed: int = 1,
-    progress: bool = False,
-    variants: list[str] | None = None,
-) -> dict[str, CostCase]:
-    """One shape: settle the bed once with the full model and checkpoint it; then, ``repeats``
-    times in turn, every effect variant resumes from that checkpoint and is timed over
-    ``timed_steps // repeats`` steps. Every variant thus starts from the same packing (a bed
-    still compacting would otherwise give the later variants more contacts), and machine noise
-    falls on all of them alike; each timing is the median of its repeats."""
-    variants = variants or ["full"]
-    _check_variants(variants)
-    per_run = max(1, timed_steps // repeats)
-    with tempfile.TemporaryDirectory() as tmp:
-        b = _settle(label, dims, settle_steps, seed, Path(tmp), progress)
-        windows: dict[str, list[_Window]] = {v: [] for v in variants}
-        for _ in range(repeats):
-            for v in variants:
-                windows[v].append(_time_variant(b, v, per_run))
-    return {v: _case(label, b.world.n_particles, windows[v], b.settle_seconds) for v in variants}
 
 
 @dataclass
@@ -378,8 +343,8 @@ def cost(
     # sphere are the figures that matter), and each timing is the median of its windows.
     with tempfile.TemporaryDirectory() as tmp:
         beds = []
-        for lb in labels:
-            beds.append(_settle(lb, dims, settle_steps, 1, Path(tmp), progress))
+        for k, lb in enumerate(labels):
+            beds.append(_settle(lb, dims, settle_steps, Path(tmp) / f"{k}.ckpt", progress))
             if bar is not None:
                 bar.update()
         windows: dict[tuple[str, str], list[_Window]] = {}

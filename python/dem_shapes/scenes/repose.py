@@ -262,31 +262,33 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         w.set_wall_active(closure, False)
     runner.run("discharge", n_dis, cfg.chunk)
 
-    def split() -> tuple[Any, Any, Any, Any]:
+    def split() -> tuple[
+        NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]
+    ]:
+        """Positions, speeds, and which particles are still in the funnel and beyond the floor."""
         pos = w.positions
-        r = np.hypot(pos[:, 0], pos[:, 1])
+        speed = np.linalg.norm(w.velocities, axis=1)
         in_funnel = pos[:, 2] > cfg.outlet_height
-        beyond = (~in_funnel) & (r > cfg.floor_radius)
-        # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
-        moving = np.linalg.norm(w.velocities, axis=1) >= cfg.heap_rest_speed
-        stream = (~in_funnel) & (~beyond) & moving
-        heap = (~in_funnel) & (~beyond) & (~moving)
-        return pos, in_funnel, beyond, (stream, heap)
+        beyond = (~in_funnel) & (np.hypot(pos[:, 0], pos[:, 1]) > cfg.floor_radius)
+        return pos, speed, in_funnel, beyond
 
     def drained() -> bool:
-        _, in_funnel, beyond, _ = split()
+        _, speed, in_funnel, beyond = split()
         if in_funnel.sum() > cfg.drain_fraction * w.n_particles:
             return False
-        floor = ~in_funnel & ~beyond
-        speed = np.linalg.norm(w.velocities[floor], axis=1)
+        floor = speed[~in_funnel & ~beyond]
         return bool(
-            speed.size and speed.max() < cfg.heap_rest_speed and speed.mean() < cfg.drain_rest_speed
+            floor.size and floor.max() < cfg.heap_rest_speed and floor.mean() < cfg.drain_rest_speed
         )
 
     n_drain = int(round(cfg.drain_time / w.dt))
     ran = runner.run("drain", n_drain, cfg.chunk, until=drained) if n_drain > 0 else 0
     stopped_drained = "drain:ran" in runner.done
-    pos, in_funnel, beyond, (stream, heap) = split()
+    pos, speed, in_funnel, beyond = split()
+    # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
+    moving = speed >= cfg.heap_rest_speed
+    stream = (~in_funnel) & (~beyond) & moving
+    heap = (~in_funnel) & (~beyond) & (~moving)
     prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
     try:
         fit = angle_of_repose(prof)
