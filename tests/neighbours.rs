@@ -43,6 +43,7 @@ fn neighbour_list_finds_every_contact_and_rebuilds_rarely() {
                 }
             }
         }
+        assert_key_order(&w);
         let found = w.contacts.iter().filter(|c| !c.key.is_wall()).count();
         assert_eq!(
             found, brute,
@@ -58,5 +59,49 @@ fn neighbour_list_finds_every_contact_and_rebuilds_rarely() {
     assert!(
         rebuilds > 1 && rebuilds < 500,
         "rebuilt {rebuilds} times in 1500 steps"
+    );
+}
+
+/// The force reduction and next step's history lookups rely on the contact list being sorted by
+/// key (particle A, then B with walls after particles, then sub-contacts), with the springs in
+/// the same order and only for live contacts.
+fn assert_key_order(w: &dem_shapes::world::World) {
+    let keys: Vec<_> = w.contacts.iter().map(|c| c.key).collect();
+    assert!(
+        keys.windows(2).all(|k| k[0] < k[1]),
+        "contacts out of key order at step {}",
+        w.steps
+    );
+    let springs: Vec<_> = w.history.tangential.iter().map(|h| h.0).collect();
+    assert_eq!(springs, keys, "one spring per contact, in key order");
+}
+
+/// Mixed SQ, MS and sphere particles falling into a box of walls: many particles per parallel
+/// task with pair and wall contacts of several sub-contacts each, all in key order at every step.
+#[test]
+fn contacts_stay_in_key_order_with_walls_and_sub_contacts() {
+    let mut w = study_world(5e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.3, 0.5, 0.3);
+    mixed_lattice(&mut w, 8, 2.1e-3, 1.2e-3);
+    let side = 8.0 * 2.2e-3 + 2e-3;
+    floor(&mut w);
+    for (p, n) in [
+        (Vec3::new(0.5e-3, 0.0, 0.0), Vec3::x()),
+        (Vec3::new(0.0, 0.5e-3, 0.0), Vec3::y()),
+        (Vec3::new(side, side, 0.0), -Vec3::x()),
+        (Vec3::new(side, side, 0.0), -Vec3::y()),
+    ] {
+        w.add_wall(dem_shapes::world::Wall::plane(p, n, 1)).unwrap();
+    }
+    let (mut walls, mut subs) = (0, 0);
+    for _ in 0..40 {
+        w.step(100).unwrap();
+        assert_key_order(&w);
+        let c = &w.contacts;
+        walls = walls.max(c.iter().filter(|c| c.key.is_wall()).count());
+        subs = subs.max(c.iter().filter(|c| c.key.sub_a + c.key.sub_b > 0).count());
+    }
+    assert!(
+        walls > 40 && subs > 20,
+        "{walls} wall and {subs} sub-sphere contacts"
     );
 }

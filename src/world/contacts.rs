@@ -55,6 +55,60 @@ pub struct HistoryStore {
     pub rolling: Vec<(ContactKey, Vec3)>,
 }
 
+/// A borrowed [`HistoryStore`], possibly narrowed to a key range (`within`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HistoryView<'a> {
+    pub tangential: &'a [(ContactKey, Vec3)],
+    pub rolling: &'a [(ContactKey, Vec3)],
+}
+
+impl HistoryStore {
+    pub fn view(&self) -> HistoryView<'_> {
+        HistoryView {
+            tangential: &self.tangential,
+            rolling: &self.rolling,
+        }
+    }
+}
+
+impl<'a> HistoryView<'a> {
+    /// Only the entries with keys of the pairs (lo.a, lo.b) ..= (hi.a, hi.b), every sub-contact.
+    pub fn within(&self, lo: (u32, u32), hi: (u32, u32)) -> HistoryView<'a> {
+        HistoryView {
+            tangential: key_range(self.tangential, |e| e.0, lo, hi),
+            rolling: key_range(self.rolling, |e| e.0, lo, hi),
+        }
+    }
+}
+
+/// The part of `list` (sorted by `key`) whose keys belong to the pairs (lo.a, lo.b) ..=
+/// (hi.a, hi.b). A parallel task's candidate pairs are a run of the sorted pair list, so each
+/// task searches only its own stretch of last step's contacts and history: a few hundred entries
+/// that stay in cache, instead of the whole list (a binary search over it misses the cache at
+/// every level once the contact list outgrows it, and costs log n).
+pub fn key_range<T>(
+    list: &[T],
+    key: impl Fn(&T) -> ContactKey,
+    lo: (u32, u32),
+    hi: (u32, u32),
+) -> &[T] {
+    let lo = ContactKey {
+        a: lo.0,
+        b: lo.1,
+        sub_a: 0,
+        sub_b: 0,
+    };
+    let hi = ContactKey {
+        a: hi.0,
+        b: hi.1,
+        sub_a: u32::MAX,
+        sub_b: u32::MAX,
+    };
+    let start = list.partition_point(|e| key(e) < lo);
+    let end = start + list[start..].partition_point(|e| key(e) <= hi);
+    &list[start..end]
+}
+
 /// Find the value stored for `key` in a sorted list.
 #[inline]
 pub fn find(list: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<Vec3> {

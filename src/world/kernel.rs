@@ -3,7 +3,7 @@
 //! loop, with no per-contact branch for a disabled effect, no history for a model without one,
 //! and no angular-velocity or torque work when rotation is off.
 
-use super::contacts::{find, ContactKey, ContactRecord, HistoryStore};
+use super::contacts::{find, ContactKey, ContactRecord, HistoryView};
 use super::settings::MsRule;
 use super::World;
 use crate::contact::{ContactGeometry, WarmStart};
@@ -151,12 +151,36 @@ pub(crate) struct Out {
     pub stats: super::settings::StepStats,
 }
 
+impl Out {
+    /// Room for `contacts` records (and springs where the models keep them), so that a task's
+    /// lists do not grow by reallocation (each a copy of everything so far).
+    pub fn with_capacity(contacts: usize, tangential: bool, rolling: bool) -> Out {
+        let springs = |on: bool| Vec::with_capacity(if on { contacts } else { 0 });
+        Out {
+            recs: Vec::with_capacity(contacts),
+            tangential: springs(tangential),
+            rolling: springs(rolling),
+            ..Default::default()
+        }
+    }
+
+    /// The first record with a non-finite force or couple.
+    pub fn first_non_finite(&self) -> Option<ContactKey> {
+        self.recs
+            .iter()
+            .find(|c| {
+                !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite()))
+            })
+            .map(|c| c.key)
+    }
+}
+
 /// Forces for the sub-contacts of one pair (particle a with particle b or a wall); b is seen at
 /// its periodic image `pos[b] + shift` (zero for walls and pairs inside the domain).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    old: &HistoryStore,
+    old: &HistoryView<'_>,
     rolling: &R,
     subs: &mut Vec<Sub>,
     ms_pair: bool,
@@ -208,7 +232,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let mut force = n * nf.magnitude;
             let mut spring = Vec3::zeros();
             if T::HISTORY {
-                if let Some(prev) = find(&old.tangential, &s.key) {
+                if let Some(prev) = find(old.tangential, &s.key) {
                     spring = rotate_history(&prev, &n);
                 }
             }
@@ -231,7 +255,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 };
                 let mut rs = Vec3::zeros();
                 if R::HISTORY {
-                    if let Some(prev) = find(&old.rolling, &s.key) {
+                    if let Some(prev) = find(old.rolling, &s.key) {
                         rs = rotate_history(&prev, &n);
                     }
                 }

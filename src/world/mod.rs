@@ -3,6 +3,7 @@
 
 mod apparatus;
 mod broadphase;
+mod buffers;
 mod checkpoint;
 mod contacts;
 mod effects;

@@ -2,7 +2,7 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted contact list.
 
-use super::contacts::{ContactKey, ContactRecord, HistoryStore};
+use super::contacts::{ContactKey, ContactRecord, HistoryView};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
 use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};
@@ -373,7 +373,7 @@ pub(super) fn is_ms(w: &World, i: usize) -> bool {
 pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &[ContactRecord],
-    hist: &HistoryStore,
+    hist: &HistoryView<'_>,
     rolling: &R,
     i: usize,
     j: usize,

@@ -2,7 +2,7 @@
 //! Body A = the particle (or sub-sphere `sub_a`), body B = the wall; `sub_b` tells apart the
 //! several contacts a particle can have with one wall (box face, frustum side / cap, mesh patch).
 
-use super::contacts::{ContactKey, HistoryStore, WALL_FLAG};
+use super::contacts::{ContactKey, HistoryView, WALL_FLAG};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::mesh_contacts::mesh_contacts;
 use super::narrow::{ball_sub, body, is_ms, Body};
@@ -200,7 +200,7 @@ pub(super) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) 
 /// All contacts and forces of particle i with wall `wall`, appended to `out` in key order.
 pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    hist: &HistoryStore,
+    hist: &HistoryView<'_>,
     rolling: &R,
     i: usize,
     wall: usize,

@@ -94,14 +94,15 @@ impl NeighbourList {
         true
     }
 
-    /// The particle–wall candidates for this step: the cached list when every wall is static and
-    /// unchanged since the build, else a fresh check (no skin).
-    pub(crate) fn wall_pairs(&mut self, w: &World) -> std::borrow::Cow<'_, [(u32, u32)]> {
+    /// Bring the particle–wall candidates up to date for this step: `None` when the cached list
+    /// (`cached_wall_pairs`) holds (every wall static and unchanged since the build), else a
+    /// fresh list (no skin) for moving walls.
+    pub(crate) fn fresh_wall_pairs(&mut self, w: &World) -> Option<Vec<(u32, u32)>> {
         let static_walls = w.walls.iter().all(|wall| wall.is_static());
         let state: Vec<bool> = w.walls.iter().map(|wall| wall.active).collect();
         if !static_walls {
             self.wall_state.clear();
-            return std::borrow::Cow::Owned(wall_candidates(w, 0.0));
+            return Some(wall_candidates(w, 0.0));
         }
         if state != self.wall_state {
             // Rebuild the particle list too, so both share one reference configuration.
@@ -110,7 +111,12 @@ impl NeighbourList {
             self.walls = wall_candidates(w, self.skin);
             self.wall_state = state;
         }
-        std::borrow::Cow::Borrowed(&self.walls)
+        None
+    }
+
+    /// The cached particle–wall candidates (see `fresh_wall_pairs`).
+    pub(crate) fn cached_wall_pairs(&self) -> &[(u32, u32)] {
+        &self.walls
     }
 
     /// Each particle's drift from the reference configuration, an upper bound on how far any

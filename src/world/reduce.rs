@@ -10,15 +10,24 @@ use super::wall::Wall;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
+/// Reused index buffers: a_start, b_start, a fill cursor, b_idx (see the module note).
+pub(crate) type Offsets = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
+
 pub(crate) fn reduce_forces(
     p: &mut Particles,
     walls: &mut [Wall],
     contacts: &[ContactRecord],
     rot: bool,
+    (a_start, b_start, fill, b_idx): &mut Offsets,
 ) {
     let n = p.len();
-    let mut a_start = vec![0u32; n + 1];
-    let mut b_count = vec![0u32; n + 1];
+    let zeroed = |v: &mut Vec<u32>, len: usize| {
+        v.clear();
+        v.resize(len, 0);
+    };
+    zeroed(a_start, n + 1);
+    zeroed(b_start, n + 1);
+    let b_count = b_start;
     for c in contacts {
         a_start[c.key.a as usize + 1] += 1;
         if !c.key.is_wall() {
@@ -29,9 +38,10 @@ pub(crate) fn reduce_forces(
         a_start[k + 1] += a_start[k];
         b_count[k + 1] += b_count[k];
     }
-    let b_start = b_count.clone();
-    let mut fill = b_count;
-    let mut b_idx = vec![0u32; b_start[n] as usize];
+    let b_start = &*b_count;
+    fill.clear();
+    fill.extend_from_slice(b_start);
+    zeroed(b_idx, b_start[n] as usize);
     for (ci, c) in contacts.iter().enumerate() {
         if !c.key.is_wall() {
             let b = c.key.b as usize;
@@ -39,7 +49,7 @@ pub(crate) fn reduce_forces(
             fill[b] += 1;
         }
     }
-    let pos = &p.pos;
+    let (a_start, b_idx, pos) = (&*a_start, &*b_idx, &p.pos);
     (&mut p.force, &mut p.torque)
         .into_par_iter()
         .with_min_len(super::step::PARTICLES_PER_TASK)

@@ -162,6 +162,7 @@ impl World {
                 &mut self.walls,
                 &self.contacts,
                 self.effects.rotation,
+                &mut Default::default(),
             );
             self.stats.contacts = self.contacts.len();
         }

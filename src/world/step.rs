@@ -2,7 +2,8 @@
 //! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
-use super::contacts::{ContactKey, ContactRecord, HistoryStore};
+use super::buffers::{emptied, StepBuffers};
+use super::contacts::{key_range, ContactKey, ContactRecord, HistoryStore};
 use super::effects::{Rolling, Tangential};
 use super::kernel::{
     CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
@@ -180,7 +181,7 @@ impl World {
         let mut nl = std::mem::take(&mut self.neighbours);
         let builds = nl.builds;
         let rebuilt = nl.update(self);
-        let wpairs = nl.wall_pairs(self).into_owned();
+        let fresh_walls = nl.fresh_wall_pairs(self);
         let rebuilt = rebuilt || nl.builds != builds;
         // Drifts only serve the SQ–SQ separation budgets: no pass over the particles without SQs.
         let has_sq = self
@@ -196,54 +197,80 @@ impl World {
             && !self.drift.is_empty()
             && self.separation_budgets.len() == self.separations.len();
         let this: &World = self;
-        let pair_chunks: Vec<Out> = nl
-            .pairs
-            .par_chunks(CHUNK)
-            .map(|chunk| {
-                let (mut out, mut subs) = (Out::default(), Vec::new());
-                for &(i, j) in chunk {
-                    particle_pair::<T, R, ROT>(
-                        this, &old, &old_hist, rolling, i as usize, j as usize, &mut subs, &mut out,
-                    );
+        let pairs: &[(u32, u32)] = &nl.pairs;
+        let wpairs: &[(u32, u32)] = fresh_walls.as_deref().unwrap_or(nl.cached_wall_pairs());
+        // One task per block of particles, each particle's pairs then its walls: the records
+        // come out in key order (wall keys sort after the particle keys of the same body A), so
+        // the tasks' lists are only laid end to end, not merged.
+        let blocks = particle_blocks(pairs, wpairs, self.particles.len());
+        let (chunks, bad): (Vec<Out>, Vec<Option<ContactKey>>) = blocks
+            .par_windows(2)
+            .map(|ab| {
+                let (a0, a1) = (ab[0], ab[1]);
+                let ps = of_particles(pairs, a0, a1);
+                let ws = of_particles(wpairs, a0, a1);
+                let (lo, hi) = ((a0, 0), (a1 - 1, u32::MAX));
+                let old = key_range(&old, |c| c.key, lo, hi);
+                let hist = old_hist.view().within(lo, hi);
+                let mut out = Out::with_capacity(ps.len() + ws.len(), T::HISTORY, R::HISTORY);
+                let mut subs = Vec::new();
+                let (mut k, mut l) = (0, 0);
+                for a in a0..a1 {
+                    while k < ps.len() && ps[k].0 == a {
+                        let j = ps[k].1 as usize;
+                        particle_pair::<T, R, ROT>(
+                            this, old, &hist, rolling, a as usize, j, &mut subs, &mut out,
+                        );
+                        k += 1;
+                    }
+                    while l < ws.len() && ws[l].0 == a {
+                        let wi = ws[l].1 as usize;
+                        particle_wall::<T, R, ROT>(
+                            this, &hist, rolling, a as usize, wi, &mut subs, &mut out,
+                        );
+                        l += 1;
+                    }
                 }
-                out
+                // Checked while the task's records are still in cache.
+                let bad = out.first_non_finite();
+                (out, bad)
             })
-            .collect();
-        let wall_chunks: Vec<Out> = wpairs
-            .par_chunks(CHUNK)
-            .map(|chunk| {
-                let (mut out, mut subs) = (Out::default(), Vec::new());
-                for &(i, w) in chunk {
-                    particle_wall::<T, R, ROT>(
-                        this, &old_hist, rolling, i as usize, w as usize, &mut subs, &mut out,
-                    );
-                }
-                out
-            })
-            .collect();
+            .unzip();
         let mut stats = StepStats {
-            candidate_pairs: nl.pairs.len() + wpairs.len(),
+            candidate_pairs: pairs.len() + wpairs.len(),
             neighbour_rebuild: rebuilt,
             ..Default::default()
         };
-        let (pairs, pt, pr, seps) = concat(pair_chunks, &mut stats);
-        let (walls, wt, wr, _) = concat(wall_chunks, &mut stats);
-        // Both lists are in key order; wall keys sort after particle keys of the same body A.
-        let contacts = merge_by(pairs, walls, |c| c.key);
-        let hist = HistoryStore {
-            tangential: merge_by(pt, wt, |h| h.0),
-            rolling: merge_by(pr, wr, |h| h.0),
-        };
-        stats.contacts = contacts.len();
-        if let Some(c) = contacts.iter().find(|c| {
-            !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite()))
-        }) {
+        if let Some(key) = bad.into_iter().flatten().next() {
             return Err(DemError::Numerical(format!(
-                "non-finite contact force for {:?}",
-                c.key
+                "non-finite contact force for {key:?}"
             )));
         }
-        reduce_forces(&mut self.particles, &mut self.walls, &contacts, ROT);
+        let spare = std::mem::take(&mut self.spare);
+        let lists = (spare.contacts, spare.tangential, spare.rolling);
+        let (contacts, tangential, rolling, seps) = concat(chunks, lists, &mut stats);
+        let hist = HistoryStore {
+            tangential,
+            rolling,
+        };
+        stats.contacts = contacts.len();
+        let mut idx = (spare.a_start, spare.b_start, spare.b_fill, spare.b_idx);
+        reduce_forces(
+            &mut self.particles,
+            &mut self.walls,
+            &contacts,
+            ROT,
+            &mut idx,
+        );
+        self.spare = StepBuffers {
+            contacts: old,
+            tangential: old_hist.tangential,
+            rolling: old_hist.rolling,
+            a_start: idx.0,
+            b_start: idx.1,
+            b_fill: idx.2,
+            b_idx: idx.3,
+        };
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
@@ -263,6 +290,12 @@ const CHUNK: usize = 256;
 /// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
+type Lists = (
+    Vec<ContactRecord>,
+    Vec<(ContactKey, Vec3)>,
+    Vec<(ContactKey, Vec3)>,
+);
+
 type Concat = (
     Vec<ContactRecord>,
     Vec<(ContactKey, Vec3)>,
@@ -270,9 +303,17 @@ type Concat = (
     SepOut,
 );
 
-fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
-    let mut recs = Vec::with_capacity(chunks.iter().map(|c| c.recs.len()).sum());
-    let (mut t, mut r, mut s) = (Vec::new(), Vec::new(), SepOut::default());
+/// The tasks' lists laid end to end in the emptied `lists` (reserved once: no regrowth copies).
+fn concat(chunks: Vec<Out>, lists: Lists, stats: &mut StepStats) -> Concat {
+    let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
+    let mut recs = emptied(lists.0, total(|c| c.recs.len()));
+    let mut t = emptied(lists.1, total(|c| c.tangential.len()));
+    let mut r = emptied(lists.2, total(|c| c.rolling.len()));
+    let n_sep = total(|c| c.separations.axes.len());
+    let mut s = SepOut {
+        axes: Vec::with_capacity(n_sep),
+        budgets: Vec::with_capacity(n_sep),
+    };
     for c in chunks {
         recs.extend(c.recs);
         t.extend(c.tangential);
@@ -290,29 +331,23 @@ fn concat(chunks: Vec<Out>, stats: &mut StepStats) -> Concat {
     (recs, t, r, s)
 }
 
-/// Merge two lists sorted by `key` (linear; stable).
-fn merge_by<T, K: Ord>(a: Vec<T>, b: Vec<T>, key: impl Fn(&T) -> K) -> Vec<T> {
-    if b.is_empty() {
-        return a;
-    }
-    if a.is_empty() {
-        return b;
-    }
-    let mut out = Vec::with_capacity(a.len() + b.len());
-    let (mut ia, mut ib) = (a.into_iter().peekable(), b.into_iter().peekable());
-    loop {
-        match (ia.peek(), ib.peek()) {
-            (Some(x), Some(y)) => {
-                if key(x) <= key(y) {
-                    out.push(ia.next().unwrap());
-                } else {
-                    out.push(ib.next().unwrap());
-                }
-            }
-            (Some(_), None) => out.extend(ia.by_ref()),
-            (None, Some(_)) => out.extend(ib.by_ref()),
-            (None, None) => break,
-        }
-    }
-    out
+/// Boundaries [0, …, n] of the particle blocks of the parallel contact pass: a block starts at
+/// the first particle of every CHUNK-th pair and of every CHUNK-th wall pair (both lists are
+/// sorted by particle), so a block holds about CHUNK candidates and no particle is split.
+fn particle_blocks(pairs: &[(u32, u32)], walls: &[(u32, u32)], n: usize) -> Vec<u32> {
+    let mut b: Vec<u32> = std::iter::once(0)
+        .chain(pairs.iter().step_by(CHUNK).skip(1).map(|p| p.0))
+        .chain(walls.iter().step_by(CHUNK).skip(1).map(|p| p.0))
+        .chain(std::iter::once(n as u32))
+        .collect();
+    b.sort_unstable();
+    b.dedup();
+    b
+}
+
+/// The candidates of particles a0..a1 in a list sorted by particle.
+fn of_particles(list: &[(u32, u32)], a0: u32, a1: u32) -> &[(u32, u32)] {
+    let start = list.partition_point(|p| p.0 < a0);
+    let end = start + list[start..].partition_point(|p| p.0 < a1);
+    &list[start..end]
 }

@@ -50,6 +50,9 @@ pub struct World {
     /// evaluation (empty: no budgets).
     #[serde(skip)]
     pub(crate) drift: Vec<f64>,
+    /// Last evaluation's lists, kept for the next one to fill (see `StepBuffers`).
+    #[serde(skip)]
+    pub(crate) spare: super::buffers::StepBuffers,
     pub stats: StepStats,
     pub neighbours: super::neighbours::NeighbourList,
     /// Periodic axes (see `periodic.rs`).
@@ -85,6 +88,7 @@ impl World {
             separation_budgets: Vec::new(),
             budgets_valid: false,
             drift: Vec::new(),
+            spare: Default::default(),
             stats: StepStats::default(),
             neighbours: Default::default(),
             periodic: Default::default(),

@@ -1,0 +1,36 @@
+//! Buffers a force evaluation fills and the next one reuses.
+//!
+//! Each evaluation builds new contact and spring lists from the last ones. Allocating them
+//! afresh every step hands the old ones back to the allocator and takes new memory that the
+//! first write then faults in page by page; with 2e5 particles that is tens of MB a step, and
+//! the frees, faults and copies were ~8 % of a sphere bed's step. Kept here instead, the
+//! lists of the step before last are cleared and refilled (their capacity stays).
+
+use super::contacts::{ContactKey, ContactRecord};
+use crate::math::Vec3;
+
+#[derive(Debug, Default)]
+pub(crate) struct StepBuffers {
+    pub contacts: Vec<ContactRecord>,
+    pub tangential: Vec<(ContactKey, Vec3)>,
+    pub rolling: Vec<(ContactKey, Vec3)>,
+    /// The force reduction's per-particle offsets and body-B index (`reduce.rs`).
+    pub a_start: Vec<u32>,
+    pub b_start: Vec<u32>,
+    pub b_fill: Vec<u32>,
+    pub b_idx: Vec<u32>,
+}
+
+/// A copy of a world starts with empty buffers: they hold no state, only capacity.
+impl Clone for StepBuffers {
+    fn clone(&self) -> Self {
+        StepBuffers::default()
+    }
+}
+
+/// `v` emptied, with room for `n` entries.
+pub(crate) fn emptied<T>(mut v: Vec<T>, n: usize) -> Vec<T> {
+    v.clear();
+    v.reserve(n);
+    v
+}
