@@ -22,11 +22,23 @@ fn profile_bed_example_summary() {
 #[allow(dead_code)]
 mod scaling_example;
 
+/// A settled bed laid 3 × 3 side by side is the same packing: nine times the particles, the
+/// same contacts per particle up to the seams (where two wall contacts become one pair contact).
 #[test]
 fn scaling_example_summary() {
-    let (n, us, _) = scaling_example::run("sphere", (5, 4, 3), 100, 10);
-    assert_eq!(n, 60);
-    assert!(us.is_finite() && us > 0.0);
+    let dims = (6, 6, 4);
+    let mut base = scaling_example::common::bed("sphere", dims);
+    base.step(12_000).unwrap();
+    let one = scaling_example::run("sphere", &base, dims, 1, 20, 10, 0);
+    let nine = scaling_example::run("sphere", &base, dims, 3, 20, 10, 0);
+    assert_eq!(one.n, 144);
+    assert_eq!(nine.n, 9 * 144);
+    let r = nine.contacts_per_particle / one.contacts_per_particle;
+    assert!(
+        one.contacts_per_particle > 0.3 && (0.75..1.25).contains(&r),
+        "{r}"
+    );
+    assert!(nine.us.is_finite() && nine.us > 0.0);
 }
 
 #[path = "../examples/insertion_speed.rs"]

@@ -124,3 +124,34 @@ pub fn settled_bed(label: &str, dims: (usize, usize, usize)) -> World {
     }
     w
 }
+
+/// The settled `base` (a `bed(label, base_dims)` world, particles in their lattice order) laid
+/// k × k times side by side in x and y in one box k times as wide: the same depth, packing and
+/// contacts per particle at k² times the count. Step costs of different sizes then compare the
+/// engine, not two beds (a deeper bed is denser, with more contacts per particle). Velocities and
+/// spins are copied, contact history is not (the tangential springs start again from zero).
+pub fn tiled(label: &str, base: &World, base_dims: (usize, usize, usize), k: usize) -> World {
+    let (nx, ny, nz) = base_dims;
+    assert_eq!(base.particles.len(), nx * ny * nz, "base holds another bed");
+    let mut w = bed(label, (nx * k, ny * k, nz));
+    let side = nx.max(ny) as f64 * 2.08 * shape(label).bounding_radius();
+    let (bp, p) = (&base.particles, &mut w.particles);
+    for a in 0..k {
+        for b in 0..k {
+            let shift = Vec3::new(a as f64 * side, b as f64 * side, 0.0);
+            for i in 0..nx {
+                for j in 0..ny {
+                    for l in 0..nz {
+                        let m = (i * ny + j) * nz + l;
+                        let big = ((a * nx + i) * (ny * k) + (b * ny + j)) * nz + l;
+                        p.pos[big] = bp.pos[m] + shift;
+                        p.quat[big] = bp.quat[m];
+                        p.vel[big] = bp.vel[m];
+                        p.omega[big] = bp.omega[m];
+                    }
+                }
+            }
+        }
+    }
+    w
+}
