@@ -9,7 +9,7 @@
 use super::contacts::{ContactKey, ContactRecord};
 use crate::math::Vec3;
 
-#[derive(Debug, Default)]
+#[derive(Default)]
 pub(crate) struct StepBuffers {
     pub contacts: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
@@ -19,6 +19,17 @@ pub(crate) struct StepBuffers {
     pub b_start: Vec<u32>,
     pub b_fill: Vec<u32>,
     pub b_idx: Vec<u32>,
+}
+
+/// Capacities only: the contents are stale by design.
+impl std::fmt::Debug for StepBuffers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "StepBuffers {{ contacts: {} reserved }}",
+            self.contacts.capacity()
+        )
+    }
 }
 
 /// A copy of a world starts with empty buffers: they hold no state, only capacity.

@@ -116,3 +116,53 @@ pub fn find(list: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<Vec3> {
         .ok()
         .map(|i| list[i].1)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `key_range` keeps exactly the entries whose (a, b) lies in the pair range, against a
+    /// plain filter, for ranges that start and end inside, before and after the list.
+    #[test]
+    fn key_range_is_the_filter_of_the_pair_range() {
+        let mut keys = Vec::new();
+        let mut k = 7u64;
+        for _ in 0..400 {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let r = |s: u32, m: u64| ((k >> s) % m) as u32;
+            let b = if r(40, 4) == 0 {
+                WALL_FLAG | r(20, 3)
+            } else {
+                r(24, 30)
+            };
+            keys.push(ContactKey {
+                a: r(33, 30),
+                b,
+                sub_a: r(10, 3),
+                sub_b: r(5, 2),
+            });
+        }
+        keys.sort();
+        keys.dedup();
+        let pair = |c: &ContactKey| (c.a, c.b);
+        for lo in [(0, 0), (3, 5), (12, WALL_FLAG), (29, 0), (31, 0)] {
+            for hi in [
+                (0, 0),
+                (4, WALL_FLAG | 2),
+                (20, 20),
+                (29, u32::MAX),
+                (40, 0),
+            ] {
+                let got = key_range(&keys, |c| *c, lo, hi);
+                let want: Vec<ContactKey> = keys
+                    .iter()
+                    .filter(|c| pair(c) >= lo && pair(c) <= hi)
+                    .copied()
+                    .collect();
+                assert_eq!(got, &want[..], "{lo:?} ..= {hi:?}");
+            }
+        }
+    }
+}

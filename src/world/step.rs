@@ -212,7 +212,10 @@ impl World {
                 let (lo, hi) = ((a0, 0), (a1 - 1, u32::MAX));
                 let old = key_range(&old, |c| c.key, lo, hi);
                 let hist = old_hist.view().within(lo, hi);
-                let mut out = Out::with_capacity(ps.len() + ws.len(), T::HISTORY, R::HISTORY);
+                // Room for last step's count in this block and some more (not one per candidate:
+                // a packed bed has several candidates per contact).
+                let room = old.len() + old.len() / 8 + 16;
+                let mut out = Out::with_capacity(room, T::HISTORY, R::HISTORY);
                 let mut subs = Vec::new();
                 let (mut k, mut l) = (0, 0);
                 for a in a0..a1 {
@@ -231,6 +234,10 @@ impl World {
                         l += 1;
                     }
                 }
+                debug_assert!(
+                    k == ps.len() && l == ws.len(),
+                    "candidates not sorted by particle"
+                );
                 // Checked while the task's records are still in cache.
                 let bad = out.first_non_finite();
                 (out, bad)
@@ -282,7 +289,9 @@ impl World {
     }
 }
 
-/// Candidate pairs per parallel task: large enough to amortise the task's buffers.
+/// About this many candidates (pairs, or wall pairs) per parallel task (`particle_blocks`; a
+/// particle's candidates are never split, so a block holds from a few to ~2 CHUNK of them):
+/// large enough to amortise the task's buffers.
 const CHUNK: usize = 256;
 
 /// Particles per parallel task in the cheap per-particle loops (integration, reduction, the
