@@ -3,8 +3,9 @@
 //! The 10 × 10 × 9 cost bed of `label` (spheres by default) is settled once (30 000 steps, kept
 //! under target/bench_beds) and laid k × k times side by side (900 · k² particles, the same depth
 //! and packing); each size relaxes `relax` steps (the seams and the contact history) and is then
-//! timed (median of three windows of `timed` steps, at least 2e6 particle-steps each). Run it with RAYON_NUM_THREADS=1 and 2 (and two 1-thread copies at once) for the thread
-//! speed-up against the machine's own two-process throughput (scripts/scaling.sh does all three).
+//! timed (median of three windows of `timed` steps, at least 2e6 particle-steps each). Run it
+//! with RAYON_NUM_THREADS=1 and 2 (and two 1-thread copies at once) for the thread speed-up
+//! against the machine's own two-process throughput (scripts/scaling.sh does all three).
 
 #[path = "../benches/common/mod.rs"]
 pub mod common;
@@ -12,8 +13,8 @@ pub mod common;
 /// The base bed of the size study.
 pub const BASE: (usize, usize, usize) = (10, 10, 9);
 
-/// One size: particles, µs per particle-step, contacts per particle, neighbour-list builds in
-/// the timed steps.
+/// One size: particles, µs per particle-step, contacts per particle, neighbour-list builds per
+/// timed window.
 pub struct Size {
     pub n: usize,
     pub us: f64,

@@ -7,6 +7,7 @@
 //! lists of the step before last are cleared and refilled (their capacity stays).
 
 use super::contacts::{ContactKey, ContactRecord};
+use super::reduce::Offsets;
 use crate::math::Vec3;
 
 #[derive(Default)]
@@ -14,11 +15,8 @@ pub(crate) struct StepBuffers {
     pub contacts: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
-    /// The force reduction's per-particle offsets and body-B index (`reduce.rs`).
-    pub a_start: Vec<u32>,
-    pub b_start: Vec<u32>,
-    pub b_fill: Vec<u32>,
-    pub b_idx: Vec<u32>,
+    /// The force reduction's index arrays (`reduce.rs`).
+    pub offsets: Offsets,
 }
 
 /// Capacities only: the contents are stale by design.

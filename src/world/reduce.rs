@@ -10,16 +10,33 @@ use super::wall::Wall;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-/// Reused index buffers: a_start, b_start, a fill cursor, b_idx (see the module note).
-pub(crate) type Offsets = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
+/// The reduction's index arrays, kept between calls (`StepBuffers`) so that they are refilled,
+/// not allocated, every step.
+#[derive(Default)]
+pub(crate) struct Offsets {
+    /// Each particle's range of contacts as body A.
+    a_start: Vec<u32>,
+    /// Each particle's range in `b_idx`.
+    b_start: Vec<u32>,
+    /// The counting sort's fill cursor per particle.
+    fill: Vec<u32>,
+    /// Contact indices grouped by body B.
+    b_idx: Vec<u32>,
+}
 
 pub(crate) fn reduce_forces(
     p: &mut Particles,
     walls: &mut [Wall],
     contacts: &[ContactRecord],
     rot: bool,
-    (a_start, b_start, fill, b_idx): &mut Offsets,
+    offsets: &mut Offsets,
 ) {
+    let Offsets {
+        a_start,
+        b_start,
+        fill,
+        b_idx,
+    } = offsets;
     let n = p.len();
     let zeroed = |v: &mut Vec<u32>, len: usize| {
         v.clear();

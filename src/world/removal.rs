@@ -162,7 +162,7 @@ impl World {
                 &mut self.walls,
                 &self.contacts,
                 self.effects.rotation,
-                &mut Default::default(),
+                &mut self.spare.offsets,
             );
             self.stats.contacts = self.contacts.len();
         }

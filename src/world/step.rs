@@ -253,31 +253,23 @@ impl World {
                 "non-finite contact force for {key:?}"
             )));
         }
-        let spare = std::mem::take(&mut self.spare);
-        let lists = (spare.contacts, spare.tangential, spare.rolling);
-        let (contacts, tangential, rolling, seps) = concat(chunks, lists, &mut stats);
+        let (contacts, tangential, rolling, seps) = concat(chunks, &mut self.spare, &mut stats);
         let hist = HistoryStore {
             tangential,
             rolling,
         };
         stats.contacts = contacts.len();
-        let mut idx = (spare.a_start, spare.b_start, spare.b_fill, spare.b_idx);
         reduce_forces(
             &mut self.particles,
             &mut self.walls,
             &contacts,
             ROT,
-            &mut idx,
+            &mut self.spare.offsets,
         );
-        self.spare = StepBuffers {
-            contacts: old,
-            tangential: old_hist.tangential,
-            rolling: old_hist.rolling,
-            a_start: idx.0,
-            b_start: idx.1,
-            b_fill: idx.2,
-            b_idx: idx.3,
-        };
+        // This step's inputs are the next step's (emptied) output buffers.
+        self.spare.contacts = old;
+        self.spare.tangential = old_hist.tangential;
+        self.spare.rolling = old_hist.rolling;
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
@@ -299,12 +291,6 @@ const CHUNK: usize = 256;
 /// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
-type Lists = (
-    Vec<ContactRecord>,
-    Vec<(ContactKey, Vec3)>,
-    Vec<(ContactKey, Vec3)>,
-);
-
 type Concat = (
     Vec<ContactRecord>,
     Vec<(ContactKey, Vec3)>,
@@ -312,12 +298,19 @@ type Concat = (
     SepOut,
 );
 
-/// The tasks' lists laid end to end in the emptied `lists` (reserved once: no regrowth copies).
-fn concat(chunks: Vec<Out>, lists: Lists, stats: &mut StepStats) -> Concat {
+/// The tasks' lists laid end to end in the spare lists, emptied (reserved once: no regrowth
+/// copies).
+fn concat(chunks: Vec<Out>, spare: &mut StepBuffers, stats: &mut StepStats) -> Concat {
     let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
-    let mut recs = emptied(lists.0, total(|c| c.recs.len()));
-    let mut t = emptied(lists.1, total(|c| c.tangential.len()));
-    let mut r = emptied(lists.2, total(|c| c.rolling.len()));
+    let mut recs = emptied(std::mem::take(&mut spare.contacts), total(|c| c.recs.len()));
+    let mut t = emptied(
+        std::mem::take(&mut spare.tangential),
+        total(|c| c.tangential.len()),
+    );
+    let mut r = emptied(
+        std::mem::take(&mut spare.rolling),
+        total(|c| c.rolling.len()),
+    );
     let n_sep = total(|c| c.separations.axes.len());
     let mut s = SepOut {
         axes: Vec::with_capacity(n_sep),
