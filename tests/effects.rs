@@ -250,3 +250,62 @@ fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
         assert!(c.force.x.abs() < 0.9 * c.force.z.abs());
     }
 }
+
+/// Springs are found again through each parallel task's narrowed stretch of last step's lists
+/// (`key_range`, `HistoryView::within`) in a scene of many tasks, not only one: 600 held sphere
+/// pairs (1800 springs, 1200 wall candidates, so several blocks of the contact pass) on a floor
+/// sliding along x at 2u. Each pair's sphere A moves at u and its sphere B is still, so every
+/// pair spring stretches by u t, A's wall spring by u t and B's by 2u t. A spring not found again
+/// would restart from zero and miss its stretch by almost all of it.
+#[test]
+fn springs_are_carried_over_in_every_parallel_task() {
+    let (u, steps, dt) = (1e-5, 500u64, 2e-6);
+    let delta = 1e-3 * R; // every overlap; u t = 1e-2 δ keeps every spring sticking
+    let mut w = rolling_world(Rolling::None, 0.0, Vec3::zeros());
+    let ball = Shape::Sphere(Sphere::new(R).unwrap());
+    for k in 0..600 {
+        let a = Vec3::new(
+            (k % 25) as f64 * 4.0 * R,
+            (k / 25) as f64 * 6.0 * R,
+            R - delta,
+        );
+        let b = a + Vec3::new(0.0, 2.0 * R - delta, 0.0);
+        add(
+            &mut w,
+            ball.clone(),
+            a,
+            Quat::identity(),
+            Vec3::new(u, 0.0, 0.0),
+        );
+        add(&mut w, ball.clone(), b, Quat::identity(), Vec3::zeros());
+    }
+    floor(&mut w);
+    for i in 0..w.particles.len() {
+        // Held in every degree of freedom: the velocities stay as given.
+        w.set_locks(i, dem_shapes::dynamics::DofLocks(0b1111))
+            .unwrap();
+    }
+    let slide =
+        dem_shapes::world::WallMotion::constant(Vec3::new(2.0 * u, 0.0, 0.0), Vec3::zeros());
+    w.set_wall_motion(0, slide, Vec3::zeros()).unwrap();
+    w.step(1).unwrap(); // the springs start from this evaluation
+    let start = w.history.tangential.clone();
+    w.step(steps).unwrap();
+    let end = &w.history.tangential;
+    assert_eq!(start.len(), 1800, "every contact has a spring");
+    assert_eq!(end.len(), 1800);
+    let t = steps as f64 * dt;
+    for ((k0, h0), (k1, h1)) in start.iter().zip(end) {
+        assert_eq!(k0, k1);
+        let rate = match (k1.is_wall(), k1.a % 2) {
+            (false, _) | (true, 0) => u,
+            _ => 2.0 * u,
+        };
+        let stretch = (h1 - h0).norm();
+        assert!(
+            (stretch / (rate * t) - 1.0).abs() < 1e-3,
+            "{k1:?}: spring stretched {stretch:e} m, expected {:e} m",
+            rate * t
+        );
+    }
+}

@@ -276,7 +276,16 @@ fn periodic_step_is_thread_count_independent() {
         pool.install(|| {
             let mut w = periodic_bed();
             w.step(300).unwrap();
-            let cross = w.contacts.iter().filter(|c| c.shift.norm() > 0.0).count();
+            let pos = &w.particles.pos;
+            let cross = w
+                .contacts
+                .iter()
+                .filter(|c| !c.key.is_wall())
+                .filter(|c| {
+                    let d = pos[c.key.b as usize] - pos[c.key.a as usize];
+                    w.periodic.shift(&d).norm() > 0.0
+                })
+                .count();
             (
                 w.particles.pos.clone(),
                 w.particles.quat.clone(),

@@ -8,6 +8,7 @@
 
 use super::contacts::{ContactKey, ContactRecord};
 use super::reduce::Offsets;
+use crate::contact::WarmStart;
 use crate::math::Vec3;
 
 #[derive(Default)]
@@ -15,6 +16,7 @@ pub(crate) struct StepBuffers {
     pub contacts: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
+    pub warm: Vec<(ContactKey, WarmStart)>,
     /// The force reduction's index arrays (`reduce.rs`).
     pub offsets: Offsets,
 }

@@ -14,7 +14,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"DEMSHCK\x01";
 /// Bump when the serialized state changes shape.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 fn err(path: &Path, reason: impl Into<String>) -> DemError {

@@ -26,8 +26,10 @@ impl ContactKey {
     }
 }
 
-/// One live contact: geometry, the force on body B, and the SQ warm start carried to the next
-/// step. (Spring histories live in [`HistoryStore`], only when the effect needs them.)
+/// One live contact: geometry and the force on body B. Only what every contact has: the SQ
+/// warm start lives with the springs in [`HistoryStore`] (SQ pairs only), and a periodic pair's
+/// image shift is recomputed where it is needed (`Periodic::shift` of the
+/// contact point to body B), so a sphere bed moves 144 bytes a contact, not 200.
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ContactRecord {
     pub key: ContactKey,
@@ -36,10 +38,6 @@ pub struct ContactRecord {
     pub force: Vec3,
     /// Rolling-resistance couple on body A (body B gets the opposite); zero without rolling.
     pub couple: Vec3,
-    pub warm: WarmStart,
-    /// Periodic image shift of body B: B was seen at `pos[b] + shift` (zero for walls and for
-    /// pairs that do not cross a periodic boundary).
-    pub shift: Vec3,
     /// Newton iterations of the midway solve (0 for closed-form pairs).
     pub iterations: u32,
     pub fallback: bool,
@@ -47,12 +45,14 @@ pub struct ContactRecord {
     pub newton: bool,
 }
 
-/// Per-contact springs, sorted by key, stored only for the models that have them: the tangential
-/// spring ξ (Mindlin with history) and the elastic rolling torque (EPSD).
+/// What a contact carries to the next step, sorted by key, stored only where it exists: the
+/// tangential spring ξ (Mindlin with history), the elastic rolling torque (EPSD), and the SQ
+/// midway solve's warm start (pairs that needed a Newton solve).
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct HistoryStore {
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
+    pub warm: Vec<(ContactKey, WarmStart)>,
 }
 
 /// A borrowed [`HistoryStore`], possibly narrowed to a key range (`within`).
@@ -60,6 +60,7 @@ pub struct HistoryStore {
 pub struct HistoryView<'a> {
     pub tangential: &'a [(ContactKey, Vec3)],
     pub rolling: &'a [(ContactKey, Vec3)],
+    pub warm: &'a [(ContactKey, WarmStart)],
 }
 
 impl HistoryStore {
@@ -67,6 +68,7 @@ impl HistoryStore {
         HistoryView {
             tangential: &self.tangential,
             rolling: &self.rolling,
+            warm: &self.warm,
         }
     }
 }
@@ -77,6 +79,7 @@ impl<'a> HistoryView<'a> {
         HistoryView {
             tangential: key_range(self.tangential, |e| e.0, lo, hi),
             rolling: key_range(self.rolling, |e| e.0, lo, hi),
+            warm: key_range(self.warm, |e| e.0, lo, hi),
         }
     }
 }
@@ -111,7 +114,7 @@ pub fn key_range<T>(
 
 /// Find the value stored for `key` in a sorted list.
 #[inline]
-pub fn find(list: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<Vec3> {
+pub fn find<T: Copy>(list: &[(ContactKey, T)], key: &ContactKey) -> Option<T> {
     list.binary_search_by(|(k, _)| k.cmp(key))
         .ok()
         .map(|i| list[i].1)

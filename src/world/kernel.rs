@@ -146,6 +146,8 @@ pub(crate) struct Out {
     pub recs: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
+    /// Warm starts of the pairs that needed a midway solve.
+    pub warm: Vec<(ContactKey, WarmStart)>,
     /// Separating axes (and budgets) of SQ–SQ pairs found apart (see `narrow_sep.rs`).
     pub separations: super::narrow_sep::SepOut,
     pub stats: super::settings::StepStats,
@@ -241,6 +243,9 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             if T::HISTORY {
                 out.tangential.push((s.key, spring));
             }
+            if s.newton {
+                out.warm.push((s.key, s.warm));
+            }
             let mut couple = Vec3::zeros();
             if R::ON && ROT {
                 let om_b = if wall { Vec3::zeros() } else { p.omega[j] };
@@ -277,8 +282,6 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 geom: s.geom,
                 force: force * scale,
                 couple: couple * scale,
-                warm: s.warm,
-                shift: *shift,
                 iterations: s.iterations,
                 fallback: s.fallback,
                 newton: s.newton,

@@ -1,8 +1,8 @@
 //! Narrow phase: turns a candidate pair into its (sub-)contacts with forces, dispatching on the
 //! two shapes. One function per pair family; each contact looks up its history by key in the
-//! previous step's sorted contact list.
+//! previous step's sorted history lists.
 
-use super::contacts::{ContactKey, ContactRecord, HistoryView};
+use super::contacts::{find, ContactKey, HistoryView};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
 use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};
@@ -54,12 +54,6 @@ pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
     }
 }
 
-fn lookup<'a>(old: &'a [ContactRecord], key: &ContactKey) -> Option<&'a ContactRecord> {
-    old.binary_search_by(|r| r.key.cmp(key))
-        .ok()
-        .map(|k| &old[k])
-}
-
 pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
     if let Some(geom) = g {
         out.push(Sub {
@@ -76,7 +70,7 @@ pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Ve
 #[allow(clippy::too_many_arguments)]
 fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     w: &World,
-    old: &[ContactRecord],
+    old: &[(ContactKey, WarmStart)],
     key: ContactKey,
     a: &A,
     b: &B,
@@ -85,7 +79,7 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     out: &mut Vec<Sub>,
     stats: &mut StepStats,
 ) -> Option<WarmStart> {
-    let warm = lookup(old, &key).map(|r| r.warm);
+    let warm = find(old, &key);
     let c = contact_convex_convex(
         a,
         b,
@@ -137,7 +131,7 @@ fn sq_obb(sq: &SqPose) -> Obb {
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pair_geometry(
     w: &World,
-    old: &[ContactRecord],
+    old: &[(ContactKey, WarmStart)],
     i: usize,
     j: usize,
     shift: &Vec3,
@@ -145,6 +139,22 @@ pub(super) fn pair_geometry(
     st: &mut StepStats,
     seps: Option<&mut SepOut>,
 ) {
+    // Sphere–sphere, the baseline's only pair: straight from the arrays (building the two
+    // `Body` values cost two 136-byte copies a contact).
+    let p = &w.particles;
+    if let (Shape::Sphere(a), Shape::Sphere(b)) = (
+        &w.shapes[p.shape[i] as usize].shape,
+        &w.shapes[p.shape[j] as usize].shape,
+    ) {
+        let key = ContactKey {
+            a: i as u32,
+            b: j as u32,
+            sub_a: 0,
+            sub_b: 0,
+        };
+        let g = contact_ball_ball(&p.pos[i], a.radius, &(p.pos[j] + shift), b.radius);
+        return ball_sub(key, g, out);
+    }
     let (bi, bj) = (body(w, i), body_at(w, j, shift));
     let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
     let req_j = w.shapes[w.particles.shape[j] as usize].equivalent_radius;
@@ -372,7 +382,6 @@ pub(super) fn is_ms(w: &World, i: usize) -> bool {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    old: &[ContactRecord],
     hist: &HistoryView<'_>,
     rolling: &R,
     i: usize,
@@ -396,7 +405,7 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     }
     pair_geometry(
         w,
-        old,
+        hist.warm,
         i,
         j,
         &shift,

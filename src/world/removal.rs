@@ -153,14 +153,19 @@ impl World {
         self.contacts.retain_mut(|c| remap(&mut c.key));
         self.history.tangential.retain_mut(|h| remap(&mut h.0));
         self.history.rolling.retain_mut(|h| remap(&mut h.0));
+        self.history.warm.retain_mut(|h| remap(&mut h.0));
         self.neighbours.remap(&map);
         self.separations.clear(); // keyed by index: rebuilt by the next evaluation
         self.separation_budgets.clear();
         if self.forces_valid {
+            let offsets = &mut self.spare.offsets;
+            offsets.begin(self.particles.len());
+            offsets.count(&self.contacts);
             reduce_forces(
                 &mut self.particles,
                 &mut self.walls,
                 &self.contacts,
+                &self.periodic,
                 self.effects.rotation,
                 &mut self.spare.offsets,
             );

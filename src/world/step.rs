@@ -210,19 +210,22 @@ impl World {
                 let ps = of_particles(pairs, a0, a1);
                 let ws = of_particles(wpairs, a0, a1);
                 let (lo, hi) = ((a0, 0), (a1 - 1, u32::MAX));
-                let old = key_range(&old, |c| c.key, lo, hi);
+                let n_old = key_range(&old, |c| c.key, lo, hi).len();
                 let hist = old_hist.view().within(lo, hi);
                 // Room for last step's count in this block and some more (not one per candidate:
                 // a packed bed has several candidates per contact).
-                let room = old.len() + old.len() / 8 + 16;
-                let mut out = Out::with_capacity(room, T::HISTORY, R::HISTORY);
+                let room = |n: usize| n + n / 8 + 16;
+                let mut out = Out::with_capacity(room(n_old), T::HISTORY, R::HISTORY);
+                if !hist.warm.is_empty() {
+                    out.warm.reserve(room(hist.warm.len()));
+                }
                 let mut subs = Vec::new();
                 let (mut k, mut l) = (0, 0);
                 for a in a0..a1 {
                     while k < ps.len() && ps[k].0 == a {
                         let j = ps[k].1 as usize;
                         particle_pair::<T, R, ROT>(
-                            this, old, &hist, rolling, a as usize, j, &mut subs, &mut out,
+                            this, &hist, rolling, a as usize, j, &mut subs, &mut out,
                         );
                         k += 1;
                     }
@@ -253,16 +256,14 @@ impl World {
                 "non-finite contact force for {key:?}"
             )));
         }
-        let (contacts, tangential, rolling, seps) = concat(chunks, &mut self.spare, &mut stats);
-        let hist = HistoryStore {
-            tangential,
-            rolling,
-        };
+        let n = self.particles.len();
+        let (contacts, hist, seps) = concat(chunks, n, &mut self.spare, &mut stats);
         stats.contacts = contacts.len();
         reduce_forces(
             &mut self.particles,
             &mut self.walls,
             &contacts,
+            &self.periodic,
             ROT,
             &mut self.spare.offsets,
         );
@@ -270,6 +271,7 @@ impl World {
         self.spare.contacts = old;
         self.spare.tangential = old_hist.tangential;
         self.spare.rolling = old_hist.rolling;
+        self.spare.warm = old_hist.warm;
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
@@ -291,35 +293,41 @@ const CHUNK: usize = 256;
 /// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
-type Concat = (
-    Vec<ContactRecord>,
-    Vec<(ContactKey, Vec3)>,
-    Vec<(ContactKey, Vec3)>,
-    SepOut,
-);
-
 /// The tasks' lists laid end to end in the spare lists, emptied (reserved once: no regrowth
-/// copies).
-fn concat(chunks: Vec<Out>, spare: &mut StepBuffers, stats: &mut StepStats) -> Concat {
+/// copies); each task's records are counted for the reduction (`Offsets`) right after their
+/// copy, while they are in cache.
+fn concat(
+    chunks: Vec<Out>,
+    n: usize,
+    spare: &mut StepBuffers,
+    stats: &mut StepStats,
+) -> (Vec<ContactRecord>, HistoryStore, SepOut) {
     let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
     let mut recs = emptied(std::mem::take(&mut spare.contacts), total(|c| c.recs.len()));
-    let mut t = emptied(
-        std::mem::take(&mut spare.tangential),
-        total(|c| c.tangential.len()),
-    );
-    let mut r = emptied(
-        std::mem::take(&mut spare.rolling),
-        total(|c| c.rolling.len()),
-    );
+    let mut h = HistoryStore {
+        tangential: emptied(
+            std::mem::take(&mut spare.tangential),
+            total(|c| c.tangential.len()),
+        ),
+        rolling: emptied(
+            std::mem::take(&mut spare.rolling),
+            total(|c| c.rolling.len()),
+        ),
+        warm: emptied(std::mem::take(&mut spare.warm), total(|c| c.warm.len())),
+    };
     let n_sep = total(|c| c.separations.axes.len());
     let mut s = SepOut {
         axes: Vec::with_capacity(n_sep),
         budgets: Vec::with_capacity(n_sep),
     };
+    spare.offsets.begin(n);
     for c in chunks {
+        let start = recs.len();
         recs.extend(c.recs);
-        t.extend(c.tangential);
-        r.extend(c.rolling);
+        spare.offsets.count(&recs[start..]);
+        h.tangential.extend(c.tangential);
+        h.rolling.extend(c.rolling);
+        h.warm.extend(c.warm);
         s.extend(c.separations);
         stats.newton_solves += c.stats.newton_solves;
         stats.newton_iterations += c.stats.newton_iterations;
@@ -330,7 +338,7 @@ fn concat(chunks: Vec<Out>, spare: &mut StepBuffers, stats: &mut StepStats) -> C
         stats.separation_budget_skips += c.stats.separation_budget_skips;
         stats.separation_support_tests += c.stats.separation_support_tests;
     }
-    (recs, t, r, s)
+    (recs, h, s)
 }
 
 /// Boundaries [0, …, n] of the particle blocks of the parallel contact pass: a block starts at
