@@ -104,3 +104,18 @@ fn truncated_or_altered_checkpoints_are_refused() {
     )));
     assert!(missing.contains("No such file"), "{missing}");
 }
+
+/// A run is the same whether it is one `step(n)` (where the end of each step and the start of
+/// the next are one pass over the particles) or n calls of `step(1)` (two passes a step): the
+/// fused pass does the same arithmetic in the same order.
+#[test]
+fn one_call_of_n_steps_is_bit_identical_to_n_single_steps() {
+    let mut a = scene();
+    let mut b = scene();
+    a.step(700).unwrap();
+    for _ in 0..700 {
+        b.step(1).unwrap();
+    }
+    assert!(a.contacts.len() > 8, "{} contacts", a.contacts.len());
+    assert_eq!(state(&a), state(&b));
+}

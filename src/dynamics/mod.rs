@@ -4,5 +4,7 @@
 //! Angular momentum is conserved exactly by every sub-step; energy to second order.
 
 mod rotation;
+mod verlet;
 
 pub use rotation::{free_rotation, DofLocks};
+pub use verlet::VerletBody;

@@ -15,20 +15,9 @@ use super::narrow_wall::particle_wall;
 use super::reduce::reduce_forces;
 use super::settings::StepStats;
 use super::World;
-use crate::dynamics::free_rotation;
+use crate::dynamics::VerletBody;
 use crate::error::{DemError, DemResult};
-use crate::math::{Quat, Vec3};
 use rayon::prelude::*;
-
-#[inline]
-fn angular_momentum(q: &Quat, inertia: &Vec3, omega: &Vec3) -> Vec3 {
-    q.transform_vector(&q.inverse_transform_vector(omega).component_mul(inertia))
-}
-
-#[inline]
-fn omega_from_l(q: &Quat, inertia: &Vec3, l: &Vec3) -> Vec3 {
-    q.transform_vector(&q.inverse_transform_vector(l).component_div(inertia))
-}
 
 impl World {
     /// Advance `n` steps.
@@ -43,11 +32,43 @@ impl World {
         if !self.forces_valid {
             self.compute_forces()?;
         }
-        for _ in 0..n {
-            if self.effects.rotation {
-                self.step_once::<true>()?;
+        if self.effects.rotation {
+            self.steps_with::<true>(n)
+        } else {
+            self.steps_with::<false>(n)
+        }
+    }
+
+    /// `n` velocity-Verlet steps. Between two steps of one call (and no removal rule to apply
+    /// in between) the end of the one and the start of the next are one pass over the particle
+    /// arrays (`end_pass::<ROT, true>`): the same arithmetic in the same order as two
+    /// passes, so the result does not depend on how a run is split into calls (tested by the
+    /// resume tests), and the arrays are read once instead of twice a step.
+    fn steps_with<const ROT: bool>(&mut self, n: u64) -> DemResult<()> {
+        let mut started = false;
+        for s in 0..n {
+            if !started {
+                self.start_pass::<ROT>();
+            }
+            self.wrap_positions();
+            self.advance_walls(self.dt);
+            self.evaluate_forces(self.dt)?;
+            let fuse = s + 1 < n && self.removal.rules.is_empty();
+            let bad = if fuse {
+                self.end_pass::<ROT, true>()
             } else {
-                self.step_once::<false>()?;
+                self.end_pass::<ROT, false>()
+            };
+            started = fuse;
+            self.time += self.dt;
+            self.steps += 1;
+            if bad {
+                return Err(DemError::Numerical(format!(
+                    "non-finite particle state at t = {:.6e} s (step {}); reduce dt (Rayleigh time {:.3e} s)",
+                    self.time,
+                    self.steps,
+                    self.rayleigh_time()
+                )));
             }
             if !self.removal.rules.is_empty() {
                 self.apply_removal_rules();
@@ -56,9 +77,9 @@ impl World {
         Ok(())
     }
 
-    fn step_once<const ROT: bool>(&mut self) -> DemResult<()> {
-        let dt = self.dt;
-        let g = self.gravity;
+    /// The first half of a step for every particle (half kick, drift, rotation).
+    fn start_pass<const ROT: bool>(&mut self) {
+        let (dt, g) = (self.dt, self.gravity);
         let p = &mut self.particles;
         (
             &mut p.pos,
@@ -69,64 +90,55 @@ impl World {
         )
             .into_par_iter()
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|(x, q, v, w, (f, t, m, inertia, locks))| {
-                for k in 0..3 {
-                    if !locks.translation(k) {
-                        v[k] += (f[k] / m + g[k]) * 0.5 * dt;
-                    }
-                }
-                *x += *v * dt;
-                if ROT {
-                    if locks.rotation() {
-                        if w.norm_squared() > 0.0 {
-                            *q = Quat::from_scaled_axis(*w * dt) * *q;
-                        }
-                    } else {
-                        let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
-                        *q = free_rotation(q, inertia, &l, dt);
-                        *w = omega_from_l(q, inertia, &l);
-                    }
-                }
+            .for_each(|(x, q, v, w, (force, torque, m, inertia, locks))| {
+                let mut b = VerletBody {
+                    x,
+                    q,
+                    v,
+                    w,
+                    force,
+                    torque,
+                    mass: *m,
+                    inertia,
+                    locks: *locks,
+                };
+                b.kick_drift::<ROT>(&g, dt);
             });
-        self.wrap_positions();
-        self.advance_walls(dt);
-        self.evaluate_forces(dt)?;
+    }
+
+    /// The second half of a step for every particle, and with `NEXT` the first half of the next
+    /// step right after it; true if some particle's end-of-step state is not finite.
+    fn end_pass<const ROT: bool, const NEXT: bool>(&mut self) -> bool {
+        let (dt, g) = (self.dt, self.gravity);
         let p = &mut self.particles;
-        let bad = (
+        (
+            &mut p.pos,
+            &mut p.quat,
             &mut p.vel,
             &mut p.omega,
-            (
-                &p.pos, &p.quat, &p.force, &p.torque, &p.mass, &p.inertia, &p.locks,
-            ),
+            (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks),
         )
             .into_par_iter()
             .with_min_len(PARTICLES_PER_TASK)
-            .map(|(v, w, (x, q, f, t, m, inertia, locks))| {
-                for k in 0..3 {
-                    if !locks.translation(k) {
-                        v[k] += (f[k] / m + g[k]) * 0.5 * dt;
-                    }
+            .map(|(x, q, v, w, (force, torque, m, inertia, locks))| {
+                let mut b = VerletBody {
+                    x,
+                    q,
+                    v,
+                    w,
+                    force,
+                    torque,
+                    mass: *m,
+                    inertia,
+                    locks: *locks,
+                };
+                let ok = b.kick::<ROT>(&g, dt);
+                if NEXT && ok {
+                    b.kick_drift::<ROT>(&g, dt);
                 }
-                if ROT && !locks.rotation() {
-                    let l = angular_momentum(q, inertia, w) + t * (0.5 * dt);
-                    *w = omega_from_l(q, inertia, &l);
-                }
-                !(x.iter().all(|c| c.is_finite())
-                    && v.iter().all(|c| c.is_finite())
-                    && w.iter().all(|c| c.is_finite()))
+                !ok
             })
-            .any(|b| b);
-        self.time += dt;
-        self.steps += 1;
-        if bad {
-            return Err(DemError::Numerical(format!(
-                "non-finite particle state at t = {:.6e} s (step {}); reduce dt (Rayleigh time {:.3e} s)",
-                self.time,
-                self.steps,
-                self.rayleigh_time()
-            )));
-        }
-        Ok(())
+            .any(|bad| bad)
     }
 
     /// Detect contacts and compute all forces and torques at the current state, with the kernel
