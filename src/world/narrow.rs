@@ -169,11 +169,7 @@ pub(super) fn pair_geometry(
         radius: radii[s],
     };
     match (&bi, &bj) {
-        (Body::Ball(a), Body::Ball(b)) => ball_sub(
-            key(0, 0),
-            contact_ball_ball(&a.centre, a.radius, &b.centre, b.radius),
-            out,
-        ),
+        (Body::Ball(_), Body::Ball(_)) => unreachable!("sphere pairs are handled above"),
         (Body::Sq(a), Body::Sq(b)) => {
             if !obb_overlap(&sq_obb(a), &sq_obb(b)) {
                 return;

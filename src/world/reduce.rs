@@ -14,7 +14,7 @@ use rayon::prelude::*;
 /// The reduction's index arrays, kept between calls (`StepBuffers`) so that they are refilled,
 /// not allocated, every step. They are counted (`begin`, `count`) while the contact list is laid
 /// out, a run of records at a time while that run is still in cache: the reduction then makes
-/// no pass over the whole list (200 B a record) just to read keys.
+/// no pass over the whole list (144 B a record) just to read keys.
 #[derive(Default)]
 pub(crate) struct Offsets {
     /// Each particle's range of contacts as body A (counts until `reduce_forces` sums them).

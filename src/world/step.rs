@@ -42,8 +42,9 @@ impl World {
     /// `n` velocity-Verlet steps. Between two steps of one call (and no removal rule to apply
     /// in between) the end of the one and the start of the next are one pass over the particle
     /// arrays (`end_pass::<ROT, true>`): the same arithmetic in the same order as two
-    /// passes, so the result does not depend on how a run is split into calls (tested by the
-    /// resume tests), and the arrays are read once instead of twice a step.
+    /// passes, so the result does not depend on how a run is split into calls (tested:
+    /// `one_call_of_n_steps_is_bit_identical_to_n_single_steps`), and the arrays are read once
+    /// instead of twice a step.
     fn steps_with<const ROT: bool>(&mut self, n: u64) -> DemResult<()> {
         let mut started = false;
         for s in 0..n {
