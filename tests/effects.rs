@@ -252,7 +252,7 @@ fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
 }
 
 /// Springs are found again through each parallel task's narrowed stretch of last step's lists
-/// (`key_range`, `HistoryView::within`) in a scene of many tasks, not only one: 600 held sphere
+/// (`block_starts`, `HistoryView::blocks`) in a scene of many tasks, not only one: 600 held sphere
 /// pairs (1800 springs, 1200 wall candidates, so several blocks of the contact pass) on a floor
 /// sliding along x at 2u. Each pair's sphere A moves at u and its sphere B is still, so every
 /// pair spring stretches by u t, A's wall spring by u t and B's by 2u t. A spring not found again

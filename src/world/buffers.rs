@@ -6,19 +6,27 @@
 //! the frees, faults and copies were ~8 % of a sphere bed's step. Kept here instead, the
 //! lists of the step before last are cleared and refilled (their capacity stays).
 
-use super::contacts::{ContactKey, ContactRecord};
+use super::contacts::ContactKey;
 use super::reduce::Offsets;
 use crate::contact::WarmStart;
 use crate::math::Vec3;
 
 #[derive(Default)]
 pub(crate) struct StepBuffers {
-    pub contacts: Vec<ContactRecord>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
     pub warm: Vec<(ContactKey, WarmStart)>,
     /// The force reduction's index arrays (`reduce.rs`).
     pub offsets: Offsets,
+    /// The last contact pass's particle blocks and each block's contact count: the room a
+    /// task reserves when the blocks are the same (between neighbour-list rebuilds).
+    pub blocks: Vec<u32>,
+    pub block_contacts: Vec<usize>,
+    /// Where each block's run starts in the candidate pairs, the wall pairs and the three
+    /// history lists made by the last pass: hints for the next (`block_starts`).
+    pub pairs_at: Vec<usize>,
+    pub walls_at: Vec<usize>,
+    pub history_at: [Vec<usize>; 3],
 }
 
 /// Capacities only: the contents are stale by design.
@@ -26,8 +34,8 @@ impl std::fmt::Debug for StepBuffers {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "StepBuffers {{ contacts: {} reserved }}",
-            self.contacts.capacity()
+            "StepBuffers {{ tangential: {} reserved }}",
+            self.tangential.capacity()
         )
     }
 }

@@ -74,42 +74,57 @@ impl HistoryStore {
 }
 
 impl<'a> HistoryView<'a> {
-    /// Only the entries with keys of the pairs (lo.a, lo.b) ..= (hi.a, hi.b), every sub-contact.
-    pub fn within(&self, lo: (u32, u32), hi: (u32, u32)) -> HistoryView<'a> {
-        HistoryView {
-            tangential: key_range(self.tangential, |e| e.0, lo, hi),
-            rolling: key_range(self.rolling, |e| e.0, lo, hi),
-            warm: key_range(self.warm, |e| e.0, lo, hi),
-        }
+    /// The entries of body-A particles `bounds[t] .. bounds[t + 1]`, for every block t, from
+    /// one sweep over each list (`block_starts`, with the `hints` for the three lists).
+    pub fn blocks(&self, bounds: &[u32], hints: [&[usize]; 3]) -> Vec<HistoryView<'a>> {
+        let t = block_starts(self.tangential, |e| e.0.a, bounds, hints[0]);
+        let r = block_starts(self.rolling, |e| e.0.a, bounds, hints[1]);
+        let w = block_starts(self.warm, |e| e.0.a, bounds, hints[2]);
+        (1..bounds.len())
+            .map(|k| HistoryView {
+                tangential: &self.tangential[t[k - 1]..t[k]],
+                rolling: &self.rolling[r[k - 1]..r[k]],
+                warm: &self.warm[w[k - 1]..w[k]],
+            })
+            .collect()
     }
 }
 
-/// The part of `list` (sorted by `key`) whose keys belong to the pairs (lo.a, lo.b) ..=
-/// (hi.a, hi.b). A parallel task's candidate pairs are a run of the sorted pair list, so each
-/// task searches only its own stretch of last step's contacts and history: a few hundred entries
-/// that stay in cache, instead of the whole list (a binary search over it misses the cache at
-/// every level once the contact list outgrows it, and costs log n).
-pub fn key_range<T>(
+/// For each of the increasing `bounds`, the first index of `list` (sorted by `first`) whose
+/// `first` is not below it: where each parallel task's run of the list starts. `hint[k]`, where
+/// given, is tried first: it is the answer if the entries on either side of it straddle the
+/// bound (the last step's starts, when neither the blocks nor the list changed: two adjacent
+/// entries, one cache line). Otherwise the search gallops forward from the last answer, so the
+/// sweep reads only entries near the run boundaries instead of a binary search over the whole
+/// list per task (log n steps, the outer ones out of cache once the list outgrows it).
+pub fn block_starts<T>(
     list: &[T],
-    key: impl Fn(&T) -> ContactKey,
-    lo: (u32, u32),
-    hi: (u32, u32),
-) -> &[T] {
-    let lo = ContactKey {
-        a: lo.0,
-        b: lo.1,
-        sub_a: 0,
-        sub_b: 0,
-    };
-    let hi = ContactKey {
-        a: hi.0,
-        b: hi.1,
-        sub_a: u32::MAX,
-        sub_b: u32::MAX,
-    };
-    let start = list.partition_point(|e| key(e) < lo);
-    let end = start + list[start..].partition_point(|e| key(e) <= hi);
-    &list[start..end]
+    first: impl Fn(&T) -> u32,
+    bounds: &[u32],
+    hint: &[usize],
+) -> Vec<usize> {
+    let mut out = Vec::with_capacity(bounds.len());
+    let mut lo = 0;
+    for (k, &b) in bounds.iter().enumerate() {
+        if let Some(&h) = hint.get(k) {
+            let after = h == 0 || (h <= list.len() && first(&list[h - 1]) < b);
+            if h >= lo && after && (h == list.len() || (h < list.len() && first(&list[h]) >= b)) {
+                lo = h;
+                out.push(h);
+                continue;
+            }
+        }
+        // Gallop: the answer lies in (lo + step / 2, lo + step].
+        let mut step = 1;
+        while lo + step <= list.len() && first(&list[lo + step - 1]) < b {
+            step *= 2;
+        }
+        let from = lo + step / 2;
+        let to = (lo + step).min(list.len());
+        lo = from + list[from..to].partition_point(|e| first(e) < b);
+        out.push(lo);
+    }
+    out
 }
 
 /// Find the value stored for `key` in a sorted list.
@@ -124,48 +139,41 @@ pub fn find<T: Copy>(list: &[(ContactKey, T)], key: &ContactKey) -> Option<T> {
 mod tests {
     use super::*;
 
-    /// `key_range` keeps exactly the entries whose (a, b) lies in the pair range, against a
-    /// plain filter, for ranges that start and end inside, before and after the list.
+    /// `block_starts` finds, for every bound, the first entry not below it: against a plain
+    /// `partition_point` per bound, on lists with gaps, repeats and bounds past both ends.
     #[test]
-    fn key_range_is_the_filter_of_the_pair_range() {
-        let mut keys = Vec::new();
+    fn block_starts_agree_with_a_search_per_bound() {
         let mut k = 7u64;
-        for _ in 0..400 {
+        let mut next = |m: u64| {
             k = k
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            let r = |s: u32, m: u64| ((k >> s) % m) as u32;
-            let b = if r(40, 4) == 0 {
-                WALL_FLAG | r(20, 3)
-            } else {
-                r(24, 30)
-            };
-            keys.push(ContactKey {
-                a: r(33, 30),
-                b,
-                sub_a: r(10, 3),
-                sub_b: r(5, 2),
-            });
-        }
-        keys.sort();
-        keys.dedup();
-        let pair = |c: &ContactKey| (c.a, c.b);
-        for lo in [(0, 0), (3, 5), (12, WALL_FLAG), (29, 0), (31, 0)] {
-            for hi in [
-                (0, 0),
-                (4, WALL_FLAG | 2),
-                (20, 20),
-                (29, u32::MAX),
-                (40, 0),
-            ] {
-                let got = key_range(&keys, |c| *c, lo, hi);
-                let want: Vec<ContactKey> = keys
+            ((k >> 33) % m) as u32
+        };
+        for len in [0usize, 1, 2, 7, 100, 1000] {
+            let mut list: Vec<u32> = (0..len).map(|_| next(300)).collect();
+            list.sort();
+            let mut bounds: Vec<u32> = (0..20).map(|_| next(320)).collect();
+            bounds.extend([0, 0, 400]);
+            bounds.sort();
+            let want: Vec<usize> = bounds
+                .iter()
+                .map(|b| list.partition_point(|x| x < b))
+                .collect();
+            assert_eq!(block_starts(&list, |x| *x, &bounds, &[]), want, "len {len}");
+            // Right hints, wrong hints (off by one either way, past the end), partial hints.
+            assert_eq!(block_starts(&list, |x| *x, &bounds, &want), want);
+            for d in [-1i64, 1, 5000] {
+                let bad: Vec<usize> = want
                     .iter()
-                    .filter(|c| pair(c) >= lo && pair(c) <= hi)
-                    .copied()
+                    .map(|&h| (h as i64 + d).max(0) as usize)
                     .collect();
-                assert_eq!(got, &want[..], "{lo:?} ..= {hi:?}");
+                assert_eq!(block_starts(&list, |x| *x, &bounds, &bad), want, "d {d}");
             }
+            assert_eq!(
+                block_starts(&list, |x| *x, &bounds, &want[..want.len() / 2]),
+                want
+            );
         }
     }
 }

@@ -139,41 +139,48 @@ impl RollingModel for EpsdRolling {
     }
 }
 
-/// What a chunk of candidate pairs produces: contact records and springs in key order, and
-/// counters. One per chunk, so the per-pair work allocates nothing.
+/// What a chunk of candidate pairs produces: the reduction's tally, springs in key order, the
+/// contact records if they are kept, and counters. One per chunk, so the per-pair work
+/// allocates nothing.
 #[derive(Default)]
 pub(crate) struct Out {
+    /// Whether to keep the contact records (only the force evaluation whose contacts can be
+    /// seen needs them: the last of a `step(n)` call; the forces come from the tally).
+    pub keep: bool,
     pub recs: Vec<ContactRecord>,
+    /// The first contact with a non-finite force or couple.
+    pub bad: Option<ContactKey>,
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
     /// Warm starts of the pairs that needed a midway solve.
     pub warm: Vec<(ContactKey, WarmStart)>,
     /// Separating axes (and budgets) of SQ–SQ pairs found apart (see `narrow_sep.rs`).
     pub separations: super::narrow_sep::SepOut,
+    /// What the task's contacts give their bodies B and the walls (`reduce.rs`).
+    pub tally: super::reduce::Tally,
     pub stats: super::settings::StepStats,
 }
 
 impl Out {
-    /// Room for `contacts` records (and springs where the models keep them), so that a task's
-    /// lists do not grow by reallocation (each a copy of everything so far).
-    pub fn with_capacity(contacts: usize, tangential: bool, rolling: bool) -> Out {
+    /// Room for `contacts` contacts, `walls` of them with walls (records if kept, springs where
+    /// the models keep them), so that a task's lists do not grow by reallocation (each a copy
+    /// of everything so far).
+    pub fn with_capacity(
+        contacts: usize,
+        walls: usize,
+        keep: bool,
+        tangential: bool,
+        rolling: bool,
+    ) -> Out {
         let springs = |on: bool| Vec::with_capacity(if on { contacts } else { 0 });
         Out {
-            recs: Vec::with_capacity(contacts),
+            keep,
+            recs: Vec::with_capacity(if keep { contacts } else { 0 }),
             tangential: springs(tangential),
             rolling: springs(rolling),
+            tally: super::reduce::Tally::with_capacity(contacts, walls),
             ..Default::default()
         }
-    }
-
-    /// The first record with a non-finite force or couple.
-    pub fn first_non_finite(&self) -> Option<ContactKey> {
-        self.recs
-            .iter()
-            .find(|c| {
-                !(c.force.iter().all(|x| x.is_finite()) && c.couple.iter().all(|x| x.is_finite()))
-            })
-            .map(|c| c.key)
     }
 }
 
@@ -277,15 +284,25 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                     out.rolling.push((s.key, rs));
                 }
             }
-            out.recs.push(ContactRecord {
-                key: s.key,
-                geom: s.geom,
-                force: force * scale,
-                couple: couple * scale,
-                iterations: s.iterations,
-                fallback: s.fallback,
-                newton: s.newton,
-            });
+            let (force, couple) = (force * scale, couple * scale);
+            if out.bad.is_none()
+                && !(force.iter().all(|x| x.is_finite()) && couple.iter().all(|x| x.is_finite()))
+            {
+                out.bad = Some(s.key);
+            }
+            out.tally
+                .push(&s.key, &g.point, &ra, &rb, &force, &couple, ROT);
+            if out.keep {
+                out.recs.push(ContactRecord {
+                    key: s.key,
+                    geom: s.geom,
+                    force,
+                    couple,
+                    iterations: s.iterations,
+                    fallback: s.fallback,
+                    newton: s.newton,
+                });
+            }
         }
     }
 }

@@ -5,6 +5,7 @@ mod apparatus;
 mod broadphase;
 mod buffers;
 mod checkpoint;
+mod contact_list;
 mod contacts;
 mod effects;
 mod insertion;
@@ -28,6 +29,7 @@ mod wall_motion;
 #[allow(clippy::module_inception)]
 mod world;
 
+pub use contact_list::ContactList;
 pub use contacts::{find as find_history, ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
 pub use effects::{Effects, Rolling, Tangential};
 pub use mesh::MeshWall;

@@ -10,7 +10,7 @@
 //! insertion number) is the stable identity across removals.
 
 use super::contacts::ContactKey;
-use super::reduce::reduce_forces;
+use super::reduce::{reduce_forces, Tally};
 use super::region::Region;
 use super::World;
 use crate::error::{DemError, DemResult};
@@ -158,15 +158,21 @@ impl World {
         self.separations.clear(); // keyed by index: rebuilt by the next evaluation
         self.separation_budgets.clear();
         if self.forces_valid {
-            let offsets = &mut self.spare.offsets;
-            offsets.begin(self.particles.len());
-            offsets.count(&self.contacts);
-            reduce_forces(
-                &mut self.particles,
-                &mut self.walls,
+            let (p, rot) = (&mut self.particles, self.effects.rotation);
+            let tally = Tally::of_list(
                 &self.contacts,
+                &p.pos,
                 &self.periodic,
-                self.effects.rotation,
+                rot,
+                &mut p.force,
+                &mut p.torque,
+            );
+            reduce_forces(
+                &mut p.force,
+                &mut p.torque,
+                &mut self.walls,
+                std::slice::from_ref(&tally),
+                rot,
                 &mut self.spare.offsets,
             );
             self.stats.contacts = self.contacts.len();

@@ -3,7 +3,8 @@
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
 use super::buffers::{emptied, StepBuffers};
-use super::contacts::{key_range, ContactKey, ContactRecord, HistoryStore};
+use super::contact_list::ContactList;
+use super::contacts::{block_starts, ContactKey, HistoryStore};
 use super::effects::{Rolling, Tangential};
 use super::kernel::{
     CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
@@ -12,11 +13,12 @@ use super::kernel::{
 use super::narrow::particle_pair;
 use super::narrow_sep::SepOut;
 use super::narrow_wall::particle_wall;
-use super::reduce::reduce_forces;
+use super::reduce::{reduce_forces, Tally};
 use super::settings::StepStats;
 use super::World;
 use crate::dynamics::VerletBody;
 use crate::error::{DemError, DemResult};
+use crate::math::Vec3;
 use rayon::prelude::*;
 
 impl World {
@@ -53,7 +55,10 @@ impl World {
             }
             self.wrap_positions();
             self.advance_walls(self.dt);
-            self.evaluate_forces(self.dt)?;
+            // The contact records are output: only the last evaluation of the call is seen
+            // (and a removal rule re-reduces from them between steps).
+            let last = s + 1 == n || !self.removal.rules.is_empty();
+            self.evaluate_forces(self.dt, last)?;
             let fuse = s + 1 < n && self.removal.rules.is_empty();
             let bad = if fuse {
                 self.end_pass::<ROT, true>()
@@ -133,22 +138,23 @@ impl World {
     /// call, or on demand): the contact history (tangential springs, rolling springs) is carried
     /// over, re-projected on the current tangent planes, but not advanced — no time has passed.
     pub fn compute_forces(&mut self) -> DemResult<()> {
-        self.evaluate_forces(0.0)
+        self.evaluate_forces(0.0, true)
     }
 
     /// The force evaluation, with the springs advanced by `spring_dt` (dt after a step's drift,
-    /// 0 for a re-evaluation at an unchanged time).
-    fn evaluate_forces(&mut self, spring_dt: f64) -> DemResult<()> {
+    /// 0 for a re-evaluation at an unchanged time); with `keep` the contact records are kept
+    /// (`World::contacts`), else the list is left empty (the forces do not need it).
+    fn evaluate_forces(&mut self, spring_dt: f64, keep: bool) -> DemResult<()> {
         if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.evaluate_forces(spring_dt));
+            return rayon::scope(|_| self.evaluate_forces(spring_dt, keep));
         }
         self.spring_dt = spring_dt;
         macro_rules! with_rot {
             ($t:ty, $r:expr) => {
                 if self.effects.rotation {
-                    self.compute_forces_with::<$t, _, true>(&$r)
+                    self.compute_forces_with::<$t, _, true>(&$r, keep)
                 } else {
-                    self.compute_forces_with::<$t, _, false>(&$r)
+                    self.compute_forces_with::<$t, _, false>(&$r, keep)
                 }
             };
         }
@@ -171,8 +177,9 @@ impl World {
     fn compute_forces_with<T: TangentialModel, R: RollingModel, const ROT: bool>(
         &mut self,
         rolling: &R,
+        keep: bool,
     ) -> DemResult<()> {
-        let old = std::mem::take(&mut self.contacts);
+        self.contacts = ContactList::default();
         let old_hist = std::mem::take(&mut self.history);
         if self.periodic.any() {
             self.check_period()?;
@@ -195,28 +202,42 @@ impl World {
         self.budgets_valid = !rebuilt
             && !self.drift.is_empty()
             && self.separation_budgets.len() == self.separations.len();
-        let this: &World = self;
         let pairs: &[(u32, u32)] = &nl.pairs;
         let wpairs: &[(u32, u32)] = fresh_walls.as_deref().unwrap_or(nl.cached_wall_pairs());
         // One task per block of particles, each particle's pairs then its walls: the records
         // come out in key order (wall keys sort after the particle keys of the same body A), so
         // the tasks' lists are only laid end to end, not merged.
         let blocks = particle_blocks(pairs, wpairs, self.particles.len());
-        let (chunks, bad): (Vec<Out>, Vec<Option<ContactKey>>) = blocks
-            .par_windows(2)
-            .map(|ab| {
-                let (a0, a1) = (ab[0], ab[1]);
-                let ps = of_particles(pairs, a0, a1);
-                let ws = of_particles(wpairs, a0, a1);
-                let (lo, hi) = ((a0, 0), (a1 - 1, u32::MAX));
-                let n_old = key_range(&old, |c| c.key, lo, hi).len();
-                let hist = old_hist.view().within(lo, hi);
-                // Room for last step's count in this block and some more (not one per candidate:
-                // a packed bed has several candidates per contact).
-                let room = |n: usize| n + n / 8 + 16;
-                let mut out = Out::with_capacity(room(n_old), T::HISTORY, R::HISTORY);
+        // Last step's starts as hints (right while neither the blocks nor the lists changed).
+        let sp = &self.spare;
+        let ps_at = block_starts(pairs, |p| p.0, &blocks, &sp.pairs_at);
+        let ws_at = block_starts(wpairs, |p| p.0, &blocks, &sp.walls_at);
+        let hint = |k: usize| &sp.history_at[k][..];
+        let hists = old_hist.view().blocks(&blocks, [hint(0), hint(1), hint(2)]);
+        let last_counts = (self.spare.blocks == blocks).then(|| &self.spare.block_contacts[..]);
+        // Each task sums its particles' contacts as body A straight into their force and torque
+        // (`Tally::body_a`): the blocks split the arrays into disjoint slices.
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let slices = block_slices(&blocks, &mut force, &mut torque);
+        let this: &World = self;
+        let (chunks, bad): (Vec<Out>, Vec<Option<ContactKey>>) = slices
+            .into_par_iter()
+            .zip(hists)
+            .enumerate()
+            .map(|(t, ((fa, ta), hist))| {
+                let (a0, a1) = (blocks[t], blocks[t + 1]);
+                let ps = &pairs[ps_at[t]..ps_at[t + 1]];
+                let ws = &wpairs[ws_at[t]..ws_at[t + 1]];
+                // Room for last step's count in the same block and some more; after a rebuild,
+                // one contact per candidate (multi-spheres' lists may then grow).
+                let room = match last_counts {
+                    Some(c) => c[t] + c[t] / 8 + 16,
+                    None => ps.len() + ws.len() + 16,
+                };
+                let mut out = Out::with_capacity(room, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
                 if !hist.warm.is_empty() {
-                    out.warm.reserve(room(hist.warm.len()));
+                    out.warm.reserve(hist.warm.len() + 16);
                 }
                 let mut subs = Vec::new();
                 let (mut k, mut l) = (0, 0);
@@ -235,16 +256,24 @@ impl World {
                         );
                         l += 1;
                     }
+                    let i = (a - a0) as usize;
+                    (fa[i], ta[i]) = out.tally.take_a();
                 }
                 debug_assert!(
                     k == ps.len() && l == ws.len(),
                     "candidates not sorted by particle"
                 );
-                // Checked while the task's records are still in cache.
-                let bad = out.first_non_finite();
+                let bad = out.bad;
                 (out, bad)
             })
             .unzip();
+        self.particles.force = force;
+        self.particles.torque = torque;
+        self.spare.block_contacts.clear();
+        (self.spare.block_contacts).extend(chunks.iter().map(|c| c.tally.len()));
+        self.spare.blocks = blocks;
+        self.spare.pairs_at = ps_at;
+        self.spare.walls_at = ws_at;
         let mut stats = StepStats {
             candidate_pairs: pairs.len() + wpairs.len(),
             neighbour_rebuild: rebuilt,
@@ -255,19 +284,18 @@ impl World {
                 "non-finite contact force for {key:?}"
             )));
         }
-        let n = self.particles.len();
-        let (contacts, hist, seps) = concat(chunks, n, &mut self.spare, &mut stats);
-        stats.contacts = contacts.len();
+        let (contacts, hist, seps, tallies) = concat(chunks, &mut self.spare, &mut stats);
+        stats.contacts = tallies.iter().map(Tally::len).sum();
+        let p = &mut self.particles;
         reduce_forces(
-            &mut self.particles,
+            &mut p.force,
+            &mut p.torque,
             &mut self.walls,
-            &contacts,
-            &self.periodic,
+            &tallies,
             ROT,
             &mut self.spare.offsets,
         );
         // This step's inputs are the next step's (emptied) output buffers.
-        self.spare.contacts = old;
         self.spare.tangential = old_hist.tangential;
         self.spare.rolling = old_hist.rolling;
         self.spare.warm = old_hist.warm;
@@ -292,17 +320,16 @@ const CHUNK: usize = 256;
 /// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
-/// The tasks' lists laid end to end in the spare lists, emptied (reserved once: no regrowth
-/// copies); each task's records are counted for the reduction (`Offsets`) right after their
-/// copy, while they are in cache.
+/// The tasks' springs laid end to end in the spare lists, emptied (reserved once: no regrowth
+/// copies); their records kept as the runs of one list; their tallies for the reduction, in
+/// list order.
 fn concat(
     chunks: Vec<Out>,
-    n: usize,
     spare: &mut StepBuffers,
     stats: &mut StepStats,
-) -> (Vec<ContactRecord>, HistoryStore, SepOut) {
+) -> (ContactList, HistoryStore, SepOut, Vec<Tally>) {
     let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
-    let mut recs = emptied(std::mem::take(&mut spare.contacts), total(|c| c.recs.len()));
+    let mut runs = Vec::with_capacity(chunks.len());
     let mut h = HistoryStore {
         tangential: emptied(
             std::mem::take(&mut spare.tangential),
@@ -319,11 +346,17 @@ fn concat(
         axes: Vec::with_capacity(n_sep),
         budgets: Vec::with_capacity(n_sep),
     };
-    spare.offsets.begin(n);
+    let mut tallies = Vec::with_capacity(chunks.len());
+    for v in &mut spare.history_at {
+        v.clear();
+    }
     for c in chunks {
-        let start = recs.len();
-        recs.extend(c.recs);
-        spare.offsets.count(&recs[start..]);
+        let at = [h.tangential.len(), h.rolling.len(), h.warm.len()];
+        for (v, a) in spare.history_at.iter_mut().zip(at) {
+            v.push(a);
+        }
+        runs.push(c.recs);
+        tallies.push(c.tally);
         h.tangential.extend(c.tangential);
         h.rolling.extend(c.rolling);
         h.warm.extend(c.warm);
@@ -337,7 +370,29 @@ fn concat(
         stats.separation_budget_skips += c.stats.separation_budget_skips;
         stats.separation_support_tests += c.stats.separation_support_tests;
     }
-    (recs, h, s)
+    let at = [h.tangential.len(), h.rolling.len(), h.warm.len()];
+    for (v, a) in spare.history_at.iter_mut().zip(at) {
+        v.push(a);
+    }
+    (ContactList::from_runs(runs), h, s, tallies)
+}
+
+/// `force` and `torque` cut at the particle `blocks` boundaries: one disjoint pair of slices
+/// per block, in block order.
+fn block_slices<'a>(
+    blocks: &[u32],
+    mut force: &'a mut [Vec3],
+    mut torque: &'a mut [Vec3],
+) -> Vec<(&'a mut [Vec3], &'a mut [Vec3])> {
+    let mut out = Vec::with_capacity(blocks.len().saturating_sub(1));
+    for ab in blocks.windows(2) {
+        let len = (ab[1] - ab[0]) as usize;
+        let (f, f_rest) = force.split_at_mut(len);
+        let (t, t_rest) = torque.split_at_mut(len);
+        out.push((f, t));
+        (force, torque) = (f_rest, t_rest);
+    }
+    out
 }
 
 /// Boundaries [0, …, n] of the particle blocks of the parallel contact pass: a block starts at
@@ -352,11 +407,4 @@ fn particle_blocks(pairs: &[(u32, u32)], walls: &[(u32, u32)], n: usize) -> Vec<
     b.sort_unstable();
     b.dedup();
     b
-}
-
-/// The candidates of particles a0..a1 in a list sorted by particle.
-fn of_particles(list: &[(u32, u32)], a0: u32, a1: u32) -> &[(u32, u32)] {
-    let start = list.partition_point(|p| p.0 < a0);
-    let end = start + list[start..].partition_point(|p| p.0 < a1);
-    &list[start..end]
 }

@@ -1,4 +1,5 @@
-use super::contacts::{ContactKey, ContactRecord, HistoryStore};
+use super::contact_list::ContactList;
+use super::contacts::{ContactKey, HistoryStore};
 use super::effects::Effects;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
@@ -32,8 +33,9 @@ pub struct World {
     pub materials: MaterialTable,
     pub particles: Particles,
     pub walls: Vec<Wall>,
-    /// Contacts of the last force evaluation, sorted by key.
-    pub contacts: Vec<ContactRecord>,
+    /// Contacts of the last force evaluation of the last `step(n)` call (or `compute_forces`),
+    /// sorted by key; the evaluations inside a call keep none (nothing can see them).
+    pub contacts: ContactList,
     /// Spring histories of the last force evaluation (only for models that have them).
     pub history: HistoryStore,
     /// Separating axes (world frame) of the SQ–SQ pairs the last evaluation proved apart, sorted
@@ -82,7 +84,7 @@ impl World {
             materials: MaterialTable::default(),
             particles: Particles::default(),
             walls: Vec::new(),
-            contacts: Vec::new(),
+            contacts: ContactList::default(),
             history: HistoryStore::default(),
             separations: Vec::new(),
             separation_budgets: Vec::new(),
