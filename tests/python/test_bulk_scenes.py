@@ -143,6 +143,9 @@ def test_jenike_dense_packs_tighter_than_loose(shear):
     assert d.mass == pytest.approx(d.particles * m1, rel=1e-9)
     assert d.displacement[-1] == pytest.approx(JQ.shear_displacement, rel=0.02)
     assert np.all(d.rotation >= 0) and d.rotation.max() > 0
+    # The flanges keep the sample in the split cell: no particle leaves it while shearing.
+    for c in shear.values():
+        assert c.escaped == 0, (c.packing, c.escaped)
 
 
 def test_jenike_mid_section_fields(shear):

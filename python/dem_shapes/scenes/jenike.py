@@ -9,8 +9,8 @@ while the lid keeps σ_v. Packings: ``dense`` (μ_pp = 0 while filling, the stud
 consolidation on) and ``loose`` (μ_pp throughout).
 
 Measured: particles and mass in the sample, porosity from the lid height at D = 0 and at the end
-and its relative change, lid displacement and τ = −F_x(ring) / A against D, Φ_p and the residual
-strength (``analysis.shear``), each particle's cumulative rotation during shear
+and its relative change, lid displacement and τ = −F_x(ring + flange + lid) / A against D, Φ_p
+and the residual strength (``analysis.shear``), each particle's cumulative rotation during shear
 (``analysis.rotation``, integrated sample to sample) and its distribution, and the lid load
 during consolidation (the servo check).
 
@@ -140,13 +140,14 @@ class JenikeCase:
     target_force: float
     displacement: NDArray[np.float64]  # D, m
     lid_displacement: NDArray[np.float64]  # lid z − lid z at D = 0, m (up: dilation)
-    tau: NDArray[np.float64]  # Pa, −(F_x ring + F_x lid) / A: the upper half's resistance
+    tau: NDArray[np.float64]  # Pa, −(F_x ring + ring flange + lid) / A: the upper half's resistance
     lid_load: NDArray[np.float64]  # N, during shear
     peak_friction_angle_deg: float
     tau_max: float
     residual_tau: float
     rotation: NDArray[np.float64]  # |θ_i| at the end, turns
     rotation_heights: NDArray[np.float64]  # z of each particle at D = 0
+    escaped: int  # particles outside the cell (base, ring, below the lid) at the end
     section: dict[str, NDArray[np.float64]]  # mid-section fields at the end (``_fields``)
     wall_seconds: float
     steps: int
@@ -190,8 +191,54 @@ def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[An
     base = w.add_cylinder((0, 0, 0), (0, 0, 1), r_cell, cfg.base_height, mw, closed_bottom=True)
     mould = max(top, cfg.cell_top) - cfg.base_height + 2 * rb
     ring = w.add_cylinder((0, 0, cfg.base_height), (0, 0, 1), r_cell, mould, mw)
+    # The flanges of the split plane: the base's rim carries the part of the ring that overhangs
+    # it, and the ring's rim covers the part of the base it uncovers. Without them the sample
+    # runs out of both crescents as the ring moves (it did: 16 % of a full run fell out).
+    outer = r_cell + cfg.shear_displacement + 4 * rb
+    base_flange = w.add_mesh(*annulus(r_cell, outer, cfg.base_height), mw)
+    ring_flange = w.add_mesh(*annulus(r_cell, outer, cfg.base_height), mw)
     default_dt(w, cfg.dt)
-    return w, {"base": base, "ring": ring, "particle_material": mp, "wall_material": mw}, [shape]
+    ids = {
+        "base": base,
+        "ring": ring,
+        "base_flange": base_flange,
+        "ring_flange": ring_flange,
+        "particle_material": mp,
+        "wall_material": mw,
+    }
+    return w, ids, [shape]
+
+
+def annulus(
+    r_in: float, r_out: float, z: float, k: int = 96
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """A flat ring r_in … r_out at height z about the z axis, as a triangle mesh: the hole's
+    polygon circumscribes the circle r_in (its chords stay outside the cell)."""
+    t = 2 * np.pi * np.arange(k) / k
+    r_hole = r_in / np.cos(np.pi / k)
+
+    def circle(r: float) -> NDArray[np.float64]:
+        return np.stack([r * np.cos(t), r * np.sin(t), np.full(k, z)], axis=1)
+
+    vertices = np.concatenate([circle(r_hole), circle(r_out)])
+    i = np.arange(k)
+    j = (i + 1) % k
+    triangles = np.concatenate([np.stack([i, k + i, k + j], 1), np.stack([i, k + j, j], 1)])
+    return vertices, triangles.astype(np.int64)
+
+
+def escaped_particles(w: World, cfg: JenikeConfig, shift: float, lid: int) -> int:
+    """How many particle centres lie outside the cell: not inside the base (below the split
+    plane, within the base's radius), nor inside the ring (above it, within the ring's radius
+    about its shifted axis, below the lid)."""
+    x = w.positions
+    r = 0.5 * cfg.diameter
+    below = x[:, 2] < cfg.base_height
+    in_base = below & (x[:, 2] > 0) & (np.hypot(x[:, 0], x[:, 1]) < r)
+    in_ring = (
+        ~below & (x[:, 2] < w.wall_positions[lid, 2]) & (np.hypot(x[:, 0] - shift, x[:, 1]) < r)
+    )
+    return int(np.count_nonzero(~(in_base | in_ring)))
 
 
 def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool]) -> JenikeCase:
@@ -263,8 +310,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     # The lid rides with the ring (in a Jenike cell it sits inside the ring and is driven with
     # it through the bracket); its vertical motion is the servo's.
     if "shear" not in runner.done:
-        w.set_wall_motion(ring, velocity=(cfg.ring_speed, 0.0, 0.0))
-        w.set_wall_motion(lid, velocity=(cfg.ring_speed, 0.0, 0.0))
+        for wall in (ring, ids["ring_flange"], lid):
+            w.set_wall_motion(wall, velocity=(cfg.ring_speed, 0.0, 0.0))
     x0 = 0.0
 
     def sample_shear() -> None:
@@ -280,7 +327,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         rec["omega_prev"], rec["t_prev"] = om, np.array(t)
         rec["D"] = np.append(rec["D"], w.wall_positions[ring, 0] - x0)
         rec["lid"] = np.append(rec["lid"], w.wall_positions[lid, 2] - rec["lid_at_D0"])
-        rec["fx"] = np.append(rec["fx"], w.wall_forces[ring, 0] + w.wall_forces[lid, 0])
+        f = w.wall_forces
+        rec["fx"] = np.append(rec["fx"], f[ring, 0] + f[ids["ring_flange"], 0] + f[lid, 0])
         rec["s_load"] = np.append(rec["s_load"], w.wall_forces[lid, 2])
 
     if rec["D"].size == 0:
@@ -325,6 +373,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         residual_tau=st.residual,
         rotation=np.linalg.norm(rec["theta"], axis=1),
         rotation_heights=rec["z_at_D0"],
+        escaped=escaped_particles(w, cfg, float(w.wall_positions[ring, 0]), lid),
         section=section,
         wall_seconds=runner.wall_seconds + build_seconds,
         steps=n_settle + n_cons + n_shear,
@@ -418,6 +467,7 @@ class JenikeResult:
                 "peak_friction_angle_deg": c.peak_friction_angle_deg,
                 "tau_max_pa": c.tau_max,
                 "residual_tau_pa": c.residual_tau,
+                "escaped_particles": c.escaped,
                 "shear_displacement_m": c.displacement,
                 "lid_displacement_m": c.lid_displacement,
                 "tau_pa": c.tau,
@@ -480,6 +530,8 @@ def jenike(
     conf["fill"] = (
         "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top (removed)"
     )
-    conf["tau"] = "-(F_x ring + F_x lid) / area; the lid moves with the ring"
+    conf["tau"] = (
+        "-(F_x ring + ring flange + lid) / area; the lid and the ring flange move with the ring"
+    )
     conf["servo_kp"] = cfg.servo_gain / (cfg.area / cfg.edge**2)
     return JenikeResult({(c.label, c.packing): c for c in res}, conf, time.perf_counter() - t0)
