@@ -216,7 +216,7 @@ impl World {
         let hists = old_hist.view().blocks(&blocks, [hint(0), hint(1), hint(2)]);
         let last_counts = (self.spare.blocks == blocks).then(|| &self.spare.block_contacts[..]);
         // Each task sums its particles' contacts as body A straight into their force and torque
-        // (`Tally::body_a`): the blocks split the arrays into disjoint slices.
+        // (`Tally::push`, `take_a`): the blocks split the arrays into disjoint slices.
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let slices = block_slices(&blocks, &mut force, &mut torque);
