@@ -2,8 +2,8 @@
 //!
 //! Contacts are sorted by key (a-major), so each particle's contacts as body A form one run of
 //! the list, all inside one parallel task of the contact pass: that task sums them into the
-//! particle's force and torque while the run is still in cache ([`Tally::body_a`]), and keeps
-//! for each contact only what body B or the wall receives (48 B, not the 144-B record). The
+//! particle's force and torque as the kernel makes them ([`Tally::push`], [`Tally::take_a`]), and
+//! keeps for each contact only what body B or the wall receives (52 B, not the 144-B record). The
 //! reduction then sorts those contributions by body B (a stable counting sort, so each B gets
 //! them in list order) and adds them in parallel. Every particle sums the same terms in the
 //! same order as one serial pass over the list would (A's terms, then B's): the result does not
