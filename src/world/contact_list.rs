@@ -49,11 +49,6 @@ impl ContactList {
         &self.runs
     }
 
-    /// The records as one array.
-    pub fn to_vec(&self) -> Vec<ContactRecord> {
-        self.iter().copied().collect()
-    }
-
     /// Keep the records for which `f` is true (it may change them, keeping the key order).
     pub fn retain_mut(&mut self, mut f: impl FnMut(&mut ContactRecord) -> bool) {
         for r in &mut self.runs {

@@ -107,8 +107,11 @@ pub fn block_starts<T>(
     let mut lo = 0;
     for (k, &b) in bounds.iter().enumerate() {
         if let Some(&h) = hint.get(k) {
-            let after = h == 0 || (h <= list.len() && first(&list[h - 1]) < b);
-            if h >= lo && after && (h == list.len() || (h < list.len() && first(&list[h]) >= b)) {
+            let fits = h >= lo
+                && h <= list.len()
+                && (h == 0 || first(&list[h - 1]) < b)
+                && (h == list.len() || first(&list[h]) >= b);
+            if fits {
                 lo = h;
                 out.push(h);
                 continue;

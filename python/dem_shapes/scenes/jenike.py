@@ -195,8 +195,9 @@ def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[An
     # it, and the ring's rim covers the part of the base it uncovers. Without them the sample
     # runs out of both crescents as the ring moves (it did: 16 % of a full run fell out).
     outer = r_cell + cfg.shear_displacement + 4 * rb
-    base_flange = w.add_mesh(*annulus(r_cell, outer, cfg.base_height), mw)
-    ring_flange = w.add_mesh(*annulus(r_cell, outer, cfg.base_height), mw)
+    flange = annulus(r_cell, outer, cfg.base_height)
+    base_flange = w.add_mesh(*flange, mw)
+    ring_flange = w.add_mesh(*flange, mw)
     default_dt(w, cfg.dt)
     ids = {
         "base": base,
