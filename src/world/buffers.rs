@@ -7,7 +7,6 @@
 //! lists of the step before last are cleared and refilled (their capacity stays).
 
 use super::contacts::ContactKey;
-use super::reduce::Offsets;
 use crate::contact::WarmStart;
 use crate::math::Vec3;
 
@@ -16,8 +15,8 @@ pub(crate) struct StepBuffers {
     pub tangential: Vec<(ContactKey, Vec3)>,
     pub rolling: Vec<(ContactKey, Vec3)>,
     pub warm: Vec<(ContactKey, WarmStart)>,
-    /// The force reduction's index arrays (`reduce.rs`).
-    pub offsets: Offsets,
+    /// The contact pass's task outputs (one per block), emptied and refilled by the next pass.
+    pub outs: Vec<super::kernel::Out>,
     /// The last contact pass's particle blocks and each block's contact count: the room a
     /// task reserves when the blocks are the same (between neighbour-list rebuilds).
     pub blocks: Vec<u32>,

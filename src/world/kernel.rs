@@ -140,8 +140,9 @@ impl RollingModel for EpsdRolling {
 }
 
 /// What a chunk of candidate pairs produces: the reduction's tally, springs in key order, the
-/// contact records if they are kept, and counters. One per chunk, so the per-pair work
-/// allocates nothing.
+/// contact records if they are kept, and counters. One per chunk, kept between
+/// evaluations (`StepBuffers::outs`) and refilled: the per-pair work allocates nothing, and the
+/// tally keeps its room from step to step (the lists `concat` moves out are allocated anew).
 #[derive(Default)]
 pub(crate) struct Out {
     /// Whether to keep the contact records (only the force evaluation whose contacts can be
@@ -161,26 +162,58 @@ pub(crate) struct Out {
     pub stats: super::settings::StepStats,
 }
 
+/// `v`'s spare room cut back once it is more than twice what was used (after a neighbour-list
+/// rebuild a task reserves one contact per candidate): the kept outputs then hold about one
+/// step's contacts, not the candidates'. A reallocation only then, not every step.
+pub(crate) fn trim<T>(v: &mut Vec<T>) {
+    let l = v.len();
+    if v.capacity() > 2 * l + 64 {
+        v.shrink_to(l + l / 4 + 16);
+    }
+}
+
+impl AsRef<super::reduce::Tally> for Out {
+    fn as_ref(&self) -> &super::reduce::Tally {
+        &self.tally
+    }
+}
+
 impl Out {
-    /// Room for `contacts` contacts, `walls` of them with walls (records if kept, springs where
-    /// the models keep them), so that a task's lists do not grow by reallocation (each a copy
-    /// of everything so far).
-    pub fn with_capacity(
+    /// Emptied, with room for `contacts` contacts, `walls` of them with walls (records if kept,
+    /// springs where the models keep them), so that a task's lists do not grow by reallocation
+    /// (each a copy of everything so far).
+    pub fn reset(
+        &mut self,
         contacts: usize,
         walls: usize,
         keep: bool,
         tangential: bool,
         rolling: bool,
-    ) -> Out {
-        let springs = |on: bool| Vec::with_capacity(if on { contacts } else { 0 });
-        Out {
-            keep,
-            recs: Vec::with_capacity(if keep { contacts } else { 0 }),
-            tangential: springs(tangential),
-            rolling: springs(rolling),
-            tally: super::reduce::Tally::with_capacity(contacts, walls),
-            ..Default::default()
+    ) {
+        let springs = |v: &mut Vec<(ContactKey, Vec3)>, on: bool| {
+            v.clear();
+            if on {
+                v.reserve(contacts);
+            }
+        };
+        self.keep = keep;
+        self.recs.clear();
+        if keep {
+            self.recs.reserve(contacts);
         }
+        self.bad = None;
+        springs(&mut self.tangential, tangential);
+        springs(&mut self.rolling, rolling);
+        self.warm.clear();
+        self.separations.axes.clear();
+        self.separations.budgets.clear();
+        self.tally.reset(contacts, walls);
+        self.stats = Default::default();
+    }
+
+    /// The tally's spare room cut back where it is far above what this pass used (`trim`).
+    pub fn trim(&mut self) {
+        self.tally.trim();
     }
 }
 

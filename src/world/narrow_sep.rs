@@ -37,10 +37,6 @@ impl SepOut {
         self.axes.push((k, u));
         self.budgets.push(budget);
     }
-    pub fn extend(&mut self, o: SepOut) {
-        self.axes.extend(o.axes);
-        self.budgets.extend(o.budgets);
-    }
 }
 
 /// The gap h along the world unit vector `u` (from A towards B) between the support planes of

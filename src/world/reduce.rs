@@ -4,8 +4,8 @@
 //! the list, all inside one parallel task of the contact pass: that task sums them into the
 //! particle's force and torque as the kernel makes them ([`Tally::push`], [`Tally::take_a`]), and
 //! keeps for each contact only what body B or the wall receives (52 B, not the 144-B record). The
-//! reduction then sorts those contributions by body B (a stable counting sort, so each B gets
-//! them in list order) and adds them in parallel. Every particle sums the same terms in the
+//! reduction then adds those contributions to their bodies B in list order (in parallel by
+//! ranges of B). Every particle sums the same terms in the
 //! same order as one serial pass over the list would (A's terms, then B's): the result does not
 //! depend on the thread count or on how the list was split into tasks.
 
@@ -34,12 +34,27 @@ pub(crate) struct Tally {
 impl Tally {
     /// Room for `n` particle–particle contacts and `walls` wall contacts.
     pub(crate) fn with_capacity(n: usize, walls: usize) -> Tally {
-        Tally {
-            b_of: Vec::with_capacity(n),
-            b_val: Vec::with_capacity(n),
-            walls: Vec::with_capacity(walls),
-            ..Default::default()
-        }
+        let mut t = Tally::default();
+        t.reset(n, walls);
+        t
+    }
+
+    /// Emptied, with room for `n` particle–particle contacts and `walls` wall contacts.
+    pub(crate) fn reset(&mut self, n: usize, walls: usize) {
+        self.acc = Default::default();
+        self.b_of.clear();
+        self.b_of.reserve(n);
+        self.b_val.clear();
+        self.b_val.reserve(n);
+        self.walls.clear();
+        self.walls.reserve(walls);
+    }
+
+    /// Spare room cut back where it is far above what was used (`kernel::trim`).
+    pub(crate) fn trim(&mut self) {
+        super::kernel::trim(&mut self.b_of);
+        super::kernel::trim(&mut self.b_val);
+        super::kernel::trim(&mut self.walls);
     }
 
     /// Contacts tallied (particle–particle and wall).
@@ -129,76 +144,74 @@ impl Tally {
     }
 }
 
-/// The reduction's arrays, kept between calls (`StepBuffers`) so that they are refilled, not
-/// allocated, every step.
-#[derive(Default)]
-pub(crate) struct Offsets {
-    /// Each particle's range in `b_sorted`.
-    b_start: Vec<u32>,
-    /// The counting sort's fill cursor per particle.
-    fill: Vec<u32>,
-    /// The body-B contributions grouped by body B, in list order within a group.
-    b_sorted: Vec<(Vec3, Vec3)>,
-}
-
 /// Add the body-B contributions of `tallies` (in list order) to `force` and `torque`, which
 /// hold the body-A sums, and set the walls' force and torque.
-pub(crate) fn reduce_forces(
+///
+/// The contributions are added where they point, in list order: each body B gets them in the
+/// order of one serial pass over the list. With several threads, each task takes a range of
+/// bodies B and walks all tallies for the entries that fall in it, so the order per body is the
+/// same and the result does not depend on the thread count. (A counting sort by body B, as
+/// before, made two random-access passes and a copy of every entry: at 9e4 particles it was
+/// 6 % of a sphere bed's step.)
+pub(crate) fn reduce_forces<T: AsRef<Tally> + Sync>(
     force: &mut [Vec3],
     torque: &mut [Vec3],
     walls: &mut [Wall],
-    tallies: &[Tally],
+    tallies: &[T],
     rot: bool,
-    offsets: &mut Offsets,
 ) {
     let n = force.len();
-    let Offsets {
-        b_start,
-        fill,
-        b_sorted,
-    } = offsets;
-    b_start.clear();
-    b_start.resize(n + 1, 0);
-    for t in tallies {
-        for &b in &t.b_of {
-            b_start[b as usize + 1] += 1;
-        }
+    let threads = rayon::current_num_threads();
+    let entries: usize = tallies.iter().map(|t| t.as_ref().b_of.len()).sum();
+    if threads == 1 || entries < 4 * super::step::PARTICLES_PER_TASK {
+        scatter(force, torque, 0, tallies, rot);
+    } else {
+        let width = n.div_ceil(threads).max(1);
+        force
+            .par_chunks_mut(width)
+            .zip(torque.par_chunks_mut(width))
+            .enumerate()
+            .for_each(|(k, (f, t))| scatter(f, t, k * width, tallies, rot));
     }
-    for k in 0..n {
-        b_start[k + 1] += b_start[k];
-    }
-    fill.clear();
-    fill.extend_from_slice(&b_start[..n]);
-    b_sorted.resize(b_start[n] as usize, (Vec3::zeros(), Vec3::zeros()));
-    for t in tallies {
-        for (&b, v) in t.b_of.iter().zip(&t.b_val) {
-            let f = &mut fill[b as usize];
-            b_sorted[*f as usize] = *v;
-            *f += 1;
-        }
-    }
-    let (b_start, b_sorted) = (&*b_start, &*b_sorted);
-    (force, torque)
-        .into_par_iter()
-        .with_min_len(super::step::PARTICLES_PER_TASK)
-        .enumerate()
-        .for_each(|(k, (f, t))| {
-            for (fb, tb) in &b_sorted[b_start[k] as usize..b_start[k + 1] as usize] {
-                *f += fb;
-                if rot {
-                    *t += tb;
-                }
-            }
-        });
     for w in walls.iter_mut() {
         w.force = Vec3::zeros();
         w.torque = Vec3::zeros();
     }
     for t in tallies {
-        for (wi, f, point, couple) in &t.walls {
+        for (wi, f, point, couple) in &t.as_ref().walls {
             let w = &mut walls[*wi as usize];
             w.force += f;
             w.torque += (point - w.torque_point_world()).cross(f) - couple;
         }
+    }
+}
+
+/// The entries of `tallies` for the bodies `first .. first + force.len()`, in list order, added
+/// to those bodies' `force` and `torque`.
+fn scatter<T: AsRef<Tally>>(
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+    first: usize,
+    tallies: &[T],
+    rot: bool,
+) {
+    let len = force.len();
+    for t in tallies {
+        let t = t.as_ref();
+        for (&b, (fb, tb)) in t.b_of.iter().zip(&t.b_val) {
+            let k = (b as usize).wrapping_sub(first);
+            if k < len {
+                force[k] += fb;
+                if rot {
+                    torque[k] += tb;
+                }
+            }
+        }
+    }
+}
+
+impl AsRef<Tally> for Tally {
+    fn as_ref(&self) -> &Tally {
+        self
     }
 }

@@ -173,7 +173,6 @@ impl World {
                 &mut self.walls,
                 std::slice::from_ref(&tally),
                 rot,
-                &mut self.spare.offsets,
             );
             self.stats.contacts = self.contacts.len();
         }

@@ -13,7 +13,7 @@ use super::kernel::{
 use super::narrow::particle_pair;
 use super::narrow_sep::SepOut;
 use super::narrow_wall::particle_wall;
-use super::reduce::{reduce_forces, Tally};
+use super::reduce::reduce_forces;
 use super::settings::StepStats;
 use super::World;
 use crate::dynamics::VerletBody;
@@ -220,12 +220,17 @@ impl World {
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let slices = block_slices(&blocks, &mut force, &mut torque);
+        // The tasks' outputs of the last evaluation, emptied and refilled: their tallies'
+        // room is kept (no allocation per task for the reduction's lists).
+        let mut chunks = std::mem::take(&mut self.spare.outs);
+        chunks.resize_with(slices.len(), Out::default);
         let this: &World = self;
-        let (chunks, bad): (Vec<Out>, Vec<Option<ContactKey>>) = slices
+        let bad: Vec<Option<ContactKey>> = slices
             .into_par_iter()
             .zip(hists)
+            .zip(chunks.par_iter_mut())
             .enumerate()
-            .map(|(t, ((fa, ta), hist))| {
+            .map(|(t, (((fa, ta), hist), out))| {
                 let (a0, a1) = (blocks[t], blocks[t + 1]);
                 let ps = &pairs[ps_at[t]..ps_at[t + 1]];
                 let ws = &wpairs[ws_at[t]..ws_at[t + 1]];
@@ -235,7 +240,7 @@ impl World {
                     Some(c) => c[t] + c[t] / 8 + 16,
                     None => ps.len() + ws.len() + 16,
                 };
-                let mut out = Out::with_capacity(room, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
+                out.reset(room, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
                 if !hist.warm.is_empty() {
                     out.warm.reserve(hist.warm.len() + 16);
                 }
@@ -245,14 +250,14 @@ impl World {
                     while k < ps.len() && ps[k].0 == a {
                         let j = ps[k].1 as usize;
                         particle_pair::<T, R, ROT>(
-                            this, &hist, rolling, a as usize, j, &mut subs, &mut out,
+                            this, &hist, rolling, a as usize, j, &mut subs, out,
                         );
                         k += 1;
                     }
                     while l < ws.len() && ws[l].0 == a {
                         let wi = ws[l].1 as usize;
                         particle_wall::<T, R, ROT>(
-                            this, &hist, rolling, a as usize, wi, &mut subs, &mut out,
+                            this, &hist, rolling, a as usize, wi, &mut subs, out,
                         );
                         l += 1;
                     }
@@ -263,10 +268,10 @@ impl World {
                     k == ps.len() && l == ws.len(),
                     "candidates not sorted by particle"
                 );
-                let bad = out.bad;
-                (out, bad)
+                out.trim();
+                out.bad
             })
-            .unzip();
+            .collect();
         self.particles.force = force;
         self.particles.torque = torque;
         self.spare.block_contacts.clear();
@@ -280,21 +285,16 @@ impl World {
             ..Default::default()
         };
         if let Some(key) = bad.into_iter().flatten().next() {
+            self.spare.outs = chunks;
             return Err(DemError::Numerical(format!(
                 "non-finite contact force for {key:?}"
             )));
         }
-        let (contacts, hist, seps, tallies) = concat(chunks, &mut self.spare, &mut stats);
-        stats.contacts = tallies.iter().map(Tally::len).sum();
+        let (contacts, hist, seps) = concat(&mut chunks, &mut self.spare, &mut stats);
+        stats.contacts = chunks.iter().map(|c| c.tally.len()).sum();
         let p = &mut self.particles;
-        reduce_forces(
-            &mut p.force,
-            &mut p.torque,
-            &mut self.walls,
-            &tallies,
-            ROT,
-            &mut self.spare.offsets,
-        );
+        reduce_forces(&mut p.force, &mut p.torque, &mut self.walls, &chunks, ROT);
+        self.spare.outs = chunks;
         // This step's inputs are the next step's (emptied) output buffers.
         self.spare.tangential = old_hist.tangential;
         self.spare.rolling = old_hist.rolling;
@@ -321,13 +321,14 @@ const CHUNK: usize = 256;
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
 /// The tasks' springs laid end to end in the spare lists, emptied (reserved once: no regrowth
-/// copies); their records kept as the runs of one list; their tallies for the reduction, in
-/// list order.
+/// copies); their records kept as the runs of one list. Lists are moved out of the tasks'
+/// outputs (kept there, their room would hold a second copy of the history); only the tallies
+/// stay, for the reduction and for the next pass to refill.
 fn concat(
-    chunks: Vec<Out>,
+    chunks: &mut [Out],
     spare: &mut StepBuffers,
     stats: &mut StepStats,
-) -> (ContactList, HistoryStore, SepOut, Vec<Tally>) {
+) -> (ContactList, HistoryStore, SepOut) {
     let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
     let mut runs = Vec::with_capacity(chunks.len());
     let mut h = HistoryStore {
@@ -346,21 +347,22 @@ fn concat(
         axes: Vec::with_capacity(n_sep),
         budgets: Vec::with_capacity(n_sep),
     };
-    let mut tallies = Vec::with_capacity(chunks.len());
     for v in &mut spare.history_at {
         v.clear();
     }
-    for c in chunks {
+    for c in chunks.iter_mut() {
         let at = [h.tangential.len(), h.rolling.len(), h.warm.len()];
         for (v, a) in spare.history_at.iter_mut().zip(at) {
             v.push(a);
         }
-        runs.push(c.recs);
-        tallies.push(c.tally);
-        h.tangential.extend(c.tangential);
-        h.rolling.extend(c.rolling);
-        h.warm.extend(c.warm);
-        s.extend(c.separations);
+        if c.keep {
+            runs.push(std::mem::take(&mut c.recs));
+        }
+        h.tangential.extend(std::mem::take(&mut c.tangential));
+        h.rolling.extend(std::mem::take(&mut c.rolling));
+        h.warm.extend(std::mem::take(&mut c.warm));
+        s.axes.extend(std::mem::take(&mut c.separations.axes));
+        s.budgets.extend(std::mem::take(&mut c.separations.budgets));
         stats.newton_solves += c.stats.newton_solves;
         stats.newton_iterations += c.stats.newton_iterations;
         stats.newton_max_iterations = stats
@@ -374,7 +376,7 @@ fn concat(
     for (v, a) in spare.history_at.iter_mut().zip(at) {
         v.push(a);
     }
-    (ContactList::from_runs(runs), h, s, tallies)
+    (ContactList::from_runs(runs), h, s)
 }
 
 /// `force` and `torque` cut at the particle `blocks` boundaries: one disjoint pair of slices
