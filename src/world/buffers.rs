@@ -1,10 +1,12 @@
 //! Buffers a force evaluation fills and the next one reuses.
 //!
-//! Each evaluation builds new contact and spring lists from the last ones. Allocating them
-//! afresh every step hands the old ones back to the allocator and takes new memory that the
-//! first write then faults in page by page; with 2e5 particles that is tens of MB a step, and
-//! the frees, faults and copies were ~8 % of a sphere bed's step. Kept here instead, the
-//! lists of the step before last are cleared and refilled (their capacity stays).
+//! Each evaluation builds new spring lists from the last ones, and each of its tasks fills an
+//! output (`kernel::Out`). Allocating them afresh every step hands the old ones back to the
+//! allocator and takes new memory that the first write then faults in page by page; with 2e5
+//! particles that is tens of MB a step, and the frees, faults and copies were ~8 % of a sphere
+//! bed's step. Kept here instead, the spring lists of the step before last are cleared and
+//! refilled (their capacity stays), and so are the tasks' outputs (their tallies keep their room).
+//! The contact records are not kept here: they are made only where they are seen (`step.rs`).
 
 use super::contacts::ContactKey;
 use crate::contact::WarmStart;

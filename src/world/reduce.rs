@@ -215,3 +215,80 @@ impl AsRef<Tally> for Tally {
         self
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `tallies` tallies of `per` body-B entries each, bodies in 0..n, values of magnitudes from
+    /// 1e-6 to 1e6 (so that a change in the order of the sums shows in the bits).
+    fn tallies(n: u32, count: usize, per: usize) -> Vec<Tally> {
+        let mut k = 11u64;
+        let mut next = move || {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            k >> 11
+        };
+        let val = move |r: u64| {
+            let u = (r % 2_000_001) as f64 / 1e6 - 1.0;
+            u * 10f64.powi((r % 13) as i32 - 6)
+        };
+        (0..count)
+            .map(|_| {
+                let mut t = Tally::with_capacity(per, 0);
+                for _ in 0..per {
+                    t.b_of.push((next() % n as u64) as u32);
+                    let v: Vec<f64> = (0..6).map(|_| val(next())).collect();
+                    t.b_val
+                        .push((Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])));
+                }
+                t
+            })
+            .collect()
+    }
+
+    /// The in-place reduction adds every body's terms in list order (against a plain serial
+    /// loop over the tallies), bit for bit, whatever the thread count: the parallel path (by
+    /// ranges of B) is taken here, with more entries than its threshold.
+    #[test]
+    fn body_b_terms_are_added_in_list_order_for_any_thread_count() {
+        let n = 3000;
+        let ts = tallies(n as u32, 9, 1000);
+        assert!(
+            ts.iter().map(|t| t.b_of.len()).sum::<usize>()
+                > 4 * super::super::step::PARTICLES_PER_TASK
+        );
+        let start: Vec<Vec3> = (0..n)
+            .map(|k| Vec3::new(k as f64 * 1e-3, 1.0, -0.5))
+            .collect();
+        let (mut f_ref, mut t_ref) = (start.clone(), start.clone());
+        for t in &ts {
+            for (&b, (fb, tb)) in t.b_of.iter().zip(&t.b_val) {
+                f_ref[b as usize] += fb;
+                t_ref[b as usize] += tb;
+            }
+        }
+        // The check can fail: the same terms in the opposite order give other bits.
+        let mut f_rev = start.clone();
+        for t in ts.iter().rev() {
+            for (&b, (fb, _)) in t.b_of.iter().zip(&t.b_val).rev() {
+                f_rev[b as usize] += fb;
+            }
+        }
+        assert_ne!(f_rev, f_ref, "the order of the sums must show in the bits");
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for rot in [true, false] {
+                let (mut f, mut t) = (start.clone(), start.clone());
+                pool.install(|| reduce_forces(&mut f, &mut t, &mut [], &ts, rot));
+                assert_eq!(f, f_ref, "{threads} threads");
+                let want = if rot { &t_ref } else { &start };
+                assert_eq!(&t, want, "{threads} threads, rot {rot}");
+            }
+        }
+    }
+}
