@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -170,6 +171,13 @@ def test_jenike_result_writes_json(shear, tmp_path):
     doc = json.loads(j.read_text())
     assert set(doc["results"]["sphere"]) == {"dense", "loose"} and p.exists()
     assert (tmp_path / "jenike_fields.png").exists() and (tmp_path / "jenike_fields.npz").exists()
+    # The porosity panel shows every bar's top, for a dense SQ-like packing (~0.28) too.
+    tight = dataclasses.replace(shear["dense"], porosity_initial=0.2856, porosity_final=0.2726)
+    for cases in ({("sphere", k): c for k, c in shear.items()}, {("SQ(N4)", "dense"): tight}):
+        fig = JenikeResult(cases, {"quick": True}, 1.0).plot()
+        lo, hi = fig.axes[0].get_ylim()
+        tops = [v for c in cases.values() for v in (c.porosity_initial, c.porosity_final)]
+        assert lo < min(tops) and max(tops) < hi, (lo, hi, tops)
 
 
 @pytest.fixture(scope="module")

@@ -428,7 +428,12 @@ class JenikeResult:
             a_rot.plot(v, np.arange(1, v.size + 1) / v.size, ls, label=f"{lb} {pk}")
             a_cons.plot(c.consolidation_time, c.consolidation_load / c.target_force, ls)
         a_phi.set_xticks(range(len(labels)), labels, fontsize=8)
-        a_phi.set_ylim(bottom=0.3)
+        # The bars' tops (porosity at D = 0 and at the end) with some room on either side: a
+        # fixed floor (0.3 before) hid a dense packing below it and inverted the axis.
+        phis = [v for c in self.cases.values() for v in (c.porosity_initial, c.porosity_final)]
+        lo, hi = min(phis), max(phis)
+        pad = max(0.02, 0.25 * (hi - lo))
+        a_phi.set_ylim(max(0.0, lo - pad), hi + pad)
         a_phi.set_title("porosity at D = 0 (bars) and its change to the end")
         a_phip.set_xticks(range(len(labels)), labels, fontsize=8)
         a_phip.set_title("peak friction angle Φ_p (°)")
