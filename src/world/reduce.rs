@@ -5,9 +5,9 @@
 //! particle's force and torque as the kernel makes them ([`Tally::push`], [`Tally::take_a`]), and
 //! keeps for each contact only what body B or the wall receives (52 B, not the 144-B record). The
 //! reduction then adds those contributions to their bodies B in list order (in parallel by
-//! ranges of B). Every particle sums the same terms in the
-//! same order as one serial pass over the list would (A's terms, then B's): the result does not
-//! depend on the thread count or on how the list was split into tasks.
+//! ranges of B). Every particle sums the same terms in the same order as one serial pass over
+//! the list would (A's terms, then B's): the result does not depend on the thread count or on
+//! how the list was split into tasks.
 
 use super::contact_list::ContactList;
 use super::contacts::ContactKey;
