@@ -65,7 +65,7 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     let mut w = scene();
     w.step(1500).unwrap();
     assert!(w.contacts.len() > 8, "{} contacts", w.contacts.len());
-    assert!(!w.history.tangential.is_empty(), "springs must be loaded");
+    assert!(!w.history.tangential().is_empty(), "springs must be loaded");
     let dir = std::env::temp_dir().join(format!("dem_ckpt_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bed.ckpt");

@@ -152,7 +152,7 @@ fn bed(effects: Effects, mu: f64, mu_r: f64) -> (Vec<Vec3>, Vec<Vec3>, usize) {
     (
         w.particles.pos.clone(),
         w.particles.omega.clone(),
-        w.history.tangential.len(),
+        w.history.tangential().len(),
     )
 }
 
@@ -225,7 +225,7 @@ fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
         let motion = dem_shapes::world::WallMotion::constant(Vec3::new(v, 0.0, 0.0), Vec3::zeros());
         w.set_wall_motion(0, motion, Vec3::zeros()).unwrap();
         w.step(1).unwrap(); // the spring starts from this evaluation (v_t = 0 before)
-        let h0 = w.history.tangential[0].1.x;
+        let h0 = w.history.tangential().to_vec()[0].1.x;
         let spec = PairSpec::new(0.5, 0.9).unwrap();
         for _ in 0..steps {
             if interrupted {
@@ -236,7 +236,7 @@ fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
         if !interrupted {
             w.step(steps).unwrap();
         }
-        (w.history.tangential[0].1.x - h0, w)
+        (w.history.tangential().to_vec()[0].1.x - h0, w)
     };
     let expected = v * steps as f64 * 2e-6;
     for interrupted in [false, true] {
@@ -289,13 +289,13 @@ fn springs_are_carried_over_in_every_parallel_task() {
         dem_shapes::world::WallMotion::constant(Vec3::new(2.0 * u, 0.0, 0.0), Vec3::zeros());
     w.set_wall_motion(0, slide, Vec3::zeros()).unwrap();
     w.step(1).unwrap(); // the springs start from this evaluation
-    let start = w.history.tangential.clone();
+    let start = w.history.tangential().to_vec();
     w.step(steps).unwrap();
-    let end = &w.history.tangential;
+    let end = w.history.tangential().to_vec();
     assert_eq!(start.len(), 1800, "every contact has a spring");
     assert_eq!(end.len(), 1800);
     let t = steps as f64 * dt;
-    for ((k0, h0), (k1, h1)) in start.iter().zip(end) {
+    for ((k0, h0), (k1, h1)) in start.iter().zip(&end) {
         assert_eq!(k0, k1);
         let rate = match (k1.is_wall(), k1.a % 2) {
             (false, _) | (true, 0) => u,

@@ -72,7 +72,7 @@ fn assert_key_order(w: &dem_shapes::world::World) {
         "contacts out of key order at step {}",
         w.steps
     );
-    let springs: Vec<_> = w.history.tangential.iter().map(|h| h.0).collect();
+    let springs: Vec<_> = w.history.tangential().iter().map(|h| h.0).collect();
     assert_eq!(springs, keys, "one spring per contact, in key order");
 }
 

@@ -136,7 +136,7 @@ fn stack_sliding_through_the_boundary_keeps_momentum_contact_and_history() {
     };
     let spring = |w: &World| -> Option<Vec3> {
         w.history
-            .tangential
+            .tangential()
             .iter()
             .find(|(k, _)| !k.is_wall())
             .map(|h| h.1)

@@ -70,7 +70,7 @@ fn removing_a_separate_pile_leaves_the_other_bit_identical() {
     let by_id = |w: &World| -> Vec<((u64, u64, u32, u32), Vec3)> {
         let mut v: Vec<_> = w
             .history
-            .tangential
+            .tangential()
             .iter()
             .filter(|(k, _)| !k.is_wall() && w.particles.pos[k.a as usize].x < 20e-3)
             .map(|(k, s)| {

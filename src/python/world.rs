@@ -202,8 +202,8 @@ impl PyWorld {
     /// Number of stored tangential and rolling springs (zero for models without history).
     fn history_sizes(&self) -> (usize, usize) {
         (
-            self.w.history.tangential.len(),
-            self.w.history.rolling.len(),
+            self.w.history.tangential().len(),
+            self.w.history.rolling().len(),
         )
     }
 
@@ -498,11 +498,10 @@ impl PyWorld {
         let it: Vec<u32> = c.iter().map(|r| r.iterations).collect();
         let fb: Vec<bool> = c.iter().map(|r| r.fallback).collect();
         let has_hist = self.w.effects.tangential_history();
+        let springs = self.w.history.tangential().to_vec();
         let hist: Vec<_> = c
             .iter()
-            .map(|r| {
-                crate::world::find_history(&self.w.history.tangential, &r.key).unwrap_or_default()
-            })
+            .map(|r| crate::world::find_history(&springs, &r.key).unwrap_or_default())
             .collect();
         d.set_item("i", i.to_pyarray(py))?;
         d.set_item("j", j.to_pyarray(py))?;

@@ -1,43 +1,33 @@
 //! Buffers a force evaluation fills and the next one reuses.
 //!
-//! Each evaluation builds new spring lists from the last ones, and each of its tasks fills an
-//! output (`kernel::Out`). Allocating them afresh every step hands the old ones back to the
+//! Each evaluation's tasks fill an output (`kernel::Out`): the tally for the reduction and the
+//! history run of their block. Allocating them afresh every step hands the old ones back to the
 //! allocator and takes new memory that the first write then faults in page by page; with 2e5
-//! particles that is tens of MB a step, and the frees, faults and copies were ~8 % of a sphere
-//! bed's step. Kept here instead, the spring lists of the step before last are cleared and
-//! refilled (their capacity stays), and so are the tasks' outputs (their tallies keep their room).
-//! The contact records are not kept here: they are made only where they are seen (`step.rs`).
-
-use super::contacts::ContactKey;
-use crate::contact::WarmStart;
-use crate::math::Vec3;
+//! particles that is tens of MB a step, thousands of blocks a step through glibc's sorted
+//! large-chunk bins, and the frees, faults and copies were ~8 % of a sphere bed's step. Kept
+//! here instead, the outputs are emptied and refilled (their capacity stays): the tallies, and
+//! as history runs the last step's inputs (`step.rs`: the history the pass read becomes the
+//! room the next pass writes). The contact records are not kept here: they are made only where
+//! they are seen.
 
 #[derive(Default)]
 pub(crate) struct StepBuffers {
-    pub tangential: Vec<(ContactKey, Vec3)>,
-    pub rolling: Vec<(ContactKey, Vec3)>,
-    pub warm: Vec<(ContactKey, WarmStart)>,
     /// The contact pass's task outputs (one per block), emptied and refilled by the next pass.
     pub outs: Vec<super::kernel::Out>,
     /// The last contact pass's particle blocks and each block's contact count: the room a
     /// task reserves when the blocks are the same (between neighbour-list rebuilds).
     pub blocks: Vec<u32>,
     pub block_contacts: Vec<usize>,
-    /// Where each block's run starts in the candidate pairs, the wall pairs and the three
-    /// history lists made by the last pass: hints for the next (`block_starts`).
+    /// Where each block's run starts in the candidate pairs and the wall pairs made by the
+    /// last pass: hints for the next (`block_starts`).
     pub pairs_at: Vec<usize>,
     pub walls_at: Vec<usize>,
-    pub history_at: [Vec<usize>; 3],
 }
 
 /// Capacities only: the contents are stale by design.
 impl std::fmt::Debug for StepBuffers {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "StepBuffers {{ tangential: {} reserved }}",
-            self.tangential.capacity()
-        )
+        write!(f, "StepBuffers {{ {} task outputs kept }}", self.outs.len())
     }
 }
 
@@ -48,9 +38,29 @@ impl Clone for StepBuffers {
     }
 }
 
-/// `v` emptied, with room for `n` entries.
-pub(crate) fn emptied<T>(mut v: Vec<T>, n: usize) -> Vec<T> {
-    v.clear();
-    v.reserve(n);
-    v
+/// `v`'s spare room cut back once it is more than twice what was used (after a neighbour-list
+/// rebuild a task reserves one contact per candidate): the kept outputs then hold about one
+/// step's contacts, not the candidates'. A reallocation only then, not every step.
+pub(crate) fn trim<T>(v: &mut Vec<T>) {
+    let l = v.len();
+    if v.capacity() > 2 * l + 64 {
+        v.shrink_to(l + l / 4 + 16);
+    }
+}
+
+/// The room a task reserves for a list of which its block made `len` entries last pass: some
+/// growth without a reallocation.
+pub(crate) fn room(len: usize) -> usize {
+    len + len / 8 + 16
+}
+
+/// `v`'s spare room cut back to `room` of its length once it is a quarter above that: for the
+/// history runs, which are kept (two sets, the one read and the one written) and so must hold
+/// no more than the contacts need. Not below what the next pass reserves: no reallocation
+/// back and forth.
+pub(crate) fn fit<T>(v: &mut Vec<T>) {
+    let r = room(v.len());
+    if v.capacity() > r + r / 4 {
+        v.shrink_to(r);
+    }
 }

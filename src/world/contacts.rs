@@ -1,4 +1,4 @@
-use crate::contact::{ContactGeometry, WarmStart};
+use crate::contact::ContactGeometry;
 use crate::math::Vec3;
 
 /// Bit set in `ContactKey::b` when body B is a wall (the rest of `b` is the wall index).
@@ -27,7 +27,7 @@ impl ContactKey {
 }
 
 /// One live contact: geometry and the force on body B. Only what every contact has: the SQ
-/// warm start lives with the springs in [`HistoryStore`] (SQ pairs only), and a periodic pair's
+/// warm start lives with the springs in the `HistoryStore` (SQ pairs only), and a periodic pair's
 /// image shift is recomputed where it is needed (`Periodic::shift` of the
 /// contact point to body B), so a sphere bed moves 144 bytes a contact, not 200.
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
@@ -43,51 +43,6 @@ pub struct ContactRecord {
     pub fallback: bool,
     /// Kind of pair: true when a midway solve was needed.
     pub newton: bool,
-}
-
-/// What a contact carries to the next step, sorted by key, stored only where it exists: the
-/// tangential spring ξ (Mindlin with history), the elastic rolling torque (EPSD), and the SQ
-/// midway solve's warm start (pairs that needed a Newton solve).
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
-pub struct HistoryStore {
-    pub tangential: Vec<(ContactKey, Vec3)>,
-    pub rolling: Vec<(ContactKey, Vec3)>,
-    pub warm: Vec<(ContactKey, WarmStart)>,
-}
-
-/// A borrowed [`HistoryStore`], possibly narrowed to a key range (`within`).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct HistoryView<'a> {
-    pub tangential: &'a [(ContactKey, Vec3)],
-    pub rolling: &'a [(ContactKey, Vec3)],
-    pub warm: &'a [(ContactKey, WarmStart)],
-}
-
-impl HistoryStore {
-    pub fn view(&self) -> HistoryView<'_> {
-        HistoryView {
-            tangential: &self.tangential,
-            rolling: &self.rolling,
-            warm: &self.warm,
-        }
-    }
-}
-
-impl<'a> HistoryView<'a> {
-    /// The entries of body-A particles `bounds[t] .. bounds[t + 1]`, for every block t, from
-    /// one sweep over each list (`block_starts`, with the `hints` for the three lists).
-    pub fn blocks(&self, bounds: &[u32], hints: [&[usize]; 3]) -> Vec<HistoryView<'a>> {
-        let t = block_starts(self.tangential, |e| e.0.a, bounds, hints[0]);
-        let r = block_starts(self.rolling, |e| e.0.a, bounds, hints[1]);
-        let w = block_starts(self.warm, |e| e.0.a, bounds, hints[2]);
-        (1..bounds.len())
-            .map(|k| HistoryView {
-                tangential: &self.tangential[t[k - 1]..t[k]],
-                rolling: &self.rolling[r[k - 1]..r[k]],
-                warm: &self.warm[w[k - 1]..w[k]],
-            })
-            .collect()
-    }
 }
 
 /// For each of the increasing `bounds`, the first index of `list` (sorted by `first`) whose

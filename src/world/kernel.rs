@@ -3,7 +3,8 @@
 //! loop, with no per-contact branch for a disabled effect, no history for a model without one,
 //! and no angular-velocity or torque work when rotation is off.
 
-use super::contacts::{find, ContactKey, ContactRecord, HistoryView};
+use super::contacts::{find, ContactKey, ContactRecord};
+use super::history::{HistoryRun, HistoryView};
 use super::settings::MsRule;
 use super::World;
 use crate::contact::{ContactGeometry, WarmStart};
@@ -151,25 +152,14 @@ pub(crate) struct Out {
     pub recs: Vec<ContactRecord>,
     /// The first contact with a non-finite force or couple.
     pub bad: Option<ContactKey>,
-    pub tangential: Vec<(ContactKey, Vec3)>,
-    pub rolling: Vec<(ContactKey, Vec3)>,
-    /// Warm starts of the pairs that needed a midway solve.
-    pub warm: Vec<(ContactKey, WarmStart)>,
+    /// The block's history: springs where the models keep them, and the warm starts of the
+    /// pairs that needed a midway solve.
+    pub hist: HistoryRun,
     /// Separating axes (and budgets) of SQ–SQ pairs found apart (see `narrow_sep.rs`).
     pub separations: super::narrow_sep::SepOut,
     /// What the task's contacts give their bodies B and the walls (`reduce.rs`).
     pub tally: super::reduce::Tally,
     pub stats: super::settings::StepStats,
-}
-
-/// `v`'s spare room cut back once it is more than twice what was used (after a neighbour-list
-/// rebuild a task reserves one contact per candidate): the kept outputs then hold about one
-/// step's contacts, not the candidates'. A reallocation only then, not every step.
-pub(crate) fn trim<T>(v: &mut Vec<T>) {
-    let l = v.len();
-    if v.capacity() > 2 * l + 64 {
-        v.shrink_to(l + l / 4 + 16);
-    }
 }
 
 impl AsRef<super::reduce::Tally> for Out {
@@ -202,18 +192,20 @@ impl Out {
             self.recs.reserve(contacts);
         }
         self.bad = None;
-        springs(&mut self.tangential, tangential);
-        springs(&mut self.rolling, rolling);
-        self.warm.clear();
+        springs(&mut self.hist.tangential, tangential);
+        springs(&mut self.hist.rolling, rolling);
+        self.hist.warm.clear();
         self.separations.axes.clear();
         self.separations.budgets.clear();
         self.tally.reset(contacts, walls);
         self.stats = Default::default();
     }
 
-    /// The tally's spare room cut back where it is far above what this pass used (`trim`).
+    /// The spare room of the tally cut back where it is far above what this pass used
+    /// (`buffers::trim`), and the history run's to what the next pass reserves (`fit`).
     pub fn trim(&mut self) {
         self.tally.trim();
+        self.hist.fit();
     }
 }
 
@@ -281,10 +273,10 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let v_t = v_rel - n * v_n;
             force += T::force(params, &nf, m_eff, &v_t, w.spring_dt, &mut spring);
             if T::HISTORY {
-                out.tangential.push((s.key, spring));
+                out.hist.tangential.push((s.key, spring));
             }
             if s.newton {
-                out.warm.push((s.key, s.warm));
+                out.hist.warm.push((s.key, s.warm));
             }
             let mut couple = Vec3::zeros();
             if R::ON && ROT {
@@ -314,7 +306,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 };
                 couple = rolling.torque(&ctx, &mut rs);
                 if R::HISTORY {
-                    out.rolling.push((s.key, rs));
+                    out.hist.rolling.push((s.key, rs));
                 }
             }
             let (force, couple) = (force * scale, couple * scale);

@@ -8,6 +8,7 @@ mod checkpoint;
 mod contact_list;
 mod contacts;
 mod effects;
+mod history;
 mod insertion;
 mod kernel;
 mod mesh;
@@ -30,8 +31,9 @@ mod wall_motion;
 mod world;
 
 pub use contact_list::ContactList;
-pub use contacts::{find as find_history, ContactKey, ContactRecord, HistoryStore, WALL_FLAG};
+pub use contacts::{find as find_history, ContactKey, ContactRecord, WALL_FLAG};
 pub use effects::{Effects, Rolling, Tangential};
+pub use history::{HistoryList, HistoryStore, HistoryView};
 pub use mesh::MeshWall;
 pub use neighbours::NeighbourList;
 pub use particles::Particles;

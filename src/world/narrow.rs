@@ -2,7 +2,8 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted history lists.
 
-use super::contacts::{find, ContactKey, HistoryView};
+use super::contacts::{find, ContactKey};
+use super::history::HistoryView;
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
 use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};

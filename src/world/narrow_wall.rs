@@ -2,7 +2,8 @@
 //! Body A = the particle (or sub-sphere `sub_a`), body B = the wall; `sub_b` tells apart the
 //! several contacts a particle can have with one wall (box face, frustum side / cap, mesh patch).
 
-use super::contacts::{ContactKey, HistoryView, WALL_FLAG};
+use super::contacts::{ContactKey, WALL_FLAG};
+use super::history::HistoryView;
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::mesh_contacts::mesh_contacts;
 use super::narrow::{ball_sub, body, is_ms, Body};

@@ -50,11 +50,11 @@ impl Tally {
         self.walls.reserve(walls);
     }
 
-    /// Spare room cut back where it is far above what was used (`kernel::trim`).
+    /// Spare room cut back where it is far above what was used (`buffers::trim`).
     pub(crate) fn trim(&mut self) {
-        super::kernel::trim(&mut self.b_of);
-        super::kernel::trim(&mut self.b_val);
-        super::kernel::trim(&mut self.walls);
+        super::buffers::trim(&mut self.b_of);
+        super::buffers::trim(&mut self.b_val);
+        super::buffers::trim(&mut self.walls);
     }
 
     /// Contacts tallied (particle–particle and wall).

@@ -151,9 +151,7 @@ impl World {
             true
         };
         self.contacts.retain_mut(|c| remap(&mut c.key));
-        self.history.tangential.retain_mut(|h| remap(&mut h.0));
-        self.history.rolling.retain_mut(|h| remap(&mut h.0));
-        self.history.warm.retain_mut(|h| remap(&mut h.0));
+        self.history.retain_mut(remap);
         self.neighbours.remap(&map);
         self.separations.clear(); // keyed by index: rebuilt by the next evaluation
         self.separation_budgets.clear();

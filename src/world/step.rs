@@ -2,10 +2,11 @@
 //! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
-use super::buffers::{emptied, StepBuffers};
+use super::buffers::room;
 use super::contact_list::ContactList;
-use super::contacts::{block_starts, ContactKey, HistoryStore};
+use super::contacts::{block_starts, ContactKey};
 use super::effects::{Rolling, Tangential};
+use super::history::HistoryStore;
 use super::kernel::{
     CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
     TangentialModel, ViscousTangential,
@@ -212,8 +213,10 @@ impl World {
         let sp = &self.spare;
         let ps_at = block_starts(pairs, |p| p.0, &blocks, &sp.pairs_at);
         let ws_at = block_starts(wpairs, |p| p.0, &blocks, &sp.walls_at);
-        let hint = |k: usize| &sp.history_at[k][..];
-        let hists = old_hist.view().blocks(&blocks, [hint(0), hint(1), hint(2)]);
+        // Each task's history is the run the same block's task made last step; only after the
+        // blocks changed are the runs joined and cut anew.
+        let old_hist = old_hist.for_blocks(&blocks);
+        let hists = old_hist.views(&blocks);
         let last_counts = (self.spare.blocks == blocks).then(|| &self.spare.block_contacts[..]);
         // Each task sums its particles' contacts as body A straight into their force and torque
         // (`Tally::push`, `take_a`): the blocks split the arrays into disjoint slices.
@@ -236,13 +239,13 @@ impl World {
                 let ws = &wpairs[ws_at[t]..ws_at[t + 1]];
                 // Room for last step's count in the same block and some more; after a rebuild,
                 // one contact per candidate (multi-spheres' lists may then grow).
-                let room = match last_counts {
-                    Some(c) => c[t] + c[t] / 8 + 16,
+                let contacts = match last_counts {
+                    Some(c) => room(c[t]),
                     None => ps.len() + ws.len() + 16,
                 };
-                out.reset(room, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
+                out.reset(contacts, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
                 if !hist.warm.is_empty() {
-                    out.warm.reserve(hist.warm.len() + 16);
+                    out.hist.warm.reserve(room(hist.warm.len()));
                 }
                 let mut subs = Vec::new();
                 let (mut k, mut l) = (0, 0);
@@ -290,15 +293,19 @@ impl World {
                 "non-finite contact force for {key:?}"
             )));
         }
-        let (contacts, hist, seps) = concat(&mut chunks, &mut self.spare, &mut stats);
+        let (contacts, hist, seps) = concat(&mut chunks, &mut stats);
         stats.contacts = chunks.iter().map(|c| c.tally.len()).sum();
         let p = &mut self.particles;
         reduce_forces(&mut p.force, &mut p.torque, &mut self.walls, &chunks, ROT);
+        // The history this pass read is the room the next pass writes: on the same blocks,
+        // each run about the size its task needs (no allocation, no copy per step).
+        let old_runs = old_hist.into_runs();
+        if old_runs.len() == chunks.len() {
+            for (c, r) in chunks.iter_mut().zip(old_runs) {
+                c.hist = r.cleared();
+            }
+        }
         self.spare.outs = chunks;
-        // This step's inputs are the next step's (emptied) output buffers.
-        self.spare.tangential = old_hist.tangential;
-        self.spare.rolling = old_hist.rolling;
-        self.spare.warm = old_hist.warm;
         self.neighbours = nl;
         self.contacts = contacts;
         self.history = hist;
@@ -320,47 +327,23 @@ const CHUNK: usize = 256;
 /// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
 pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
-/// The tasks' springs laid end to end in the spare lists, emptied (reserved once: no regrowth
-/// copies); their records kept as the runs of one list. Lists are moved out of the tasks'
-/// outputs (kept there, their room would hold a second copy of the history); only the tallies
-/// stay, for the reduction and for the next pass to refill.
-fn concat(
-    chunks: &mut [Out],
-    spare: &mut StepBuffers,
-    stats: &mut StepStats,
-) -> (ContactList, HistoryStore, SepOut) {
-    let total = |f: fn(&Out) -> usize| chunks.iter().map(f).sum::<usize>();
-    let mut runs = Vec::with_capacity(chunks.len());
-    let mut h = HistoryStore {
-        tangential: emptied(
-            std::mem::take(&mut spare.tangential),
-            total(|c| c.tangential.len()),
-        ),
-        rolling: emptied(
-            std::mem::take(&mut spare.rolling),
-            total(|c| c.rolling.len()),
-        ),
-        warm: emptied(std::mem::take(&mut spare.warm), total(|c| c.warm.len())),
-    };
-    let n_sep = total(|c| c.separations.axes.len());
+/// The tasks' history runs and (where kept) records taken as the runs of the history store
+/// and of the contact list, as they are (no copy); the separations laid end to end; the
+/// counters summed. Only the tallies stay in the tasks' outputs, for the reduction and for the
+/// next pass to refill.
+fn concat(chunks: &mut [Out], stats: &mut StepStats) -> (ContactList, HistoryStore, SepOut) {
+    let n_sep = chunks.iter().map(|c| c.separations.axes.len()).sum();
     let mut s = SepOut {
         axes: Vec::with_capacity(n_sep),
         budgets: Vec::with_capacity(n_sep),
     };
-    for v in &mut spare.history_at {
-        v.clear();
-    }
+    let mut runs = Vec::with_capacity(chunks.len());
+    let mut hist = Vec::with_capacity(chunks.len());
     for c in chunks.iter_mut() {
-        let at = [h.tangential.len(), h.rolling.len(), h.warm.len()];
-        for (v, a) in spare.history_at.iter_mut().zip(at) {
-            v.push(a);
-        }
         if c.keep {
             runs.push(std::mem::take(&mut c.recs));
         }
-        h.tangential.extend(std::mem::take(&mut c.tangential));
-        h.rolling.extend(std::mem::take(&mut c.rolling));
-        h.warm.extend(std::mem::take(&mut c.warm));
+        hist.push(std::mem::take(&mut c.hist));
         s.axes.extend(std::mem::take(&mut c.separations.axes));
         s.budgets.extend(std::mem::take(&mut c.separations.budgets));
         stats.newton_solves += c.stats.newton_solves;
@@ -372,11 +355,11 @@ fn concat(
         stats.separation_budget_skips += c.stats.separation_budget_skips;
         stats.separation_support_tests += c.stats.separation_support_tests;
     }
-    let at = [h.tangential.len(), h.rolling.len(), h.warm.len()];
-    for (v, a) in spare.history_at.iter_mut().zip(at) {
-        v.push(a);
-    }
-    (ContactList::from_runs(runs), h, s)
+    (
+        ContactList::from_runs(runs),
+        HistoryStore::from_runs(hist),
+        s,
+    )
 }
 
 /// `force` and `torque` cut at the particle `blocks` boundaries: one disjoint pair of slices

@@ -1,6 +1,7 @@
 use super::contact_list::ContactList;
-use super::contacts::{ContactKey, HistoryStore};
+use super::contacts::ContactKey;
 use super::effects::Effects;
+use super::history::HistoryStore;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
 use super::wall::Wall;
