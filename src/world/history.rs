@@ -170,17 +170,17 @@ impl HistoryStore {
         HistoryStore { runs: vec![one] }
     }
 
-    /// The entries of body-A particles `bounds[t] .. bounds[t + 1]`, for every block t: run t
-    /// where the runs are the blocks', else cut from the one run (`for_blocks` made sure of one
-    /// of the two) by one sweep over each list (`block_starts`).
+    /// The entries of body-A particles `bounds[t] .. bounds[t + 1]`, for every block t, from
+    /// the store `for_blocks` made: run t where it kept several runs (it checked that they are
+    /// the blocks'), else cut from the one run by one sweep over each list (`block_starts`).
     pub(crate) fn views(&self, bounds: &[u32]) -> Vec<HistoryView<'_>> {
-        if self.aligned(bounds) {
+        if self.runs.len() > 1 {
+            debug_assert!(
+                self.aligned(bounds),
+                "history runs not cut for these blocks"
+            );
             return self.runs.iter().map(HistoryRun::view).collect();
         }
-        assert!(
-            self.runs.len() <= 1,
-            "history runs not cut for these blocks"
-        );
         let one = self.runs.first().map(HistoryRun::view).unwrap_or_default();
         let t = block_starts(one.tangential, |e| e.0.a, bounds, &[]);
         let r = block_starts(one.rolling, |e| e.0.a, bounds, &[]);
