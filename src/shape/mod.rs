@@ -54,6 +54,16 @@ impl Shape {
     pub fn equivalent_radius(&self) -> f64 {
         (3.0 * self.volume() / (4.0 * std::f64::consts::PI)).cbrt()
     }
+    /// The length that sets the Rayleigh time: the radius for a sphere, the smallest sub-sphere
+    /// for a cluster (its contacts are those of its spheres: EDEM takes the smallest element
+    /// sphere too), the smallest half-length for a superquadric.
+    pub fn rayleigh_radius(&self) -> f64 {
+        match self {
+            Shape::Sphere(s) => s.radius,
+            Shape::Superquadric(s) => s.half.min(),
+            Shape::MultiSphere(s) => s.radii.iter().copied().fold(f64::INFINITY, f64::min),
+        }
+    }
     /// Half-extents of the body-frame oriented bounding box.
     pub fn obb_half_extents(&self) -> Vec3 {
         match self {

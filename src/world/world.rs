@@ -231,12 +231,17 @@ impl World {
     }
 
     /// The smallest Rayleigh time over the particles: π R sqrt(ρ/G) / (0.1631 ν + 0.8766), R the
-    /// volume-equivalent radius.
+    /// shape's [`Shape::rayleigh_radius`]. (It was the volume-equivalent radius, twice the
+    /// sub-sphere radius of the study's clusters: 0.9 × 0.2 of that Rayleigh time, 1e-5 s,
+    /// let a loaded MS(8) packing creep and rattle — mean |ω| 30 rad/s in a sheared cell
+    /// against 4.6 at 2e-6 s, and a consolidated one kept sinking; at 5e-6 s it came to rest.)
     pub fn rayleigh_time(&self) -> f64 {
         let mut t = f64::INFINITY;
         for i in 0..self.particles.len() {
             let m = &self.materials.materials[self.particles.material[i] as usize];
-            let r = self.shapes[self.particles.shape[i] as usize].equivalent_radius;
+            let r = self.shapes[self.particles.shape[i] as usize]
+                .shape
+                .rayleigh_radius();
             let tr = std::f64::consts::PI * r * (m.density / m.shear_modulus()).sqrt()
                 / (0.1631 * m.poisson + 0.8766);
             t = t.min(tr);

@@ -3,12 +3,15 @@
 import numpy as np
 import pytest
 
+import dem_shapes as ds
 from dem_shapes.analysis import (
     cumulative_rotation,
+    cumulative_rotation_from_orientations,
     distribution,
     porosity,
     porosity_from_lid,
     relative_change_percent,
+    rotation_increments,
     shear_strength,
     shear_stress,
 )
@@ -71,6 +74,70 @@ def test_rotation_bad_input():
         cumulative_rotation([0, 1, 1], np.zeros((3, 2, 3)))
     with pytest.raises(InvalidParameterError, match="angular_velocities"):
         cumulative_rotation([0, 1], np.zeros((3, 2, 3)))
+
+
+def _quat_about_z(phi):
+    """(w, x, y, z) of a turn by phi (rad) about z."""
+    phi = np.asarray(phi, dtype=float)
+    return np.stack([np.cos(phi / 2), 0 * phi, 0 * phi, np.sin(phi / 2)], axis=-1)
+
+
+def test_rotation_from_orientations_does_not_alias_a_rattling_spin():
+    # phi(t) = Omega t + A sin(2 pi f t): a steady turn with a fast rattle that the outputs
+    # (every 0.01 s, 7.3 rattles between two of them) do not resolve. The exact integral of
+    # omega = phi' is phi(t) itself.
+    big_omega, amp, f = 3.0, 0.05, 730.0
+    t = np.arange(0, 101) * 0.01
+    phi = big_omega * t + amp * np.sin(2 * np.pi * f * t)
+    q = _quat_about_z(phi)[:, None, :]
+    th = cumulative_rotation_from_orientations(q)
+    np.testing.assert_allclose(th[:, 0, 2] * 2 * np.pi, phi, atol=1e-12)
+    np.testing.assert_allclose(th[:, 0, :2], 0.0, atol=1e-15)
+    # the trapezoid of the sampled omega is off by far more than the rattle's amplitude
+    w = np.zeros((t.size, 1, 3))
+    w[:, 0, 2] = big_omega + amp * 2 * np.pi * f * np.cos(2 * np.pi * f * t)
+    err = np.abs(cumulative_rotation(t, w)[:, 0, 2] * 2 * np.pi - phi).max()
+    assert err > 10 * amp
+
+
+def test_rotation_increments_are_world_frame_and_signed():
+    c = np.cos(np.pi / 8)
+    q0 = np.array([[c, np.sin(np.pi / 8), 0, 0]])  # 45 deg about x
+    dz = np.array([[np.cos(0.1), 0, 0, np.sin(0.1)]])  # 0.2 rad about world z
+    # q1 = dz * q0 (Hamilton product, w x y z)
+    w1, v1 = dz[0, 0], dz[0, 1:]
+    w0, v0 = q0[0, 0], q0[0, 1:]
+    q1 = np.r_[w1 * w0 - v1 @ v0, w1 * v0 + w0 * v1 + np.cross(v1, v0)][None, :]
+    np.testing.assert_allclose(rotation_increments(q0, q1)[0] * 2 * np.pi, [0, 0, 0.2], atol=1e-14)
+    np.testing.assert_allclose(rotation_increments(q1, q0)[0] * 2 * np.pi, [0, 0, -0.2], atol=1e-14)
+    # a quaternion and its negative are the same orientation
+    assert np.abs(rotation_increments(q0, -q0)).max() < 1e-14
+    with pytest.raises(InvalidParameterError, match="q_to"):
+        rotation_increments(q0, np.zeros((1, 4)))
+    with pytest.raises(InvalidParameterError, match="quaternions"):
+        cumulative_rotation_from_orientations(np.zeros((2, 1, 3)))
+
+
+def test_rotation_from_orientations_matches_the_fine_integral_of_a_tumbling_body():
+    # A torque-free brick (three different moments) tumbles: omega changes direction all the
+    # time. The reference is the trapezoid of omega at every step; the orientations are read
+    # only every 50th step.
+    w = ds.World(dt=1e-5, gravity=(0, 0, 0))
+    m = w.add_material(density=4100.0, poisson=0.25, shear_modulus=1e7)
+    s = w.add_shape(ds.Superquadric((2e-3, 1e-3, 0.5e-3), (4, 4)))
+    w.add_particles(s, m, np.zeros((1, 3)), angular_velocities=np.array([[30.0, 200.0, 5.0]]))
+    t, om, qs = [0.0], [w.angular_velocities.copy()], [w.quaternions.copy()]
+    for k in range(1, 2001):
+        w.step(1)
+        t.append(w.time)
+        om.append(w.angular_velocities.copy())
+        if k % 50 == 0:
+            qs.append(w.quaternions.copy())
+    ref = cumulative_rotation(np.array(t), np.array(om))[::50]
+    got = cumulative_rotation_from_orientations(np.array(qs))
+    turned = np.linalg.norm(ref[-1, 0])
+    assert turned > 0.5  # it went round more than half a turn, about a wandering axis
+    assert np.abs(got - ref).max() < 3e-4 * turned
 
 
 def test_distribution_shares():

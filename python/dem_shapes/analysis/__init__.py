@@ -13,7 +13,13 @@ from .discharge import (
 from .heap import HeapProfile, ReposeFit, angle_of_repose, heap_profile
 from .kernels import Kernel, gaussian, lucy, make_kernel
 from .porosity import porosity, porosity_from_lid, relative_change_percent, sample_volume
-from .rotation import Distribution, cumulative_rotation, distribution
+from .rotation import (
+    Distribution,
+    cumulative_rotation,
+    cumulative_rotation_from_orientations,
+    distribution,
+    rotation_increments,
+)
 from .shear import ShearStrength, shear_strength, shear_stress
 
 __all__ = [
@@ -33,11 +39,13 @@ __all__ = [
     "coarse_grain",
     "cumulative_discharge",
     "cumulative_rotation",
+    "cumulative_rotation_from_orientations",
     "distribution",
     "gaussian",
     "heap_profile",
     "lucy",
     "make_kernel",
+    "rotation_increments",
     "particle_average",
     "porosity",
     "porosity_from_lid",

@@ -33,13 +33,13 @@ from numpy.typing import NDArray
 from .. import materials
 from .._core import Region
 from ..analysis import (
-    cumulative_rotation,
     distribution,
     porosity_from_lid,
     relative_change_percent,
+    rotation_increments,
     shear_strength,
 )
-from ..errors import InvalidParameterError
+from ..errors import CheckpointError, InvalidParameterError
 from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 from ..world import World
@@ -265,12 +265,17 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         "fx": np.zeros(0),
         "s_load": np.zeros(0),
         "theta": np.zeros((0, 3)),
-        "omega_prev": np.zeros((0, 3)),
-        "t_prev": np.array(np.nan),
+        "q_prev": np.zeros((0, 4)),
         "z_at_D0": np.zeros(0),
     }
     if path is not None and state is not None:
         restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
+        missing = [k for k in rec if k not in state]
+        if missing:
+            raise CheckpointError(
+                f"{path}: the scene record lacks {missing} (written by an older dem_shapes); "
+                "start the case again without resume"
+            )
         for k in rec:
             rec[k] = state[k]
     runner = StageRunner(
@@ -316,16 +321,14 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     x0 = 0.0
 
     def sample_shear() -> None:
-        t = w.wall_positions[ring, 0] / cfg.ring_speed  # survives a resume (w.time restarts)
-        om = w.angular_velocities
+        # theta from the orientation changes, not from samples of omega: those alias the
+        # rattling of caged particles into a random walk (analysis/rotation.py).
+        q = w.quaternions
         if rec["theta"].shape[0] == 0:
-            rec["theta"] = np.zeros_like(om)
-        elif np.isfinite(rec["t_prev"]):
-            seg = cumulative_rotation(
-                np.array([float(rec["t_prev"]), t]), np.stack([rec["omega_prev"], om])
-            )
-            rec["theta"] = rec["theta"] + seg[-1]
-        rec["omega_prev"], rec["t_prev"] = om, np.array(t)
+            rec["theta"] = np.zeros((q.shape[0], 3))
+        else:
+            rec["theta"] = rec["theta"] + rotation_increments(rec["q_prev"], q)
+        rec["q_prev"] = q
         rec["D"] = np.append(rec["D"], w.wall_positions[ring, 0] - x0)
         rec["lid"] = np.append(rec["lid"], w.wall_positions[lid, 2] - rec["lid_at_D0"])
         f = w.wall_forces
