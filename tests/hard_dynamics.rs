@@ -241,3 +241,46 @@ fn ten_metres_per_second_into_a_wall_does_not_pass_through() {
         assert!(vz < 10.0, "{label}: energy gain, v_after {vz}");
     }
 }
+
+/// An SQ(N4) cube dropped tilted onto a plane (e = 0.5, μ = 0.45, no rolling resistance) rocks
+/// on its rounded faces and edges on one contact point for a long time: the slow decay of
+/// resting SQ packings (ARCHITECTURE.md, session 10). Rocking is allowed; gaining energy is
+/// not: after the drop, kinetic + gravitational + elastic energy must never rise above its
+/// running minimum by more than 1e-4 m g r, sampled every 0.5 ms for 0.4 s.
+#[test]
+fn rocking_sq_cube_on_a_plane_never_gains_energy() {
+    let dt = 1e-5;
+    let mut w = study_world(dt, Vec3::new(0.0, 0.0, -G), 0.5, 0.45, 0.15, 0.56);
+    floor(&mut w);
+    let q = rot(Vec3::z(), 0.3) * rot(Vec3::new(1.0, 1.0, 0.0), 0.5);
+    let rb = cube(4.0).bounding_radius();
+    add(
+        &mut w,
+        cube(4.0),
+        Vec3::new(0.0, 0.0, 1.05 * rb),
+        q,
+        Vec3::zeros(),
+    );
+    w.step((0.05 / dt) as u64).unwrap();
+    let mgr = w.particles.mass[0] * G * R;
+    let (mut e_min, mut worst_rise, mut om_max) = (mechanical_energy(&w), 0.0f64, 0.0f64);
+    let e_start = e_min;
+    for _ in 0..800 {
+        w.step(50).unwrap();
+        let e = mechanical_energy(&w);
+        assert!(e.is_finite());
+        worst_rise = worst_rise.max(e - e_min);
+        e_min = e_min.min(e);
+        om_max = om_max.max(max_speeds(&w).1);
+    }
+    println!(
+        "rocking SQ(N4) cube: |ω| up to {om_max:.1} rad/s, energy {:.4e} → {:.4e} J, worst rise \
+         {worst_rise:.2e} J ({:.2e} m g r)",
+        e_start,
+        e_min,
+        worst_rise / mgr
+    );
+    assert!(om_max > 5.0, "the case must rock: |ω| max {om_max}");
+    assert!(e_min < e_start, "it dissipates");
+    assert!(worst_rise < 1e-4 * mgr, "energy rose by {worst_rise:e} J");
+}
