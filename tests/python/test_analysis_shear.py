@@ -122,12 +122,12 @@ def test_rotation_from_orientations_matches_the_fine_integral_of_a_tumbling_body
     # A torque-free brick (three different moments) tumbles: omega changes direction all the
     # time. The reference is the trapezoid of omega at every step; the orientations are read
     # only every 50th step.
-    w = ds.World(dt=1e-5, gravity=(0, 0, 0))
+    w = ds.World(dt=5e-6, gravity=(0, 0, 0))
     m = w.add_material(density=4100.0, poisson=0.25, shear_modulus=1e7)
     s = w.add_shape(ds.Superquadric((2e-3, 1e-3, 0.5e-3), (4, 4)))
     w.add_particles(s, m, np.zeros((1, 3)), angular_velocities=np.array([[30.0, 200.0, 5.0]]))
     t, om, qs = [0.0], [w.angular_velocities.copy()], [w.quaternions.copy()]
-    for k in range(1, 2001):
+    for k in range(1, 4001):
         w.step(1)
         t.append(w.time)
         om.append(w.angular_velocities.copy())
