@@ -12,8 +12,7 @@ import dem_shapes as ds
 from dem_shapes import materials
 from dem_shapes.scenes import _bulk
 from dem_shapes.scenes.jenike import QUICK as JQ
-from dem_shapes.scenes.jenike import JenikeResult, jenike_case
-from dem_shapes.scenes.jenike import build as _jenike_build
+from dem_shapes.scenes.jenike import JenikeResult, consolidated_rest, jenike_case
 from dem_shapes.scenes.repose import repose
 from dem_shapes.scenes.silo import silo
 
@@ -121,30 +120,22 @@ def test_repose_heap_angle_positive_and_profile_monotone(heap, tmp_path):
 
 def test_consolidated_cluster_packing_comes_to_rest_at_the_default_dt():
     # MS(8) in the quick cell under the 10 kPa lid, at the scenes' automatic step. With the
-    # Rayleigh time of the cluster's volume sphere (1e-5 s) this packing never settled: the lid
-    # kept sinking (16 um in the last 0.06 s) and mean |v| stayed ~0.1-0.4 mm/s in bursts; with
-    # that of its sub-spheres (6.2e-6 s) it is at rest within 0.03 s. A packing that goes on
-    # moving under a constant load with e = 0.15 gains energy from nowhere.
-    w, ids, shapes = _jenike_build("MS(8)", JQ)
-    assert w.dt == pytest.approx(0.9 * 0.2 * w.rayleigh_time(), rel=1e-12)
-    mp, mw = ids["particle_material"], ids["wall_material"]
-    w.set_pair(mp, mp, materials.TABLE1.restitution_pp, JQ.friction_pp)
-    w.step(round(JQ.settle_time / w.dt))
-    w.remove_in_region(ds.Region.half_space((0, 0, JQ.cell_top), (0, 0, 1)))
-    top = float(w.positions[:, 2].max() + 1.05 * shapes[0].bounding_radius)
-    lid = w.add_plane((0, 0, top), (0, 0, -1), mw)
-    kp = JQ.servo_gain / (JQ.area / JQ.edge**2)
-    target = JQ.normal_stress * JQ.area
-    w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=JQ.servo_v_max, target_force=target)
-    w.step(round(0.1 / w.dt))
-    z0 = float(w.wall_positions[lid, 2])
-    speeds = []
-    for _ in range(10):
-        w.step(round(0.01 / w.dt))
-        speeds.append(float(np.linalg.norm(w.velocities, axis=1).mean()))
-    assert max(speeds) < 2e-5, speeds
-    assert abs(float(w.wall_positions[lid, 2]) - z0) < 2e-6
-    assert float(w.wall_forces[lid, 2]) == pytest.approx(target, rel=0.02)
+    # Rayleigh time of the cluster's volume sphere (1e-5 s) this packing never settled: mean |v|
+    # up to 6.8 mm/s and the lid moved 21 um over the window; with that of its sub-spheres
+    # (6.2e-6 s) it is at rest within 0.03 s. A packing that goes on moving under a constant
+    # load with e = 0.15 gains energy from nowhere.
+    r = consolidated_rest("MS(8)")
+    assert r.dt == pytest.approx(0.9 * 0.2 * _rayleigh_sub_sphere(), rel=1e-9)
+    assert r.mean_speed_max < 2e-5, r
+    assert r.lid_creep < 2e-6, r
+    assert r.lid_load_error < 0.02, r
+
+
+def _rayleigh_sub_sphere():
+    """Rayleigh time of the study's 0.5 mm sub-sphere (Table 1 particle material)."""
+    m = materials.TABLE1
+    g = m.shear_modulus_particle
+    return np.pi * 0.5e-3 * np.sqrt(m.density / g) / (0.1631 * m.poisson + 0.8766)
 
 
 @pytest.fixture(scope="module")

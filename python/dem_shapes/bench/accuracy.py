@@ -10,6 +10,11 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
   cold contact query.
 - time step: the impact rebound ratio (SQ(N6), face first) against a converged small-dt answer
   vs the wall time per simulated second.
+- time step in bulk (full report only): how still an MS(8) packing is under the Jenike lid at
+  10 kPa (``scenes.jenike.consolidated_rest``: the largest mean |v| and the lid's creep over
+  0.1 s after 0.1 s of consolidation) vs the wall time per simulated second, for dt = 2e-6 …
+  1e-5 s. A loaded packing must come to rest. The impact test cannot show this error: one
+  particle on a wall rebounds correctly at 8e-6 s.
 - MS sub-sphere count k (standard rule): impact rebound vs 0.5, and the deviation of the MS
   cube's contact with a flat wall from the ideal cube (support function h(u) = max over the
   surface of u·x vs the cube's r(|u_x| + |u_y| + |u_z|), mean over random wall orientations).
@@ -40,6 +45,8 @@ R = EDGE / 2
 TOLERANCES = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
 DTS = [8e-6, 4e-6, 2e-6, 1e-6, 5e-7]
 DT_REF = 1.25e-7
+BULK_DTS = [2e-6, 4e-6, 0.0, 1e-5]  # 0.0: the scenes' automatic step
+BULK_LABEL = "MS(8)"
 SQ_NS = [2, 4, 6, 8, 10, 14, 20]
 MS_KS = [2, 3, 4, 5]
 
@@ -211,6 +218,27 @@ def time_step(quick: bool = False, repeats: int = 3) -> dict[str, Any]:
     }
 
 
+def bulk_time_step(quick: bool = False) -> dict[str, Any]:
+    """Rest of a consolidated packing against dt (skipped in the quick report: minutes)."""
+    if quick:
+        return {"skipped": "quick report"}
+    from ..scenes.jenike import consolidated_rest
+
+    rows = []
+    for dt in BULK_DTS:
+        r = consolidated_rest(BULK_LABEL, dt=dt)
+        rows.append(
+            {
+                "dt": r.dt,
+                "automatic": dt == 0.0,
+                "mean_speed_max": r.mean_speed_max,
+                "lid_creep": r.lid_creep,
+                "wall_s_per_simulated_s": r.wall_seconds_per_simulated_second,
+            }
+        )
+    return {"scene": f"Jenike quick cell, {BULK_LABEL}, 10 kPa", "rows": rows}
+
+
 def _support_error(h: Callable[[np.ndarray], float], n_dirs: int = 400) -> tuple[float, float]:
     """Mean and max over random wall normals of |h(u) - h_cube(u)| / r."""
     rng = np.random.default_rng(3)
@@ -282,6 +310,17 @@ def table(result: dict[str, Any]) -> str:
             f"{r['dt']:>8.1e}{r['rebound']:>10.5f}{r['error_vs_small_dt']:>11.2e}"
             f"{r['wall_s_per_simulated_s']:>14.3f}"
         )
+    bt = result.get("bulk_time_step", {})
+    if bt.get("rows"):
+        lines.append(f"\nTime step in bulk ({bt['scene']}: still after 0.1 s under the lid?)")
+        lines.append(f"{'dt':>9}{'mean |v| max':>14}{'lid creep':>11}{'wall s/sim s':>14}")
+        for r in bt["rows"]:
+            mark = "*" if r["automatic"] else " "
+            lines.append(
+                f"{r['dt']:>8.2e}{mark}{r['mean_speed_max']:>12.2e}m/s{r['lid_creep']:>9.2e}m"
+                f"{r['wall_s_per_simulated_s']:>14.3f}"
+            )
+        lines.append("(* the scenes' automatic step)")
     lines.append("\nRepresentation (errors vs the ideal cube; impact at dt = 2e-6)")
     lines.append(
         f"{'shape':<10}{'volume':>10}{'wall mean/r':>12}{'wall max/r':>11}{'|e-0.5|':>9}"
@@ -314,7 +353,8 @@ def plot(result: dict[str, Any], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4))
+    bt = result.get("bulk_time_step", {}).get("rows")
+    fig, ax = plt.subplots(1, 4 if bt else 3, figsize=(20 if bt else 15, 4.4))
     nr = result["newton"]["rows"]
     ax[0].loglog(
         [r["seconds_per_contact"] * 1e6 for r in nr],
@@ -372,6 +412,17 @@ def plot(result: dict[str, Any], path: Path) -> None:
     ax[2].set_ylabel("error")
     ax[2].set_title("SQ vs MS: error against cost")
     ax[2].legend(fontsize=7)
+    if bt:
+        x = [r["wall_s_per_simulated_s"] for r in bt]
+        ax[3].loglog(x, [max(r["mean_speed_max"], 1e-12) for r in bt], "d-", label="mean |v| max")
+        ax[3].loglog(x, [max(r["lid_creep"], 1e-12) for r in bt], "^--", label="lid creep [m]")
+        for r, xx in zip(bt, x, strict=True):
+            tag = f"{r['dt']:.1e}" + (" (auto)" if r["automatic"] else "")
+            ax[3].annotate(tag, (xx, max(r["mean_speed_max"], 1e-12)), fontsize=7)
+        ax[3].set_xlabel("wall seconds per simulated second")
+        ax[3].set_ylabel("motion left under the lid")
+        ax[3].set_title(f"time step in bulk ({BULK_LABEL} at 10 kPa)")
+        ax[3].legend(fontsize=7)
     for a in ax:
         a.grid(alpha=0.3, which="both")
     fig.tight_layout()
@@ -386,6 +437,7 @@ def accuracy(out: str | Path = "results", quick: bool = False) -> dict[str, Any]
     result: dict[str, Any] = {
         "newton": newton_tolerance(quick, reps),
         "time_step": time_step(quick, 1 if quick else 3),
+        "bulk_time_step": bulk_time_step(quick),
         "representations": representations(quick, 1 if quick else 3),
         "pending_hooks": {k: "scene not built yet" for k, v in SCENE_HOOKS.items() if v is None},
     }
@@ -394,7 +446,14 @@ def accuracy(out: str | Path = "results", quick: bool = False) -> dict[str, Any]
             result[name] = {lab: hook(lab) for lab in ("SQ(N4)", "SQ(N10)", "MS(27)", "MS(125)")}
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
-    config = {"quick": quick, "r_m": R, "tolerances": TOLERANCES, "dts": DTS, "dt_ref": DT_REF}
+    config = {
+        "quick": quick,
+        "r_m": R,
+        "tolerances": TOLERANCES,
+        "dts": DTS,
+        "dt_ref": DT_REF,
+        "bulk_dts": BULK_DTS,
+    }
     timing = {"wall_seconds": time.perf_counter() - t0}
     write_json(out_dir / "accuracy.json", "accuracy", result, config, timing)
     plot(result, out_dir / "accuracy.png")

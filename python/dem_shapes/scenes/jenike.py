@@ -242,6 +242,69 @@ def escaped_particles(w: World, cfg: JenikeConfig, shift: float, lid: int) -> in
     return int(np.count_nonzero(~(in_base | in_ring)))
 
 
+def strike_off_and_load(
+    w: World, cfg: JenikeConfig, rb: float, wall_material: int
+) -> tuple[int, float]:
+    """Remove every particle whose centre is above the ring's top, put the lid on just above
+    the highest one left and start its servo at σ_v × area; returns (lid wall id, lid z)."""
+    w.remove_in_region(Region.half_space((0, 0, cfg.cell_top), (0, 0, 1)))
+    z0 = float(w.positions[:, 2].max() + rb * 1.05)
+    lid = w.add_plane((0, 0, z0), (0, 0, -1), wall_material)
+    kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
+    target = cfg.normal_stress * cfg.area
+    w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+    return lid, z0
+
+
+@dataclass(frozen=True)
+class RestCheck:
+    """How still a consolidated packing is under the lid (``consolidated_rest``)."""
+
+    label: str
+    dt: float
+    mean_speed_max: float  # m/s, the largest mean |v| over the window's samples
+    lid_creep: float  # m, how far the lid moved over the window
+    lid_load_error: float  # |lid load / target − 1| at the end
+    wall_seconds_per_simulated_second: float
+
+
+def consolidated_rest(
+    label: str,
+    cfg: JenikeConfig = QUICK,
+    dt: float = 0.0,
+    hold: float = 0.1,
+    window: float = 0.1,
+    samples: int = 10,
+) -> RestCheck:
+    """Fill and settle the cell with friction on (``cfg.friction_pp``), put the servo lid on,
+    hold σ_v for ``hold`` seconds, then measure over ``window`` seconds how much the packing
+    still moves. A packing under a constant load with e < 1 must come to rest: a lid that keeps
+    creeping or particles that keep moving are energy from nowhere (a time step too large for
+    the contacts). ``dt`` 0: the scene's automatic step."""
+    w, ids, shapes = build(label, replace(cfg, dt=dt))
+    mp, mw = ids["particle_material"], ids["wall_material"]
+    w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
+    t0 = time.perf_counter()
+    w.step(round(cfg.settle_time / w.dt))
+    lid, _ = strike_off_and_load(w, cfg, shapes[0].bounding_radius, mw)
+    w.step(round(hold / w.dt))
+    z0 = float(w.wall_positions[lid, 2])
+    speeds = []
+    for _ in range(samples):
+        w.step(round(window / samples / w.dt))
+        speeds.append(float(np.linalg.norm(w.velocities, axis=1).mean()))
+    wall = time.perf_counter() - t0
+    target = cfg.normal_stress * cfg.area
+    return RestCheck(
+        label=label,
+        dt=w.dt,
+        mean_speed_max=max(speeds),
+        lid_creep=abs(float(w.wall_positions[lid, 2]) - z0),
+        lid_load_error=abs(float(w.wall_forces[lid, 2]) / target - 1.0),
+        wall_seconds_per_simulated_second=wall / w.time,
+    )
+
+
 def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool]) -> JenikeCase:
     """(label, packing, config, progress, checkpoint dir, resume) → one shear test."""
     label, packing, cfg, progress, ckpt_dir, resume = args
@@ -296,12 +359,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     # start its servo (on a resume past this point all of it is in the engine checkpoint).
     target = cfg.normal_stress * cfg.area
     if int(rec["lid_id"]) < 0:
-        w.remove_in_region(Region.half_space((0, 0, cfg.cell_top), (0, 0, 1)))
-        rec["lid_z0"] = np.array(float(w.positions[:, 2].max() + rb * 1.05))
-        lid = w.add_plane((0, 0, float(rec["lid_z0"])), (0, 0, -1), mw)
-        rec["lid_id"] = np.array(lid)
-        kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
-        w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+        lid, z0 = strike_off_and_load(w, cfg, rb, mw)
+        rec["lid_z0"], rec["lid_id"] = np.array(z0), np.array(lid)
     lid = int(rec["lid_id"])
     w.set_pair(mp, mp, e_pp, cfg.friction_pp)  # dense: friction on from consolidation
 
