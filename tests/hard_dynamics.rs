@@ -264,23 +264,34 @@ fn rocking_sq_cube_on_a_plane_never_gains_energy() {
     w.step((0.05 / dt) as u64).unwrap();
     let mgr = w.particles.mass[0] * G * R;
     let (mut e_min, mut worst_rise, mut om_max) = (mechanical_energy(&w), 0.0f64, 0.0f64);
-    let e_start = e_min;
-    for _ in 0..800 {
+    let (e_start, mut om_late, mut most_contacts) = (e_min, 0.0f64, 0);
+    for k in 0..800 {
         w.step(50).unwrap();
         let e = mechanical_energy(&w);
         assert!(e.is_finite());
         worst_rise = worst_rise.max(e - e_min);
         e_min = e_min.min(e);
-        om_max = om_max.max(max_speeds(&w).1);
+        let om = max_speeds(&w).1;
+        om_max = om_max.max(om);
+        if k >= 600 {
+            om_late = om_late.max(om);
+        }
+        most_contacts = most_contacts.max(w.contacts.len());
     }
     println!(
-        "rocking SQ(N4) cube: |ω| up to {om_max:.1} rad/s, energy {:.4e} → {:.4e} J, worst rise \
+        "rocking SQ(N4) cube: |ω| up to {om_max:.1} rad/s ({om_late:.1} in the last 0.1 s), energy {:.4e} → {:.4e} J, worst rise \
          {worst_rise:.2e} J ({:.2e} m g r)",
         e_start,
         e_min,
         worst_rise / mgr
     );
-    assert!(om_max > 5.0, "the case must rock: |ω| max {om_max}");
+    // The case must rock to the end, on one contact point: a long resting contact over
+    // rounded faces and edges, not a cube that lies flat after the first bounce.
+    assert!(
+        om_late > 5.0,
+        "still rocking in the last 0.1 s: |ω| max {om_late}"
+    );
+    assert_eq!(most_contacts, 1, "one contact point with the plane");
     assert!(e_min < e_start, "it dissipates");
     assert!(worst_rise < 1e-4 * mgr, "energy rose by {worst_rise:e} J");
 }

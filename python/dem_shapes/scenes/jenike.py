@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -334,13 +335,18 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     if path is not None and state is not None:
         restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
         missing = [k for k in rec if k not in state]
+        # A record from before the rotation came from the orientations (session 10) lacks
+        # q_prev; it is needed only once shearing has started (theta holds its sum).
+        if missing == ["q_prev"] and np.asarray(state["theta"]).shape[0] == 0:
+            missing = []
         if missing:
             raise CheckpointError(
-                f"{path}: the scene record lacks {missing} (written by an older dem_shapes); "
-                "start the case again without resume"
+                f"{path}: the scene record lacks {missing} (written by an older dem_shapes "
+                "during shear); start the case again without resume"
             )
         for k in rec:
-            rec[k] = state[k]
+            if k in state:
+                rec[k] = state[k]
     runner = StageRunner(
         w,
         path,
@@ -386,7 +392,16 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         if rec["theta"].shape[0] == 0:
             rec["theta"] = np.zeros((q.shape[0], 3))
         else:
-            rec["theta"] = rec["theta"] + rotation_increments(rec["q_prev"], q)
+            inc = rotation_increments(rec["q_prev"], q)
+            fastest = float(np.linalg.norm(inc, axis=1).max(initial=0.0))
+            if fastest > 0.25:
+                warnings.warn(
+                    f"a particle turned {fastest:.2f} turns between two outputs: the rotation "
+                    "from orientation changes is ambiguous beyond half a turn; lower sample_every",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
+            rec["theta"] = rec["theta"] + inc
         rec["q_prev"] = q
         rec["D"] = np.append(rec["D"], w.wall_positions[ring, 0] - x0)
         rec["lid"] = np.append(rec["lid"], w.wall_positions[lid, 2] - rec["lid_at_D0"])
