@@ -236,12 +236,16 @@ impl World {
     /// let a loaded MS(8) packing creep and rattle — mean |ω| 30 rad/s in a sheared cell
     /// against 4.6 at 2e-6 s, and a consolidated one kept sinking; at 5e-6 s it came to rest.)
     pub fn rayleigh_time(&self) -> f64 {
+        // Once per shape (a cluster's is a scan of its spheres), not once per particle.
+        let radii: Vec<f64> = self
+            .shapes
+            .iter()
+            .map(|s| s.shape.rayleigh_radius())
+            .collect();
         let mut t = f64::INFINITY;
         for i in 0..self.particles.len() {
             let m = &self.materials.materials[self.particles.material[i] as usize];
-            let r = self.shapes[self.particles.shape[i] as usize]
-                .shape
-                .rayleigh_radius();
+            let r = radii[self.particles.shape[i] as usize];
             let tr = std::f64::consts::PI * r * (m.density / m.shear_modulus()).sqrt()
                 / (0.1631 * m.poisson + 0.8766);
             t = t.min(tr);
