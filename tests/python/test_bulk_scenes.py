@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+from rayleigh_reference import rayleigh_time
 
 import dem_shapes as ds
 from dem_shapes import materials
@@ -125,17 +126,10 @@ def test_consolidated_cluster_packing_comes_to_rest_at_the_default_dt():
     # (6.2e-6 s) it is at rest within 0.03 s. A packing that goes on moving under a constant
     # load with e = 0.15 gains energy from nowhere.
     r = consolidated_rest("MS(8)")
-    assert r.dt == pytest.approx(0.9 * 0.2 * _rayleigh_sub_sphere(), rel=1e-9)
+    assert r.dt == pytest.approx(0.9 * 0.2 * rayleigh_time(0.5e-3), rel=1e-9)
     assert r.mean_speed_max < 2e-5, r
     assert r.lid_creep < 2e-6, r
     assert r.lid_load_error < 0.02, r
-
-
-def _rayleigh_sub_sphere():
-    """Rayleigh time of the study's 0.5 mm sub-sphere (Table 1 particle material)."""
-    m = materials.TABLE1
-    g = m.shear_modulus_particle
-    return np.pi * 0.5e-3 * np.sqrt(m.density / g) / (0.1631 * m.poisson + 0.8766)
 
 
 @pytest.fixture(scope="module")

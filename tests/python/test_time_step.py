@@ -6,6 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
+from rayleigh_reference import rayleigh_time
 
 import dem_shapes as ds
 
@@ -18,17 +19,6 @@ def _world(dt):
     return w
 
 
-def _rayleigh(r):
-    """Rayleigh time of a sphere of radius r of the study's particle material."""
-    m = ds.materials.TABLE1
-    return (
-        math.pi
-        * r
-        * math.sqrt(m.density / m.shear_modulus_particle)
-        / (0.1631 * m.poisson + 0.8766)
-    )
-
-
 def test_study_time_step_is_accepted_silently():
     w = _world(2e-6)
     with warnings.catch_warnings():
@@ -38,7 +28,7 @@ def test_study_time_step_is_accepted_silently():
 
 
 def test_too_large_time_step_warns_with_the_rayleigh_suggestion():
-    t_r = _rayleigh(1e-3)  # a cube's half-edge
+    t_r = rayleigh_time(1e-3)  # a cube's half-edge
     assert _world(1e-6).rayleigh_time() == pytest.approx(t_r, rel=1e-12)
     w = _world(0.5 * t_r)
     with pytest.warns(ds.TimeStepWarning, match=f"{0.2 * t_r:.3e}"):
@@ -61,15 +51,15 @@ def test_rayleigh_time_of_a_cluster_is_that_of_its_smallest_sphere():
     mp, _ = ds.materials.setup(w)
     ms = ds.MultiSphere.cube(2, 2e-3)
     w.add_particles(w.add_shape(ms), mp, [[0, 0, 2e-3]])
-    assert w.rayleigh_time() == pytest.approx(_rayleigh(0.5e-3), rel=1e-12)
+    assert w.rayleigh_time() == pytest.approx(rayleigh_time(0.5e-3), rel=1e-12)
     r_vol = (3 * ms.volume / (4 * math.pi)) ** (1 / 3)
     assert r_vol > 1.9 * 0.5e-3
     # a mixture: the smallest over the particles, whatever their order
     w.add_particles(w.add_shape(ds.Sphere(0.3e-3)), mp, [[0, 0, 6e-3]])
-    assert w.rayleigh_time() == pytest.approx(_rayleigh(0.3e-3), rel=1e-12)
+    assert w.rayleigh_time() == pytest.approx(rayleigh_time(0.3e-3), rel=1e-12)
     radii = np.array([0.5e-3, 0.2e-3, 0.4e-3])
     w2 = ds.World(dt=1e-6)
     mp2, _ = ds.materials.setup(w2)
     odd = ds.MultiSphere(np.array([[0, 0, 0], [0.6e-3, 0, 0], [0, 0.8e-3, 0]]), radii)
     w2.add_particles(w2.add_shape(odd), mp2, [[0, 0, 2e-3]])
-    assert w2.rayleigh_time() == pytest.approx(_rayleigh(0.2e-3), rel=1e-12)
+    assert w2.rayleigh_time() == pytest.approx(rayleigh_time(0.2e-3), rel=1e-12)

@@ -95,6 +95,16 @@ class JenikeConfig:
     def cell_top(self) -> float:
         return self.base_height + self.ring_height
 
+    @property
+    def lid_force(self) -> float:
+        """The lid servo's target, σ_v × area."""
+        return self.normal_stress * self.area
+
+    @property
+    def servo_kp(self) -> float:
+        """servo_gain / (A / d²): the lid's contacts act in parallel (ARCHITECTURE.md)."""
+        return self.servo_gain / (self.area / self.edge**2)
+
     def validate(self) -> None:
         for name in (
             "diameter",
@@ -251,9 +261,9 @@ def strike_off_and_load(
     w.remove_in_region(Region.half_space((0, 0, cfg.cell_top), (0, 0, 1)))
     z0 = float(w.positions[:, 2].max() + rb * 1.05)
     lid = w.add_plane((0, 0, z0), (0, 0, -1), wall_material)
-    kp = cfg.servo_gain / (cfg.area / cfg.edge**2)
-    target = cfg.normal_stress * cfg.area
-    w.set_wall_servo(lid, (0, 0, -1), kp=kp, v_max=cfg.servo_v_max, target_force=target)
+    w.set_wall_servo(
+        lid, (0, 0, -1), kp=cfg.servo_kp, v_max=cfg.servo_v_max, target_force=cfg.lid_force
+    )
     return lid, z0
 
 
@@ -295,13 +305,12 @@ def consolidated_rest(
         w.step(round(window / samples / w.dt))
         speeds.append(float(np.linalg.norm(w.velocities, axis=1).mean()))
     wall = time.perf_counter() - t0
-    target = cfg.normal_stress * cfg.area
     return RestCheck(
         label=label,
         dt=w.dt,
         mean_speed_max=max(speeds),
         lid_creep=abs(float(w.wall_positions[lid, 2]) - z0),
-        lid_load_error=abs(float(w.wall_forces[lid, 2]) / target - 1.0),
+        lid_load_error=abs(float(w.wall_forces[lid, 2]) / cfg.lid_force - 1.0),
         wall_seconds_per_simulated_second=wall / w.time,
     )
 
@@ -363,7 +372,6 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
 
     # Strike off every particle whose centre is above the top of the ring, put the lid on and
     # start its servo (on a resume past this point all of it is in the engine checkpoint).
-    target = cfg.normal_stress * cfg.area
     if int(rec["lid_id"]) < 0:
         lid, z0 = strike_off_and_load(w, cfg, rb, mw)
         rec["lid_z0"], rec["lid_id"] = np.array(z0), np.array(lid)
@@ -441,7 +449,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         porosity_change_percent=relative_change_percent(phi0, phi1),
         consolidation_time=rec["c_t"],
         consolidation_load=rec["c_load"],
-        target_force=target,
+        target_force=cfg.lid_force,
         displacement=rec["D"],
         lid_displacement=rec["lid"],
         tau=tau,
@@ -616,5 +624,5 @@ def jenike(
     conf["tau"] = (
         "-(F_x ring + ring flange + lid) / area; the lid and the ring flange move with the ring"
     )
-    conf["servo_kp"] = cfg.servo_gain / (cfg.area / cfg.edge**2)
+    conf["servo_kp"] = cfg.servo_kp
     return JenikeResult({(c.label, c.packing): c for c in res}, conf, time.perf_counter() - t0)
