@@ -41,6 +41,49 @@ pub fn cbrt(x: f64) -> f64 {
     (y - (y * y * y - a) / (3.0 * y * y)).copysign(x)
 }
 
+/// Solves `m x = b` for a 4×4 system by Gaussian elimination with partial pivoting (what
+/// `m.lu().solve(b)` does, without the decomposition's generic bookkeeping: the midway solve
+/// does one a Newton iteration). `None` when a pivot is exactly zero or not finite.
+#[inline]
+#[allow(clippy::needless_range_loop)] // constant index ranges: the loops unroll
+pub fn solve4(m: &Matrix4<f64>, b: &Vector4<f64>) -> Option<Vector4<f64>> {
+    let mut a = [[0.0f64; 5]; 4];
+    for (r, row) in a.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().take(4).enumerate() {
+            *v = m[(r, c)];
+        }
+        row[4] = b[r];
+    }
+    for k in 0..4 {
+        let mut p = k;
+        for r in k + 1..4 {
+            if a[r][k].abs() > a[p][k].abs() {
+                p = r;
+            }
+        }
+        a.swap(k, p);
+        let piv = a[k][k];
+        if piv == 0.0 || !piv.is_finite() {
+            return None;
+        }
+        for r in k + 1..4 {
+            let f = a[r][k] / piv;
+            for c in k + 1..5 {
+                a[r][c] -= f * a[k][c];
+            }
+        }
+    }
+    let mut x = Vector4::zeros();
+    for k in (0..4).rev() {
+        let mut s = a[k][4];
+        for c in k + 1..4 {
+            s -= a[k][c] * x[c];
+        }
+        x[k] = s / a[k][k];
+    }
+    Some(x)
+}
+
 /// `t^k` for an integer `k`: the small exponents unrolled in exactly the order of
 /// `f64::powi`'s square-and-multiply (so the results are bit-identical to it, without the call).
 #[inline]
@@ -101,30 +144,74 @@ impl Power {
     pub fn int(&self) -> Option<i32> {
         self.int
     }
-    #[inline]
+    #[inline(always)]
     pub fn pow(&self, t: f64) -> f64 {
+        // The integer exponents (every N of the study) inline; the rest out of line.
         match self.int {
-            Some(0) => 1.0,
-            Some(1) => t,
             Some(k) => ipow(t, k),
-            None => match self.frac {
-                Some((num, den)) => {
-                    let root = match den {
-                        2 => t.sqrt(),
-                        3 => cbrt(t),
-                        _ => t.sqrt().sqrt(),
-                    };
-                    ipow(root, num)
+            None => self.pow_fractional(t),
+        }
+    }
+    #[inline(never)]
+    fn pow_fractional(&self, t: f64) -> f64 {
+        match self.frac {
+            Some((num, den)) => {
+                let root = match den {
+                    2 => t.sqrt(),
+                    3 => cbrt(t),
+                    _ => t.sqrt().sqrt(),
+                };
+                ipow(root, num)
+            }
+            None if t == 0.0 => {
+                if self.value > 0.0 {
+                    0.0
+                } else {
+                    1.0
                 }
-                None if t == 0.0 => {
-                    if self.value > 0.0 {
-                        0.0
-                    } else {
-                        1.0
+            }
+            None => t.powf(self.value),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `solve4` against nalgebra's LU solve (an independent implementation) on well- and
+    /// ill-conditioned systems, and `None` for a singular one.
+    #[test]
+    fn solve4_agrees_with_an_lu_solve() {
+        let mut k = 11u64;
+        let mut next = || {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (k >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for case in 0..200 {
+            let mut m = Matrix4::from_fn(|_, _| next());
+            if case % 4 == 0 {
+                // A nearly flat block, as at a blocky face centre: tiny Hessian, O(1) border.
+                for r in 0..3 {
+                    for c in 0..3 {
+                        m[(r, c)] *= 1e-9;
                     }
                 }
-                None => t.powf(self.value),
-            },
+            }
+            let b = Vector4::from_fn(|_, _| next());
+            let x = solve4(&m, &b).expect("regular system");
+            let y = m.lu().solve(&b).expect("regular system");
+            let res = (m * x - b).amax();
+            assert!(
+                res <= 1e-9 * (1.0 + y.amax()),
+                "case {case}: residual {res}"
+            );
+            assert!((x - y).amax() <= 1e-6 * (1.0 + y.amax()), "case {case}");
         }
+        let mut s = Matrix4::identity();
+        s.set_row(3, &s.row(2).clone_owned());
+        assert!(solve4(&s, &Vector4::repeat(1.0)).is_none());
     }
 }

@@ -1,7 +1,8 @@
 //! The math fast paths against the standard library: `ipow` bit-identical to `f64::powi`,
 //! `cbrt` within one ulp of `f64::cbrt`, across the whole range of magnitudes and signs.
 
-use dem_shapes::math::{cbrt, ipow, Power};
+use dem_shapes::dynamics::rotation_quat;
+use dem_shapes::math::{cbrt, ipow, Power, Quat, Vec3};
 use proptest::prelude::*;
 
 fn ulps(a: f64, b: f64) -> u64 {
@@ -9,6 +10,18 @@ fn ulps(a: f64, b: f64) -> u64 {
 }
 
 proptest! {
+    /// The series quaternion of a small turn against nalgebra's sincos one, on both sides of
+    /// the 0.01 rad switch and down to turns of 1e-12 rad.
+    #[test]
+    fn rotation_quat_is_the_exact_rotation(
+        x in -1.0f64..1.0, y in -1.0f64..1.0, z in -1.0f64..1.0, e in -12i32..-1
+    ) {
+        let v = Vec3::new(x, y, z) * 10f64.powi(e);
+        let (a, b) = (rotation_quat(&v), Quat::from_scaled_axis(v));
+        prop_assert!((a.coords - b.coords).amax() <= 4e-16, "{:?} vs {:?}", a, b);
+        prop_assert!((a.norm() - 1.0).abs() <= 4e-16);
+    }
+
     #[test]
     fn ipow_is_powi(m in 0.0f64..2.0, e in -300i32..300, k in -3i32..12) {
         let t = m * 2f64.powi(e);

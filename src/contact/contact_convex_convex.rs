@@ -3,7 +3,7 @@
 
 use super::convex::ConvexGauge;
 use super::curvature::CurvatureRule;
-use super::line_surface::line_surface_distance;
+use super::line_surface::{line_surface_distance, line_surface_distance_from};
 use super::midway::{lambda_guess, solve_midway, MidwaySettings};
 use super::midway_dual::dual_start;
 use super::ContactGeometry;
@@ -119,8 +119,8 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         };
         out.fallback = true;
     }
-    let (ta, _) = line_surface_distance(a, &sol.x, &n);
-    let (tb, _) = line_surface_distance(b, &sol.x, &(-n));
+    let (ta, _) = line_surface_distance_from(a, &sol.x, &n, sol.f_a, &sol.grad_a);
+    let (tb, _) = line_surface_distance_from(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
     let xa = sol.x + n * ta;
     let xb = sol.x - n * tb;
     let geom = ContactGeometry {

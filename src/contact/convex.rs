@@ -68,6 +68,14 @@ impl ConvexGauge for SqPose<'_> {
     fn principal_curvatures(&self, x: &Vec3) -> (f64, f64) {
         self.shape.principal_curvatures(&self.to_body(x))
     }
+    fn contact_radius(&self, x: &Vec3, rule: &CurvatureRule, r_eq: f64) -> f64 {
+        if rule.limit_factor <= 0.0 {
+            return r_eq;
+        }
+        // Curvature is frame-free: the body-frame gradient and Hessian will do.
+        let e = self.shape.eval(&self.to_body(x));
+        rule.radius_from_gauge(&e.grad, &e.hess, r_eq)
+    }
 }
 
 /// A ball (a sphere or an MS sub-sphere) as a convex gauge: F = |x − c| / R − 1.

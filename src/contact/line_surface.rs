@@ -7,6 +7,18 @@ use crate::math::Vec3;
 /// Returns the distance and the iteration count.
 pub fn line_surface_distance<B: ConvexGauge + ?Sized>(body: &B, x0: &Vec3, d: &Vec3) -> (f64, u32) {
     let (f0, g0) = body.value_grad(x0);
+    line_surface_distance_from(body, x0, d, f0, &g0)
+}
+
+/// [`line_surface_distance`] with F(x0) and ∇F(x0) already known (the midway solve ends with
+/// both bodies' values and gradients at its point).
+pub fn line_surface_distance_from<B: ConvexGauge + ?Sized>(
+    body: &B,
+    x0: &Vec3,
+    d: &Vec3,
+    f0: f64,
+    g0: &Vec3,
+) -> (f64, u32) {
     if f0 >= 0.0 {
         return (0.0, 0);
     }

@@ -13,7 +13,7 @@
 //! Marquardt (Tikhonov-regularised) step with growing damping. The iteration count is bounded.
 
 use super::convex::ConvexGauge;
-use crate::math::{Matrix4, Vec3, Vector4};
+use crate::math::{solve4, Mat3, Matrix4, Vec3, Vector4};
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MidwaySettings {
@@ -56,6 +56,10 @@ struct Eval {
     fb: f64,
     ga: Vec3,
     gb: Vec3,
+    /// ∇²F_A, ∇²F_B at the point: evaluated with the values and gradients in one pass each
+    /// (the next Newton step needs them at every accepted point).
+    ha: Mat3,
+    hb: Mat3,
 }
 
 #[inline]
@@ -66,8 +70,8 @@ fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     lam: f64,
     l: f64,
 ) -> Eval {
-    let (fa, ga) = a.value_grad(x);
-    let (fb, gb) = b.value_grad(x);
+    let (fa, ga, ha) = a.eval(x);
+    let (fb, gb, hb) = b.eval(x);
     let r1 = (ga + gb * lam) * l;
     let r = Vector4::new(r1.x, r1.y, r1.z, fa - fb);
     Eval {
@@ -77,6 +81,8 @@ fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         fb,
         ga,
         gb,
+        ha,
+        hb,
     }
 }
 
@@ -142,9 +148,7 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         }
         it += 1;
         // Jacobian in the scaled unknowns (X / L, λ).
-        let (_, _, ha) = a.eval(&x);
-        let (_, _, hb) = b.eval(&x);
-        let h = (ha + hb * lam) * (l * l);
+        let h = (e.ha + e.hb * lam) * (l * l);
         let gbl = e.gb * l;
         let dg = (e.ga - e.gb) * l;
         let mut j = Matrix4::zeros();
@@ -157,7 +161,7 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         }
         let rhs = -e.r;
         let mut accepted = false;
-        if let Some(step) = j.lu().solve(&rhs) {
+        if let Some(step) = solve4(&j, &rhs) {
             if step.iter().all(|v| v.is_finite()) {
                 if let Some(ne) = line_search(a, b, &x, lam, l, &step, &e) {
                     (x, lam, e) = ne;

@@ -6,5 +6,5 @@
 mod rotation;
 mod verlet;
 
-pub use rotation::{free_rotation, DofLocks};
+pub use rotation::{free_rotation, rotation_quat, DofLocks};
 pub use verlet::VerletBody;

@@ -1,4 +1,5 @@
 use crate::math::{Quat, Unit, Vec3};
+use nalgebra::Quaternion;
 
 /// Per-particle degree-of-freedom locks: translation along each world axis, and all rotation.
 /// A locked component keeps its current (prescribed) velocity.
@@ -21,6 +22,21 @@ impl DofLocks {
     }
 }
 
+/// The unit quaternion of the rotation vector `v` (angle |v| about v / |v|). A step's turn is
+/// far below 0.01 rad in any stable run: there the half-angle sine and cosine come from their
+/// series (truncation below 1e-20), not from a `sincos` call per particle and step.
+#[inline]
+pub fn rotation_quat(v: &Vec3) -> Quat {
+    let t2 = v.norm_squared();
+    if t2 >= 1e-4 {
+        return Quat::from_scaled_axis(*v);
+    }
+    let p2 = 0.25 * t2; // (θ/2)²
+    let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0));
+    let s = 0.5 * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0))); // sin(θ/2) / θ
+    Unit::new_unchecked(Quaternion::new(c, s * v.x, s * v.y, s * v.z))
+}
+
 /// Advance the orientation `q` (body→world) of a free rigid body with body-frame principal
 /// moments `inertia` and world angular momentum `l_world` over `h`. Returns the new
 /// orientation; `l_world` is unchanged by construction.
@@ -30,7 +46,7 @@ pub fn free_rotation(q: &Quat, inertia: &Vec3, l_world: &Vec3, h: f64) -> Quat {
     if iso {
         // Isotropic body: ω = L / I is constant; exact rotation.
         let w = l_world / inertia.x;
-        return Quat::from_scaled_axis(w * h) * q;
+        return rotation_quat(&(w * h)) * q;
     }
     let mut q = *q;
     let mut lb = q.inverse_transform_vector(l_world);

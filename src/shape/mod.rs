@@ -13,7 +13,7 @@ pub use multisphere::MultiSphere;
 pub use obb::{obb_overlap, Obb};
 pub use sphere::Sphere;
 pub use sq_gauge::GaugeEval;
-pub use superquadric::Superquadric;
+pub use superquadric::{principal_curvatures_from, Superquadric};
 
 use crate::math::{Mat3, Vec3};
 

@@ -22,6 +22,9 @@ pub(crate) struct StepBuffers {
     /// last pass: hints for the next (`block_starts`).
     pub pairs_at: Vec<usize>,
     pub walls_at: Vec<usize>,
+    /// Every particle's rotation matrix, filled for one contact pass only (a pair's two bodies
+    /// each made theirs from the quaternion again, several times a step); empty outside it.
+    pub rots: Vec<crate::math::Mat3>,
 }
 
 /// Capacities only: the contents are stale by design.

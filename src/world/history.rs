@@ -35,6 +35,58 @@ pub struct HistoryView<'a> {
     pub warm: &'a [(ContactKey, WarmStart)],
 }
 
+/// A forward reader of one sorted history list. The contact pass asks for its keys in
+/// ascending order (a task's pairs come sorted, and each pair's sub-contacts too), so each
+/// lookup moves the cursor on by the entries of contacts that ended: O(1) amortised and
+/// sequential in memory, where a binary search per contact cost log₂ of the run's length in
+/// dependent, cache-missing loads. A key below the cursor (not made by the pass, but allowed)
+/// is found by a binary search of the part before it.
+pub(crate) struct Cursor<'a, T> {
+    list: &'a [(ContactKey, T)],
+    at: usize,
+}
+
+impl<'a, T: Copy> Cursor<'a, T> {
+    pub(crate) fn new(list: &'a [(ContactKey, T)]) -> Self {
+        Cursor { list, at: 0 }
+    }
+    /// The value stored for `key`, as `contacts::find` gives it.
+    #[inline]
+    pub(crate) fn find(&mut self, key: &ContactKey) -> Option<T> {
+        let l = self.list;
+        let mut i = self.at;
+        if i > 0 && l[i - 1].0 >= *key {
+            i = l[..i].partition_point(|(k, _)| k < key);
+        } else {
+            while i < l.len() && l[i].0 < *key {
+                i += 1;
+            }
+        }
+        self.at = i;
+        match l.get(i) {
+            Some((k, v)) if k == key => Some(*v),
+            _ => None,
+        }
+    }
+}
+
+/// One task's cursors over its [`HistoryView`].
+pub(crate) struct HistoryCursors<'a> {
+    pub tangential: Cursor<'a, Vec3>,
+    pub rolling: Cursor<'a, Vec3>,
+    pub warm: Cursor<'a, WarmStart>,
+}
+
+impl<'a> HistoryView<'a> {
+    pub(crate) fn cursors(&self) -> HistoryCursors<'a> {
+        HistoryCursors {
+            tangential: Cursor::new(self.tangential),
+            rolling: Cursor::new(self.rolling),
+            warm: Cursor::new(self.warm),
+        }
+    }
+}
+
 /// One of the store's three lists, read across its runs in key order.
 pub struct HistoryList<'a, T> {
     runs: &'a [HistoryRun],

@@ -9,6 +9,7 @@
 //! contact. The random stream is ChaCha8 seeded with `seed` (a fixed, portable algorithm); the
 //! procedure is sequential, so the result does not depend on the thread count.
 
+use super::history::Cursor;
 use super::narrow::pair_geometry;
 use super::narrow_wall::wall_geometry;
 use super::periodic::{Cell, Grid};
@@ -129,7 +130,16 @@ impl World {
                             continue;
                         }
                         subs.clear();
-                        pair_geometry(self, &[], k, m, &shift, &mut subs, &mut stats, None);
+                        pair_geometry(
+                            self,
+                            &mut Cursor::new(&[]),
+                            k,
+                            m,
+                            &shift,
+                            &mut subs,
+                            &mut stats,
+                            None,
+                        );
                         if !subs.is_empty() {
                             clash = true;
                             break 'cells;

@@ -3,8 +3,8 @@
 //! loop, with no per-contact branch for a disabled effect, no history for a model without one,
 //! and no angular-velocity or torque work when rotation is off.
 
-use super::contacts::{find, ContactKey, ContactRecord};
-use super::history::{HistoryRun, HistoryView};
+use super::contacts::{ContactKey, ContactRecord};
+use super::history::{HistoryCursors, HistoryRun};
 use super::settings::MsRule;
 use super::World;
 use crate::contact::{ContactGeometry, WarmStart};
@@ -214,7 +214,7 @@ impl Out {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    old: &HistoryView<'_>,
+    old: &mut HistoryCursors<'_>,
     rolling: &R,
     subs: &mut Vec<Sub>,
     ms_pair: bool,
@@ -266,7 +266,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let mut force = n * nf.magnitude;
             let mut spring = Vec3::zeros();
             if T::HISTORY {
-                if let Some(prev) = find(old.tangential, &s.key) {
+                if let Some(prev) = old.tangential.find(&s.key) {
                     spring = rotate_history(&prev, &n);
                 }
             }
@@ -292,7 +292,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
                 };
                 let mut rs = Vec3::zeros();
                 if R::HISTORY {
-                    if let Some(prev) = find(old.rolling, &s.key) {
+                    if let Some(prev) = old.rolling.find(&s.key) {
                         rs = rotate_history(&prev, &n);
                     }
                 }

@@ -2,8 +2,8 @@
 //! two shapes. One function per pair family; each contact looks up its history by key in the
 //! previous step's sorted history lists.
 
-use super::contacts::{find, ContactKey};
-use super::history::HistoryView;
+use super::contacts::ContactKey;
+use super::history::{Cursor, HistoryCursors};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
 use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};
@@ -36,6 +36,11 @@ pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
 pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
     let p = &w.particles;
     let pos = p.pos[i] + shift;
+    // The contact pass's rotation matrices, outside it made here.
+    let rot = || match w.spare.rots.get(i) {
+        Some(r) => *r,
+        None => *p.quat[i].to_rotation_matrix().matrix(),
+    };
     match &w.shapes[p.shape[i] as usize].shape {
         Shape::Sphere(s) => Body::Ball(BallPose {
             centre: pos,
@@ -44,13 +49,13 @@ pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
         Shape::Superquadric(sq) => Body::Sq(SqPose {
             shape: sq,
             pos,
-            rot: *p.quat[i].to_rotation_matrix().matrix(),
+            rot: rot(),
         }),
         Shape::MultiSphere(ms) => Body::Ms {
             centres: &ms.centres,
             radii: &ms.radii,
             pos,
-            rot: *p.quat[i].to_rotation_matrix().matrix(),
+            rot: rot(),
         },
     }
 }
@@ -71,7 +76,7 @@ pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Ve
 #[allow(clippy::too_many_arguments)]
 fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     w: &World,
-    old: &[(ContactKey, WarmStart)],
+    warm: Option<WarmStart>,
     key: ContactKey,
     a: &A,
     b: &B,
@@ -80,7 +85,6 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     out: &mut Vec<Sub>,
     stats: &mut StepStats,
 ) -> Option<WarmStart> {
-    let warm = find(old, &key);
     let c = contact_convex_convex(
         a,
         b,
@@ -132,7 +136,7 @@ fn sq_obb(sq: &SqPose) -> Obb {
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pair_geometry(
     w: &World,
-    old: &[(ContactKey, WarmStart)],
+    old: &mut Cursor<'_, WarmStart>,
     i: usize,
     j: usize,
     shift: &Vec3,
@@ -172,10 +176,14 @@ pub(super) fn pair_geometry(
     match (&bi, &bj) {
         (Body::Ball(_), Body::Ball(_)) => unreachable!("sphere pairs are handled above"),
         (Body::Sq(a), Body::Sq(b)) => {
-            if !obb_overlap(&sq_obb(a), &sq_obb(b)) {
+            let k = key(0, 0);
+            // A contact of the last step goes straight to its warm-started solve: the tests
+            // below only prove pairs apart, and a touching pair of the last step almost never
+            // is (the solve finds it if so).
+            let warm = old.find(&k);
+            if warm.is_none() && !obb_overlap(&sq_obb(a), &sq_obb(b)) {
                 return;
             }
-            let k = key(0, 0);
             let cache = w.settings.separation_cache;
             // The two drifts (see narrow_sep.rs), when this evaluation has them.
             let drift = match (w.drift.get(i), w.drift.get(j)) {
@@ -184,7 +192,7 @@ pub(super) fn pair_geometry(
             };
             let budget = |gap: f64| gap - drift; // −∞ without drifts
             let mut seps = seps;
-            if cache {
+            if cache && warm.is_none() {
                 if let Some(e) = cached_entry(&w.separations, &k) {
                     let u = w.separations[e].1;
                     if w.budgets_valid {
@@ -208,14 +216,16 @@ pub(super) fn pair_geometry(
                     }
                 }
             }
-            st.separation_support_tests += 1;
-            if let Some((u, g)) = gap_on_centre_line(a, b) {
-                if let (true, Some(s)) = (cache, seps.as_deref_mut()) {
-                    s.push(k, u, budget(g));
+            if warm.is_none() {
+                st.separation_support_tests += 1;
+                if let Some((u, g)) = gap_on_centre_line(a, b) {
+                    if let (true, Some(s)) = (cache, seps.as_deref_mut()) {
+                        s.push(k, u, budget(g));
+                    }
+                    return;
                 }
-                return;
             }
-            let apart = convex_sub(w, old, k, a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+            let apart = convex_sub(w, warm, k, a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
             if let (true, Some(warm), Some(s)) = (cache, apart, seps) {
                 if let Some((u, g)) = axis_from_solve(a, b, &warm) {
                     s.push(k, u, budget(g));
@@ -226,7 +236,7 @@ pub(super) fn pair_geometry(
             let frame = Mat3::identity();
             convex_sub(
                 w,
-                old,
+                old.find(&key(0, 0)),
                 key(0, 0),
                 a,
                 b,
@@ -239,7 +249,7 @@ pub(super) fn pair_geometry(
         (Body::Sq(a), Body::Ball(b)) => {
             convex_sub(
                 w,
-                old,
+                old.find(&key(0, 0)),
                 key(0, 0),
                 a,
                 b,
@@ -310,7 +320,7 @@ pub(super) fn pair_geometry(
                     Body::Sq(b) => {
                         convex_sub(
                             w,
-                            old,
+                            old.find(&key(s, 0)),
                             key(s, 0),
                             &ba,
                             b,
@@ -351,7 +361,7 @@ pub(super) fn pair_geometry(
                     Body::Sq(a) => {
                         convex_sub(
                             w,
-                            old,
+                            old.find(&key(0, t)),
                             key(0, t),
                             a,
                             &bb,
@@ -379,7 +389,7 @@ pub(super) fn is_ms(w: &World, i: usize) -> bool {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    hist: &HistoryView<'_>,
+    hist: &mut HistoryCursors<'_>,
     rolling: &R,
     i: usize,
     j: usize,
@@ -402,7 +412,7 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     }
     pair_geometry(
         w,
-        hist.warm,
+        &mut hist.warm,
         i,
         j,
         &shift,

@@ -3,7 +3,7 @@
 //! several contacts a particle can have with one wall (box face, frustum side / cap, mesh patch).
 
 use super::contacts::{ContactKey, WALL_FLAG};
-use super::history::HistoryView;
+use super::history::HistoryCursors;
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::mesh_contacts::mesh_contacts;
 use super::narrow::{ball_sub, body, is_ms, Body};
@@ -201,7 +201,7 @@ pub(super) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) 
 /// All contacts and forces of particle i with wall `wall`, appended to `out` in key order.
 pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
-    hist: &HistoryView<'_>,
+    hist: &mut HistoryCursors<'_>,
     rolling: &R,
     i: usize,
     wall: usize,

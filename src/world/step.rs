@@ -20,6 +20,7 @@ use super::World;
 use crate::dynamics::VerletBody;
 use crate::error::{DemError, DemResult};
 use crate::math::Vec3;
+use crate::shape::Shape;
 use rayon::prelude::*;
 
 impl World {
@@ -227,6 +228,22 @@ impl World {
         // room is kept (no allocation per task for the reduction's lists).
         let mut chunks = std::mem::take(&mut self.spare.outs);
         chunks.resize_with(slices.len(), Out::default);
+        // Rotation matrices once per particle for this pass (none for spheres only).
+        let mut rots = std::mem::take(&mut self.spare.rots);
+        rots.clear();
+        if self
+            .shapes
+            .iter()
+            .any(|s| !matches!(s.shape, Shape::Sphere(_)))
+        {
+            let q = &self.particles.quat;
+            rots.par_extend(
+                q.par_iter()
+                    .with_min_len(PARTICLES_PER_TASK)
+                    .map(|q| *q.to_rotation_matrix().matrix()),
+            );
+        }
+        self.spare.rots = rots;
         let this: &World = self;
         let bad: Vec<Option<ContactKey>> = slices
             .into_par_iter()
@@ -248,19 +265,32 @@ impl World {
                     out.hist.warm.reserve(room(hist.warm.len()));
                 }
                 let mut subs = Vec::new();
+                let mut cursors = hist.cursors();
                 let (mut k, mut l) = (0, 0);
                 for a in a0..a1 {
                     while k < ps.len() && ps[k].0 == a {
                         let j = ps[k].1 as usize;
                         particle_pair::<T, R, ROT>(
-                            this, &hist, rolling, a as usize, j, &mut subs, out,
+                            this,
+                            &mut cursors,
+                            rolling,
+                            a as usize,
+                            j,
+                            &mut subs,
+                            out,
                         );
                         k += 1;
                     }
                     while l < ws.len() && ws[l].0 == a {
                         let wi = ws[l].1 as usize;
                         particle_wall::<T, R, ROT>(
-                            this, &hist, rolling, a as usize, wi, &mut subs, out,
+                            this,
+                            &mut cursors,
+                            rolling,
+                            a as usize,
+                            wi,
+                            &mut subs,
+                            out,
                         );
                         l += 1;
                     }
@@ -275,6 +305,7 @@ impl World {
                 out.bad
             })
             .collect();
+        self.spare.rots.clear();
         self.particles.force = force;
         self.particles.torque = torque;
         self.spare.block_contacts.clear();
