@@ -44,18 +44,37 @@ pub struct HistoryView<'a> {
 pub(crate) struct Cursor<'a, T> {
     list: &'a [(ContactKey, T)],
     at: usize,
+    /// Whether the first lookup binary-searches (a list shared by all tasks, each of which
+    /// starts somewhere inside it), rather than scanning from the start (a task's own run).
+    seek: bool,
 }
 
 impl<'a, T: Copy> Cursor<'a, T> {
+    /// Over a task's own run (its first key is near the start).
     pub(crate) fn new(list: &'a [(ContactKey, T)]) -> Self {
-        Cursor { list, at: 0 }
+        Cursor {
+            list,
+            at: 0,
+            seek: false,
+        }
     }
-    /// The value stored for `key`, as `contacts::find` gives it.
+    /// Over a list that all tasks share.
+    pub(crate) fn shared(list: &'a [(ContactKey, T)]) -> Self {
+        Cursor {
+            list,
+            at: 0,
+            seek: true,
+        }
+    }
+    /// The index of `key`'s entry, if it has one.
     #[inline]
-    pub(crate) fn find(&mut self, key: &ContactKey) -> Option<T> {
+    pub(crate) fn find_index(&mut self, key: &ContactKey) -> Option<usize> {
         let l = self.list;
         let mut i = self.at;
-        if i > 0 && l[i - 1].0 >= *key {
+        if self.seek {
+            i = l.partition_point(|(k, _)| k < key);
+            self.seek = false;
+        } else if i > 0 && l[i - 1].0 >= *key {
             i = l[..i].partition_point(|(k, _)| k < key);
         } else {
             while i < l.len() && l[i].0 < *key {
@@ -63,26 +82,31 @@ impl<'a, T: Copy> Cursor<'a, T> {
             }
         }
         self.at = i;
-        match l.get(i) {
-            Some((k, v)) if k == key => Some(*v),
-            _ => None,
-        }
+        (l.get(i).is_some_and(|(k, _)| k == key)).then_some(i)
+    }
+    /// The value stored for `key`, as `contacts::find` gives it.
+    #[inline]
+    pub(crate) fn find(&mut self, key: &ContactKey) -> Option<T> {
+        self.find_index(key).map(|i| self.list[i].1)
     }
 }
 
-/// One task's cursors over its [`HistoryView`].
+/// One task's cursors over its [`HistoryView`], and over the separating axes the last pass
+/// cached (one list for all tasks).
 pub(crate) struct HistoryCursors<'a> {
     pub tangential: Cursor<'a, Vec3>,
     pub rolling: Cursor<'a, Vec3>,
     pub warm: Cursor<'a, WarmStart>,
+    pub separations: Cursor<'a, Vec3>,
 }
 
 impl<'a> HistoryView<'a> {
-    pub(crate) fn cursors(&self) -> HistoryCursors<'a> {
+    pub(crate) fn cursors(&self, separations: &'a [(ContactKey, Vec3)]) -> HistoryCursors<'a> {
         HistoryCursors {
             tangential: Cursor::new(self.tangential),
             rolling: Cursor::new(self.rolling),
             warm: Cursor::new(self.warm),
+            separations: Cursor::shared(separations),
         }
     }
 }
@@ -292,6 +316,39 @@ impl<'de> serde::Deserialize<'de> for HistoryStore {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A cursor answers every lookup as a binary search of the whole list does: ascending
+    /// keys (the contact pass), repeats, keys absent from the list, and keys that go back;
+    /// from a task's run (`new`) and from a shared list (`shared`).
+    #[test]
+    fn cursor_agrees_with_a_binary_search() {
+        let k = |a: u32, b: u32| ContactKey {
+            a,
+            b,
+            sub_a: 0,
+            sub_b: 0,
+        };
+        let list: Vec<(ContactKey, u32)> = (0..200u32)
+            .filter(|x| x % 3 != 1)
+            .map(|x| (k(x / 10, x % 10), x))
+            .collect();
+        let mut asked: Vec<ContactKey> = (0..220u32).map(|x| k(x / 10, x % 10)).collect();
+        let back: Vec<ContactKey> = [150u32, 3, 3, 77, 60, 199, 0]
+            .iter()
+            .map(|&x| k(x / 10, x % 10))
+            .collect();
+        asked.extend(&back);
+        for shared in [false, true] {
+            let mut c = if shared {
+                Cursor::shared(&list)
+            } else {
+                Cursor::new(&list)
+            };
+            for key in &asked {
+                assert_eq!(c.find(key), find(&list, key), "{key:?} (shared {shared})");
+            }
+        }
+    }
 
     fn key(a: u32, b: u32) -> ContactKey {
         ContactKey {

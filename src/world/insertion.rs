@@ -133,6 +133,8 @@ impl World {
                         pair_geometry(
                             self,
                             &mut Cursor::new(&[]),
+                            // A lookup per pair (the pairs come in no key order).
+                            &mut Cursor::shared(&self.separations),
                             k,
                             m,
                             &shift,

@@ -6,7 +6,7 @@ use super::contacts::ContactKey;
 use super::history::{Cursor, HistoryCursors};
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::narrow_ms::{ms_ms_subs, Cluster};
-use super::narrow_sep::{axis_from_solve, cached_entry, gap_along, SepOut};
+use super::narrow_sep::{axis_from_solve, gap_along, SepOut};
 use super::settings::StepStats;
 use super::World;
 use crate::contact::{
@@ -137,6 +137,7 @@ fn sq_obb(sq: &SqPose) -> Obb {
 pub(super) fn pair_geometry(
     w: &World,
     old: &mut Cursor<'_, WarmStart>,
+    cached: &mut Cursor<'_, Vec3>,
     i: usize,
     j: usize,
     shift: &Vec3,
@@ -193,7 +194,7 @@ pub(super) fn pair_geometry(
             let budget = |gap: f64| gap - drift; // −∞ without drifts
             let mut seps = seps;
             if cache && warm.is_none() {
-                if let Some(e) = cached_entry(&w.separations, &k) {
+                if let Some(e) = cached.find_index(&k) {
                     let u = w.separations[e].1;
                     if w.budgets_valid {
                         let bud = w.separation_budgets[e];
@@ -413,6 +414,7 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
     pair_geometry(
         w,
         &mut hist.warm,
+        &mut hist.separations,
         i,
         j,
         &shift,

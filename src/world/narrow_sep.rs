@@ -59,12 +59,6 @@ pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
     (gap > 0.0).then_some(gap)
 }
 
-/// The cached entry of pair `key`, if the last evaluation stored one: its index.
-#[inline]
-pub(super) fn cached_entry(cache: &[(ContactKey, Vec3)], key: &ContactKey) -> Option<usize> {
-    cache.binary_search_by(|e| e.0.cmp(key)).ok()
-}
-
 /// After a solve that found the pair apart: A's normal at the midway point and the gap along
 /// it, if it is a separating axis.
 pub(super) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Option<(Vec3, f64)> {

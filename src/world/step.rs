@@ -265,7 +265,7 @@ impl World {
                     out.hist.warm.reserve(room(hist.warm.len()));
                 }
                 let mut subs = Vec::new();
-                let mut cursors = hist.cursors();
+                let mut cursors = hist.cursors(&this.separations);
                 let (mut k, mut l) = (0, 0);
                 for a in a0..a1 {
                     while k < ps.len() && ps[k].0 == a {
@@ -375,8 +375,9 @@ fn concat(chunks: &mut [Out], stats: &mut StepStats) -> (ContactList, HistorySto
             runs.push(std::mem::take(&mut c.recs));
         }
         hist.push(std::mem::take(&mut c.hist));
-        s.axes.extend(std::mem::take(&mut c.separations.axes));
-        s.budgets.extend(std::mem::take(&mut c.separations.budgets));
+        // Drained, not taken: the task keeps its lists' room for the next pass.
+        s.axes.append(&mut c.separations.axes);
+        s.budgets.append(&mut c.separations.budgets);
         stats.newton_solves += c.stats.newton_solves;
         stats.newton_iterations += c.stats.newton_iterations;
         stats.newton_max_iterations = stats
