@@ -2,7 +2,7 @@
 //! `cbrt` within one ulp of `f64::cbrt`, across the whole range of magnitudes and signs.
 
 use dem_shapes::dynamics::rotation_quat;
-use dem_shapes::math::{cbrt, ipow, Power, Quat, Vec3};
+use dem_shapes::math::{cbrt, ipow, solve4, Matrix4, Power, Quat, Vec3, Vector4};
 use proptest::prelude::*;
 
 fn ulps(a: f64, b: f64) -> u64 {
@@ -10,6 +10,33 @@ fn ulps(a: f64, b: f64) -> u64 {
 }
 
 proptest! {
+    /// `solve4` against nalgebra's LU solve (an independent implementation), on random systems
+    /// and on ones whose 3×3 block is nearly flat (1e-9), as at a blocky face centre where the
+    /// Newton matrix is a tiny Hessian bordered by O(1) gradients.
+    #[test]
+    fn solve4_agrees_with_an_lu_solve(
+        m in proptest::collection::vec(-0.5f64..0.5, 16),
+        b in proptest::collection::vec(-0.5f64..0.5, 4),
+        flat in any::<bool>()
+    ) {
+        let mut m = Matrix4::from_row_slice(&m);
+        if flat {
+            for r in 0..3 {
+                for c in 0..3 {
+                    m[(r, c)] *= 1e-9;
+                }
+            }
+        }
+        let b = Vector4::from_row_slice(&b);
+        let lu = m.lu();
+        let y = lu.solve(&b);
+        prop_assume!(y.is_some() && lu.determinant().abs() > 1e-30);
+        let y = y.unwrap();
+        let x = solve4(&m, &b).expect("a regular system");
+        prop_assert!((m * x - b).amax() <= 1e-9 * (1.0 + y.amax()));
+        prop_assert!((x - y).amax() <= 1e-6 * (1.0 + y.amax()), "{x} vs {y}");
+    }
+
     /// The series quaternion of a small turn against nalgebra's sincos one, on both sides of
     /// the 0.01 rad switch and down to turns of 1e-12 rad.
     #[test]
@@ -34,6 +61,13 @@ proptest! {
         let (a, b) = (cbrt(x), x.cbrt());
         prop_assert!(ulps(a, b) <= 1, "cbrt({x:e}) = {a:e}, std {b:e}");
     }
+}
+
+#[test]
+fn solve4_refuses_a_singular_system() {
+    let mut s = Matrix4::identity();
+    s.set_row(3, &s.row(2).clone_owned());
+    assert!(solve4(&s, &Vector4::repeat(1.0)).is_none());
 }
 
 #[test]
