@@ -1,5 +1,7 @@
 """Porosity, cumulative rotation and shear strength against hand-computable cases."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -116,6 +118,24 @@ def test_rotation_increments_are_world_frame_and_signed():
         rotation_increments(q0, np.zeros((1, 4)))
     with pytest.raises(InvalidParameterError, match="quaternions"):
         cumulative_rotation_from_orientations(np.zeros((2, 1, 3)))
+
+
+def test_rotation_increments_warn_when_the_outputs_are_too_far_apart():
+    # 0.3 turn about z: read correctly (below half a turn), but past the quarter-turn margin;
+    # 0.2 turn is within it. The warning also reaches every caller of the cumulative sum.
+    def about_z(turns: float) -> np.ndarray:
+        h = np.pi * turns
+        return np.array([[np.cos(h), 0.0, 0.0, np.sin(h)]])
+
+    q0 = about_z(0.0)
+    with pytest.warns(RuntimeWarning, match="0.30 turns"):
+        inc = rotation_increments(q0, about_z(0.3))
+    np.testing.assert_allclose(inc[0], [0, 0, 0.3], atol=1e-14)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rotation_increments(q0, about_z(0.2))
+    with pytest.warns(RuntimeWarning, match="between two outputs"):
+        cumulative_rotation_from_orientations(np.stack([q0, about_z(0.1), about_z(0.45)]))
 
 
 def test_rotation_from_orientations_matches_the_fine_integral_of_a_tumbling_body():

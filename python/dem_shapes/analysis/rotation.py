@@ -16,6 +16,7 @@ do)."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,11 +44,17 @@ def cumulative_rotation(times: ArrayLike, angular_velocities: ArrayLike) -> NDAr
     return cumulative_trapezoid(w, t, axis=0, initial=0.0) / (2.0 * np.pi)
 
 
+QUARTER_TURN = 0.25
+"""An increment above this many turns warns: a true turn of more than half a turn would be
+read as a smaller one the other way, and a quarter is the margin."""
+
+
 def rotation_increments(q_from: ArrayLike, q_to: ArrayLike) -> NDArray[np.float64]:
     """The world-frame rotation vector of q_to q_from^-1 per particle, in turns: (n, 3).
 
     Quaternions are (n, 4) in the engine's order (w, x, y, z), as ``World.quaternions``; each
-    increment is the rotation of smallest angle (at most half a turn)."""
+    increment is the rotation of smallest angle (at most half a turn). Warns (RuntimeWarning)
+    when a particle turned more than a quarter turn: the outputs are too far apart."""
     a = _checks.array("q_from", q_from, ndim=2, width=4)
     b = _checks.array("q_to", q_to, ndim=2, width=4, length=a.shape[0])
     if a.shape[0] == 0:
@@ -57,7 +64,16 @@ def rotation_increments(q_from: ArrayLike, q_to: ArrayLike) -> NDArray[np.float6
             raise InvalidParameterError(f"{name} holds a zero quaternion: must have norm > 0")
     ra = Rotation.from_quat(a[:, [1, 2, 3, 0]])
     rb = Rotation.from_quat(b[:, [1, 2, 3, 0]])
-    return np.asarray((rb * ra.inv()).as_rotvec(), dtype=np.float64) / (2.0 * np.pi)
+    inc = np.asarray((rb * ra.inv()).as_rotvec(), dtype=np.float64) / (2.0 * np.pi)
+    fastest = float(np.linalg.norm(inc, axis=1).max(initial=0.0))
+    if fastest > QUARTER_TURN:
+        warnings.warn(
+            f"a particle turned {fastest:.2f} turns between two outputs: the rotation from "
+            "orientation changes is ambiguous beyond half a turn; output more often",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return inc
 
 
 def cumulative_rotation_from_orientations(quaternions: ArrayLike) -> NDArray[np.float64]:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -400,16 +399,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         if rec["theta"].shape[0] == 0:
             rec["theta"] = np.zeros((q.shape[0], 3))
         else:
-            inc = rotation_increments(rec["q_prev"], q)
-            fastest = float(np.linalg.norm(inc, axis=1).max(initial=0.0))
-            if fastest > 0.25:
-                warnings.warn(
-                    f"a particle turned {fastest:.2f} turns between two outputs: the rotation "
-                    "from orientation changes is ambiguous beyond half a turn; lower sample_every",
-                    RuntimeWarning,
-                    stacklevel=2,
-                )
-            rec["theta"] = rec["theta"] + inc
+            # (warns when the outputs are too far apart: lower sample_every)
+            rec["theta"] = rec["theta"] + rotation_increments(rec["q_prev"], q)
         rec["q_prev"] = q
         rec["D"] = np.append(rec["D"], w.wall_positions[ring, 0] - x0)
         rec["lid"] = np.append(rec["lid"], w.wall_positions[lid, 2] - rec["lid_at_D0"])
