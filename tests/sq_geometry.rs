@@ -146,6 +146,26 @@ proptest! {
         }
     }
 
+    /// The mean-curvature radius from the projected Hessian's trace (the contact pass's path)
+    /// equals the one from the two principal curvatures of the 2×2 eigenproblem, at surface
+    /// points of elongated SQs of any blockiness, capped and uncapped.
+    #[test]
+    fn mean_curvature_radius_from_the_trace_matches_the_principal_curvatures(
+        dx in -1.0f64..1.0, dy in -1.0f64..1.0, dz in -1.0f64..1.0,
+        n1 in 2.0f64..12.0, n2 in 2.0f64..12.0, cap in prop_oneof![Just(1.0), Just(100.0)],
+    ) {
+        use dem_shapes::contact::{CurvatureMode, CurvatureRule};
+        let d = Vec3::new(dx, dy, dz);
+        prop_assume!(d.norm() > 1e-3);
+        let s = Superquadric::new(Vec3::new(1.0, 0.5, 0.8), n1, n2).unwrap();
+        let x = s.radial_point(&d);
+        let rule = CurvatureRule { mode: CurvatureMode::Mean, limit_factor: cap };
+        let (k1, k2) = s.principal_curvatures(&x);
+        let e = s.eval(&x);
+        let (r_eig, r_tr) = (rule.radius(k1, k2, 0.7), rule.radius_from_gauge(&e.grad, &e.hess, 0.7));
+        prop_assert!((r_eig - r_tr).abs() <= 1e-9 * r_eig, "{r_eig} vs {r_tr}");
+    }
+
     /// Power's sqrt / cbrt paths for exponents k/2, k/3, k/4 agree with powf.
     #[test]
     fn fractional_powers_match_powf(t in 0.0f64..1.0, num in 1i32..40, den in 2u32..5) {
