@@ -43,6 +43,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="cost: also time frictionless / no rotation / EPSD on each bed",
     )
+    bench.add_argument(
+        "--combine",
+        nargs="+",
+        default=None,
+        metavar="COST_JSON",
+        help="cost: no run; draw OUT/cost.png (Fig. 15) from these saved cost.json files",
+    )
     args = parser.parse_args(argv)
     if args.command == "bench" and args.name == "accuracy":
         from .bench import accuracy
@@ -50,6 +57,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         acc = accuracy(args.out, quick=args.quick)
         print(acc["table"])
         print(f"wrote {args.out}/accuracy.json and {args.out}/accuracy.png")
+        return 0
+    if args.command == "bench" and args.combine:
+        from pathlib import Path
+
+        from .bench import plot_files
+
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        plot_files(args.combine, Path(args.out) / "cost.png")
+        print(f"wrote {args.out}/cost.png")
         return 0
     if args.command == "bench":
         from .bench import cost

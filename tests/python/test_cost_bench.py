@@ -43,3 +43,45 @@ def test_effect_variants_are_timed_on_the_same_bed():
     # Same packing: the contact count barely changes between the variants.
     n = [c.contacts_per_particle for c in res.cases.values()]
     assert max(n) - min(n) <= 0.25 * max(n) + 0.1
+
+
+def _doc(results, particles=2025):
+    rows = {
+        k: {"relative_to_sphere": rel, "sub_spheres": sub, "blockiness": n}
+        for k, (rel, sub, n) in results.items()
+    }
+    return {"scene": "cost", "results": rows, "timing": {"particles": particles}}
+
+
+def test_combined_figure_keeps_each_runs_own_sphere_ratio(tmp_path):
+    from dem_shapes.bench import plot_files
+    from dem_shapes.cli import main
+
+    sq = _doc({"sphere": (1.0, 1, 0.0), "SQ(N4)": (7.0, 1, 4.0), "SQ(N2)": (5.0, 1, 2.0)})
+    ms = _doc(
+        {
+            "sphere": (1.0, 1, 0.0),
+            "MS(27)": (6.7, 27, 0.0),
+            "MS(8)": (3.7, 8, 0.0),
+            "MS(27) hollow": (6.0, 26, 0.0),
+            "MS(8) [no_rotation]": (3.0, 8, 0.0),
+        }
+    )
+    files = []
+    for name, doc in (("sq.json", sq), ("ms.json", ms)):
+        files.append(tmp_path / name)
+        files[-1].write_text(json.dumps(doc))
+    fig = plot_files(files)
+    ms_ax, sq_ax = fig.axes
+    full, hollow = ms_ax.lines
+    # Sorted by sub-sphere count / blockiness; effect variants left out; ratios as saved.
+    np.testing.assert_array_equal(full.get_xdata(), [8, 27])
+    np.testing.assert_array_equal(full.get_ydata(), [3.7, 6.7])
+    np.testing.assert_array_equal(hollow.get_ydata(), [6.0])
+    np.testing.assert_array_equal(sq_ax.lines[0].get_xdata(), [2.0, 4.0])
+    np.testing.assert_array_equal(sq_ax.lines[0].get_ydata(), [5.0, 7.0])
+    # One family only: one panel, no empty one.
+    assert len(plot_files(files[:1]).axes) == 1
+    out = tmp_path / "fig"
+    assert main(["bench", "cost", "--combine", *map(str, files), "--out", str(out)]) == 0
+    assert (out / "cost.png").stat().st_size > 10_000

@@ -9,6 +9,7 @@ dt = 2e-6 s; settle, then time. The sphere baseline has the volume of the cube (
 
 from __future__ import annotations
 
+import json
 import math
 import tempfile
 import time
@@ -127,38 +128,11 @@ class CostResult:
 
     def plot(self, path: str | Path | None = None) -> Any:
         rel = self.relative()
-        fig, (a1, a2) = subplots(1, 2, figsize=(10, 4))
-        ms = [
-            (c.sub_spheres, rel[k], k)
-            for k, c in self.cases.items()
-            if k.startswith("MS") and k in rel and "[" not in k
+        rows = [
+            _Row(k, c.sub_spheres, c.blockiness, rel[k]) for k, c in self.cases.items() if k in rel
         ]
-        for hollow, marker in ((False, "o-"), (True, "s--")):
-            pts = sorted((n, r) for n, r, k in ms if ("hollow" in k) == hollow)
-            if pts:
-                a1.plot(*zip(*pts, strict=True), marker, label="hollow" if hollow else "full")
-        a1.set_xlabel("sub-spheres per particle")
-        a1.set_ylabel("cost / sphere cost")
-        a1.set_title("multi-sphere")
-        if a1.lines:
-            a1.legend()
-        sq = sorted(
-            (c.blockiness, rel[k])
-            for k, c in self.cases.items()
-            if k.startswith("SQ") and k in rel and "[" not in k
-        )
-        if sq:
-            a2.plot(*zip(*sq, strict=True), "o-")
-        a2.set_xlabel("blockiness N")
-        a2.set_title("superquadric")
-        for ax in (a1, a2):
-            ax.grid(alpha=0.3)
-            ax.set_ylim(bottom=0)
-        fig.suptitle(
-            f"Cost per particle-step relative to spheres "
-            f"({next(iter(self.cases.values())).particles} particles)"
-        )
-        return finish(fig, path, dpi=130)
+        n = next(iter(self.cases.values())).particles if self.cases else 0
+        return _draw(rows, f"{n} particles", path)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
@@ -187,6 +161,63 @@ class CostResult:
         p = out / "cost.png"
         self.plot(p)
         return j, p
+
+
+@dataclass
+class _Row:
+    """One shape of a cost figure: its label, sub-spheres, blockiness and cost / sphere cost."""
+
+    label: str
+    sub_spheres: int
+    blockiness: float
+    relative: float
+
+
+def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
+    """The study's Fig. 15: cost / sphere cost against sub-sphere count (MS, full and hollow) and
+    against blockiness (SQ), one panel per family present. Effect variants ("LABEL [variant]")
+    are left out."""
+    rows = [r for r in rows if "[" not in r.label]
+    ms = [r for r in rows if r.label.startswith("MS")]
+    sq = sorted((r.blockiness, r.relative) for r in rows if r.label.startswith("SQ"))
+    panels = [k for k, has in (("ms", ms), ("sq", sq)) if has] or ["sq"]
+    fig, axes = subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
+    for ax, kind in zip(axes[0], panels, strict=True):
+        if kind == "ms":
+            for hollow, marker in ((False, "o-"), (True, "s--")):
+                pts = sorted(
+                    (r.sub_spheres, r.relative) for r in ms if ("hollow" in r.label) == hollow
+                )
+                if pts:
+                    ax.plot(*zip(*pts, strict=True), marker, label="hollow" if hollow else "full")
+            ax.set_xlabel("sub-spheres per particle")
+            ax.set_title("multi-sphere")
+            ax.legend()
+        else:
+            if sq:
+                ax.plot(*zip(*sq, strict=True), "o-")
+            ax.set_xlabel("blockiness N")
+            ax.set_title("superquadric")
+        ax.grid(alpha=0.3)
+        ax.set_ylim(bottom=0)
+    axes[0][0].set_ylabel("cost / sphere cost")
+    fig.suptitle(f"Cost per particle-step relative to spheres ({what})")
+    return finish(fig, path, dpi=130)
+
+
+def plot_files(paths: list[str | Path], path: str | Path | None = None) -> Any:
+    """Fig. 15 from saved ``cost.json`` files, e.g. an SQ run and an MS run made side by side:
+    each shape keeps the ratio to the sphere of its own run (``relative_to_sphere``)."""
+    rows: list[_Row] = []
+    sizes = set()
+    for f in paths:
+        doc = json.loads(Path(f).read_text())
+        sizes.add(doc.get("timing", {}).get("particles", 0))
+        for k, r in doc["results"].items():
+            if r.get("relative_to_sphere") is not None:
+                rows.append(_Row(k, r["sub_spheres"], r["blockiness"], r["relative_to_sphere"]))
+    what = ", ".join(f"{n} particles" for n in sorted(sizes))
+    return _draw(rows, f"{what}; each file's own sphere run", path)
 
 
 EFFECT_VARIANTS: dict[str, dict[str, Any]] = {
