@@ -61,10 +61,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "bench" and args.combine:
         from pathlib import Path
 
-        from .bench import plot_files
+        from .bench import load_rows, plot_files, targets
+        from .bench.cost import targets_table
 
         Path(args.out).mkdir(parents=True, exist_ok=True)
         plot_files(args.combine, Path(args.out) / "cost.png")
+        print(targets_table(targets(load_rows(args.combine)[0])))
         print(f"wrote {args.out}/cost.png")
         return 0
     if args.command == "bench":

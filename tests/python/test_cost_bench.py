@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from dem_shapes.bench import cost, cost_bed
 
@@ -85,3 +86,35 @@ def test_combined_figure_keeps_each_runs_own_sphere_ratio(tmp_path):
     out = tmp_path / "fig"
     assert main(["bench", "cost", "--combine", *map(str, files), "--out", str(out)]) == 0
     assert (out / "cost.png").stat().st_size > 10_000
+
+
+def test_targets_are_judged_against_issue_3s_limits(tmp_path):
+    from dem_shapes.bench import load_rows, targets
+
+    sq = _doc({"sphere": (1.0, 1, 0.0), "SQ(N2)": (2.5, 1, 2.0), "SQ(N4)": (4.0, 1, 4.0)})
+    sq["results"]["SQ(N2)"]["us_per_particle_step"] = 0.25
+    sq["results"]["SQ(N4)"]["us_per_particle_step"] = 0.40
+    ms = _doc(
+        {
+            "sphere": (1.0, 1, 0.0),
+            "MS(8)": (3.0, 8, 0.0),
+            "MS(27)": (6.8, 27, 0.0),
+            "MS(64) hollow": (40.0, 56, 0.0),  # hollow: not on the slope's line
+        }
+    )
+    files = [tmp_path / "sq.json", tmp_path / "ms.json"]
+    for f, doc in zip(files, (sq, ms), strict=True):
+        f.write_text(json.dumps(doc))
+    t = targets(load_rows(files)[0])
+    # 0.40 us: exactly at the limit (met); N2 is not one of the study's N4 ... N10.
+    assert t["sq_us_per_particle_step"]["measured"] == 0.40
+    assert t["sq_us_per_particle_step"]["met"]
+    assert t["sq_over_sphere"]["measured"] == 4.0
+    assert not t["sq_over_sphere"]["met"]
+    assert t["sq_over_sphere"]["factor"] == pytest.approx(4.0 / 3.0)
+    assert t["sq_flat_in_n"]["measured"] == pytest.approx(0.40 / 0.25)
+    # Two full MS points: slope (6.8 - 3.0) / (27 - 8) = 0.2 sphere costs per sub-sphere.
+    assert t["ms_slope"]["measured"] == pytest.approx(0.2)
+    assert t["ms_slope"]["met"]
+    # Only what the run holds: no SQ, no SQ targets.
+    assert set(targets(load_rows(files[1:])[0])) == {"ms_slope"}

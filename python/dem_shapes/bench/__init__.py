@@ -3,6 +3,15 @@ error-versus-cost of every fidelity knob (``dem-shapes bench accuracy``); criter
 Rust kernels."""
 
 from .accuracy import accuracy
-from .cost import COST_LABELS, CostResult, cost, cost_bed, plot_files
+from .cost import COST_LABELS, CostResult, cost, cost_bed, load_rows, plot_files, targets
 
-__all__ = ["COST_LABELS", "CostResult", "accuracy", "cost", "cost_bed", "plot_files"]
+__all__ = [
+    "COST_LABELS",
+    "CostResult",
+    "accuracy",
+    "cost",
+    "cost_bed",
+    "load_rows",
+    "plot_files",
+    "targets",
+]

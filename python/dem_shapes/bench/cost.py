@@ -124,15 +124,24 @@ class CostResult:
                 f"{k:<16}{c.us_per_particle_step:>17.3f}{rel.get(k, float('nan')):>10.2f}"
                 f"{c.contacts_per_particle:>12.2f}{c.newton_iterations_mean:>11.2f}"
             )
-        return "\n".join(lines)
+        t = targets_table(self.targets())
+        return "\n".join(lines) + ("\n" + t if t else "")
+
+    def rows(self) -> list[_Row]:
+        rel = self.relative()
+        return [
+            _Row(k, c.sub_spheres, c.blockiness, rel[k], c.us_per_particle_step)
+            for k, c in self.cases.items()
+            if k in rel
+        ]
+
+    def targets(self) -> dict[str, dict[str, Any]]:
+        """Issue 3's cost targets against this run (see ``targets``)."""
+        return targets(self.rows())
 
     def plot(self, path: str | Path | None = None) -> Any:
-        rel = self.relative()
-        rows = [
-            _Row(k, c.sub_spheres, c.blockiness, rel[k]) for k, c in self.cases.items() if k in rel
-        ]
         n = next(iter(self.cases.values())).particles if self.cases else 0
-        return _draw(rows, f"{n} particles", path)
+        return _draw(self.rows(), f"{n} particles", path)
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
@@ -157,7 +166,9 @@ class CostResult:
             "particles": n,
             "steps": self.config.get("settle_steps", 0) + self.config.get("timed_steps", 0),
         }
-        j = write_json(out / "cost.json", "cost", results, self.config, timing)
+        j = write_json(
+            out / "cost.json", "cost", results, self.config, timing, {"targets": self.targets()}
+        )
         p = out / "cost.png"
         self.plot(p)
         return j, p
@@ -171,6 +182,7 @@ class _Row:
     sub_spheres: int
     blockiness: float
     relative: float
+    us: float = float("nan")
 
 
 def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
@@ -205,19 +217,85 @@ def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
     return finish(fig, path, dpi=130)
 
 
+def load_rows(paths: list[str | Path]) -> tuple[list[_Row], list[int]]:
+    """The shapes of saved ``cost.json`` files, each with its own run's sphere ratio, and the
+    files' particle counts."""
+    rows: list[_Row] = []
+    sizes = []
+    for f in paths:
+        doc = json.loads(Path(f).read_text())
+        sizes.append(doc.get("timing", {}).get("particles", 0))
+        for k, r in doc["results"].items():
+            if r.get("relative_to_sphere") is not None:
+                rows.append(
+                    _Row(
+                        k,
+                        r["sub_spheres"],
+                        r["blockiness"],
+                        r["relative_to_sphere"],
+                        r.get("us_per_particle_step", float("nan")),
+                    )
+                )
+    return rows, sizes
+
+
 def plot_files(paths: list[str | Path], path: str | Path | None = None) -> Any:
     """Fig. 15 from saved ``cost.json`` files, e.g. an SQ run and an MS run made side by side:
     each shape keeps the ratio to the sphere of its own run (``relative_to_sphere``)."""
-    rows: list[_Row] = []
-    sizes = set()
-    for f in paths:
-        doc = json.loads(Path(f).read_text())
-        sizes.add(doc.get("timing", {}).get("particles", 0))
-        for k, r in doc["results"].items():
-            if r.get("relative_to_sphere") is not None:
-                rows.append(_Row(k, r["sub_spheres"], r["blockiness"], r["relative_to_sphere"]))
-    what = ", ".join(f"{n} particles" for n in sorted(sizes))
+    rows, sizes = load_rows(paths)
+    what = ", ".join(f"{n} particles" for n in sorted(set(sizes)))
     return _draw(rows, f"{what}; each file's own sphere run", path)
+
+
+def targets(rows: list[_Row]) -> dict[str, dict[str, Any]]:
+    """The cost targets of issue 3 that this bench measures, each with the measured value, its
+    limit, whether it is met and ``factor`` = measured / limit (> 1: missed by that factor).
+    Only those whose shapes are present; effect variants are left out. The µs target is a
+    one-core figure: run with ``RAYON_NUM_THREADS=1``."""
+    rows = [r for r in rows if "[" not in r.label]
+    sq = [r for r in rows if r.label.startswith("SQ")]
+    sq_study = [r for r in sq if 4 <= r.blockiness <= 10]
+    ms = sorted(
+        (r.sub_spheres, r.relative)
+        for r in rows
+        if r.label.startswith("MS") and "hollow" not in r.label
+    )
+    out: dict[str, dict[str, Any]] = {}
+
+    def put(name: str, what: str, measured: float, limit: float) -> None:
+        out[name] = {
+            "target": what,
+            "measured": measured,
+            "limit": limit,
+            "met": bool(measured <= limit),
+            "factor": measured / limit,
+        }
+
+    if sq_study:
+        put(
+            "sq_us_per_particle_step",
+            "SQ(N4 ... N10) us per particle-step (max) <= 0.4",
+            max(r.us for r in sq_study),
+            0.4,
+        )
+    if sq:
+        put("sq_over_sphere", "SQ cost / sphere cost (max) <= 3", max(r.relative for r in sq), 3.0)
+    if len(sq) >= 2:
+        us = [r.us for r in sq]
+        put("sq_flat_in_n", "SQ cost, max / min over N <= 1.2", max(us) / min(us), 1.2)
+    if len(ms) >= 2:
+        x, y = np.array(ms, dtype=float).T
+        slope = float(np.polyfit(x, y, 1)[0])
+        put("ms_slope", "MS cost / sphere cost per added sub-sphere <= 1.0", slope, 1.0)
+    return out
+
+
+def targets_table(t: dict[str, dict[str, Any]]) -> str:
+    lines = []
+    for v in t.values():
+        verdict = "met" if v["met"] else f"missed, {v['factor']:.2f}x the limit"
+        lines.append(f"target {v['target']}: {v['measured']:.3f} ({verdict})")
+    return "\n".join(lines)
 
 
 EFFECT_VARIANTS: dict[str, dict[str, Any]] = {
