@@ -57,6 +57,13 @@ pub(crate) fn room(len: usize) -> usize {
     len + len / 8 + 16
 }
 
+/// The room a task asks of a kept history run for `len` entries last pass: below what `fit`
+/// leaves a run (`room`), so that the run written two passes ago takes a count up to an eighth
+/// higher than its own without a reallocation.
+pub(crate) fn hist_room(len: usize) -> usize {
+    len + 16
+}
+
 /// `v`'s spare room cut back to `room` of its length once it is a quarter above that: for the
 /// history runs, which are kept (two sets, the one read and the one written) and so must hold
 /// no more than the contacts need. Not below what the next pass reserves: no reallocation

@@ -169,21 +169,23 @@ impl AsRef<super::reduce::Tally> for Out {
 }
 
 impl Out {
-    /// Emptied, with room for `contacts` contacts, `walls` of them with walls (records if kept,
-    /// springs where the models keep them), so that a task's lists do not grow by reallocation
-    /// (each a copy of everything so far).
+    /// Emptied, with room for `contacts` contacts, `walls` of them with walls (records if kept),
+    /// and `springs` springs where the models keep them, so that a task's lists do not grow by
+    /// reallocation (each a copy of everything so far).
     pub fn reset(
         &mut self,
         contacts: usize,
+        springs: usize,
         walls: usize,
         keep: bool,
         tangential: bool,
         rolling: bool,
     ) {
+        let n_springs = springs;
         let springs = |v: &mut Vec<(ContactKey, Vec3)>, on: bool| {
             v.clear();
             if on {
-                v.reserve(contacts);
+                v.reserve(n_springs);
             }
         };
         self.keep = keep;

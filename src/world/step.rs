@@ -2,7 +2,7 @@
 //! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
 //! fixed order of the sorted contact keys, so results do not depend on the thread count.
 
-use super::buffers::room;
+use super::buffers::{hist_room, room};
 use super::contact_list::ContactList;
 use super::contacts::{block_starts, ContactKey};
 use super::effects::{Rolling, Tangential};
@@ -255,14 +255,24 @@ impl World {
                 let ps = &pairs[ps_at[t]..ps_at[t + 1]];
                 let ws = &wpairs[ws_at[t]..ws_at[t + 1]];
                 // Room for last step's count in the same block and some more; after a rebuild,
-                // one contact per candidate (multi-spheres' lists may then grow).
-                let contacts = match last_counts {
-                    Some(c) => room(c[t]),
-                    None => ps.len() + ws.len() + 16,
+                // one contact per candidate (multi-spheres' lists may then grow). The history
+                // lists ask for less (`hist_room`): theirs is the room of the run written two
+                // passes ago, fitted to `room` of its length, so a block's count may rise a
+                // little without a reallocation (and the fit's shrink back) every step.
+                let (contacts, springs) = match last_counts {
+                    Some(c) => (room(c[t]), hist_room(c[t])),
+                    None => (ps.len() + ws.len() + 16, ps.len() + ws.len() + 16),
                 };
-                out.reset(contacts, ws.len() + 4, keep, T::HISTORY, R::HISTORY);
+                out.reset(
+                    contacts,
+                    springs,
+                    ws.len() + 4,
+                    keep,
+                    T::HISTORY,
+                    R::HISTORY,
+                );
                 if !hist.warm.is_empty() {
-                    out.hist.warm.reserve(room(hist.warm.len()));
+                    out.hist.warm.reserve(hist_room(hist.warm.len()));
                 }
                 let mut subs = Vec::new();
                 let mut cursors = hist.cursors(&this.separations);
@@ -368,7 +378,9 @@ fn concat(chunks: &mut [Out], stats: &mut StepStats) -> (ContactList, HistorySto
         axes: Vec::with_capacity(n_sep),
         budgets: Vec::with_capacity(n_sep),
     };
-    let mut runs = Vec::with_capacity(chunks.len());
+    // The records' runs only on a step that keeps them (no allocation per step otherwise).
+    let keep = chunks.first().is_some_and(|c| c.keep);
+    let mut runs = Vec::with_capacity(if keep { chunks.len() } else { 0 });
     let mut hist = Vec::with_capacity(chunks.len());
     for c in chunks.iter_mut() {
         if c.keep {
