@@ -107,3 +107,19 @@ def test_beverloo_bad_input():
         beverloo_rate([0.01], 0.58, 0.02, 1500.0)
     with pytest.raises(InvalidParameterError, match="nothing was discharged"):
         steady_flow_rate([0, 1, 2], [1, 1, 1])
+
+
+def test_bulk_density_of_a_lattice_is_mass_over_cell_volume():
+    from dem_shapes.analysis import bulk_density
+
+    s, m = 2e-3, 3e-5  # a simple cubic lattice of spacing s: one particle of mass m per s³
+    i, j, k = np.meshgrid(np.arange(10), np.arange(4), np.arange(30), indexing="ij")
+    z = ((k + 0.5) * s).ravel()
+    masses = np.full(z.size, m)
+    area = 10 * s * 4 * s
+    for layers in (5, 12, 29):  # any height on the cell boundaries inside the bed
+        assert bulk_density(z, masses, area, layers * s) == pytest.approx(m / s**3, rel=1e-12)
+    # Above the bed's top the bed's mass is spread over more volume.
+    assert bulk_density(z, masses, area, 60 * s) == pytest.approx(0.5 * m / s**3, rel=1e-12)
+    with pytest.raises(ValueError, match="height"):
+        bulk_density(z, masses, area, 0.0)

@@ -222,6 +222,9 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     assert c.flow_linearity < 0.05
     assert set(c.snapshots) == {0.1, 0.3, 0.6}
     assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
+    # Beverloo's ρ_b, measured in the bed at the opening: a packing's solid fraction, between
+    # a loose random packing's and the densest possible (π / √18 = 0.74).
+    assert 0.45 < c.bulk_density / 4100 < np.pi / np.sqrt(18)
     j, _ = discharge.save(tmp_path)
     assert json.loads(j.read_text())["config"]["periodic_y"] is True
     assert (tmp_path / "silo_fields.png").exists() and (tmp_path / "silo_fields.npz").exists()

@@ -7,6 +7,7 @@ from .discharge import (
     FlowRate,
     beverloo_fit,
     beverloo_rate,
+    bulk_density,
     cumulative_discharge,
     steady_flow_rate,
 )
@@ -37,6 +38,7 @@ __all__ = [
     "beverloo_fit",
     "beverloo_rate",
     "coarse_grain",
+    "bulk_density",
     "cumulative_discharge",
     "cumulative_rotation",
     "cumulative_rotation_from_orientations",

@@ -38,6 +38,18 @@ def cumulative_discharge(
     return cm[np.searchsorted(e[order], t, side="right")]
 
 
+def bulk_density(heights: ArrayLike, masses: ArrayLike, area: float, height: float) -> float:
+    """Bulk density of a bed over a floor at z = 0 of horizontal ``area``: the mass of the
+    particles whose centres lie in [0, ``height``) divided by ``area`` × ``height``. Take
+    ``height`` well inside the bed (below its top surface): there the count by centres is
+    unbiased up to about one particle radius over ``height``."""
+    z = _checks.array("heights", heights, ndim=1)
+    m = _checks.array("masses", masses, ndim=1, length=z.size)
+    a = _checks.positive("area", area)
+    h = _checks.positive("height", height)
+    return float(m[(z >= 0) & (z < h)].sum() / (a * h))
+
+
 @dataclass(frozen=True)
 class FlowRate:
     rate: float  # kg/s, least-squares slope in the window

@@ -20,12 +20,14 @@ Measured: the cumulative discharged mass M(t), the steady flow rate (slope betwe
 discharged, ``analysis.discharge``), Beverloo's slot form W = C ρ_b sqrt(g) L (D0 − k d)^(3/2):
 with one orifice width k d is fitted for the given C (``beverloo_C``, default 1.03, an assumed
 value, not the study's), with several widths C and k d are both fitted. Snapshots (positions,
-velocities) at 10, 30 and 60 % discharged. ρ_b = bed mass / (W L truncate_height).
+velocities) at 10, 30 and 60 % discharged. ρ_b is measured at the opening: the mass of the
+particles centred in the lower half of the bed over that volume (``analysis.bulk_density``).
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -35,7 +37,7 @@ from numpy.typing import NDArray
 
 from .. import materials
 from .._core import Region
-from ..analysis import beverloo_fit, cumulative_discharge, steady_flow_rate
+from ..analysis import beverloo_fit, bulk_density, cumulative_discharge, steady_flow_rate
 from ..errors import InvalidParameterError
 from ..output import figure, finish, subplots, write_json
 from ..shapes import EDGE, study_shape
@@ -208,13 +210,14 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         "events_at_open": np.array(0),
         "times": np.zeros(0),
         "bed_mass": np.zeros(0),
+        "rho_b": np.array(np.nan),  # measured at the opening (NaN: a checkpoint from before)
         "leaked_ids": np.zeros(0, dtype=np.uint64),
     }
     rec.update({f"snap{f:.2f}_{k}": np.zeros(0) for f in SNAPSHOT_FRACTIONS for k in SNAP_KEYS})
     rec.update({f"field_{k}": np.zeros(0) for k in FIELD_KEYS})
     if path is not None and state is not None:
         restore_world(w, path, state)
-        rec.update({k: state[k] for k in rec})
+        rec.update({k: state[k] for k in rec if k in state or k != "rho_b"})
     runner = StageRunner(
         w, path, cfg.checkpoint_every, label if progress else False, extra=lambda: rec, state=state
     )
@@ -231,13 +234,29 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         rec["removed_at_open"] = np.array(w.removed_mass)
         rec["n0"] = np.array(w.n_particles)
         rec["events_at_open"] = np.array(w.removed_log()["time"].size)
+        # The bulk density after filling (Beverloo's ρ_b), measured in the lower half of the
+        # bed, not taken from the strike-off height: a bed that went on compacting after the
+        # strike-off stands lower than truncate_height.
+        z = w.positions[:, 2]
+        top = float(np.quantile(z, 0.99)) if z.size else 0.0
+        if top > 0:
+            area = cfg.width * cfg.depth
+            rec["rho_b"] = np.array(bulk_density(z, w.masses, area, 0.5 * top))
         w.set_wall_active(ids["closed_floor"], False)
         w.set_wall_active(ids["slotted_floor"], True)
         below = Region.half_space((0, 0, -cfg.catch_depth), (0, 0, -1))
         w.add_removal_rule(below, inside=True, every=cfg.removal_every)
     m0 = float(rec["m0"])
     t_open = float(rec["t_open"])
-    rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
+    rho_nominal = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
+    rho_b = float(rec["rho_b"])
+    if not np.isfinite(rho_b):  # resumed from a checkpoint that predates the measurement
+        warnings.warn(
+            "silo: this run's bulk density was not measured at the opening (older checkpoint); "
+            "using bed mass / (width x depth x truncate_height)",
+            stacklevel=2,
+        )
+        rho_b = rho_nominal
     rho_s = solid_density(w, [study_shape(label, cfg.edge)])
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
