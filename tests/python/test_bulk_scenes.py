@@ -15,7 +15,7 @@ from dem_shapes.scenes import _bulk
 from dem_shapes.scenes.jenike import QUICK as JQ
 from dem_shapes.scenes.jenike import JenikeResult, consolidated_rest, jenike_case
 from dem_shapes.scenes.repose import repose
-from dem_shapes.scenes.silo import silo
+from dem_shapes.scenes.silo import QUICK, silo
 
 
 def test_lattice_fill_is_overlap_free_and_inside():
@@ -225,6 +225,12 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     # Beverloo's ρ_b, measured in the bed at the opening: a packing's solid fraction, between
     # a loose random packing's and the densest possible (π / √18 = 0.74).
     assert 0.45 < c.bulk_density / 4100 < np.pi / np.sqrt(18)
+    # The filled bed stood above the strike-off (some of it was struck off), and the bed at the
+    # opening, at that density, fills the box to about the strike-off height: every shape
+    # starts with the same bulk volume.
+    assert c.struck_off_mass > 0
+    h = c.initial_mass / (c.bulk_density * QUICK.width * QUICK.depth)
+    assert h == pytest.approx(QUICK.truncate_height, rel=0.1)
     j, _ = discharge.save(tmp_path)
     assert json.loads(j.read_text())["config"]["periodic_y"] is True
     assert (tmp_path / "silo_fields.png").exists() and (tmp_path / "silo_fields.npz").exists()

@@ -4,7 +4,9 @@ A box W × L × H (default 100 × 10 × 200 mm = 50d × 5d × 100d) with a slot 
 (default 20 mm = 10d) over the full depth, centred in the floor and closed while filling.
 Particles fill from a jittered lattice (``_bulk``) above the box, settle, those above
 ``truncate_height`` (0.2 m) are struck off (removed) so every shape starts with the same bulk
-volume, then the orifice opens.
+volume, then the orifice opens. The fill is ``n_particles`` (the study's ~21 000) or, where a
+shape needs more to overtop the strike-off (spheres and MS(8), whose volume is π/6 of the cube's:
+33 614), ``fill_count``'s.
 
 Walls: plane walls at x = 0, W; periodic in y (``periodic_y``, default; plane walls at y = 0, L
 otherwise); the floor is a triangle mesh: while filling one rectangle over the whole floor,
@@ -69,7 +71,11 @@ class SiloConfig:
     width: float = 100e-3
     depth: float = 10e-3
     orifice_width: float = 20e-3
-    n_particles: int = 21_000
+    n_particles: int = 21_000  # at least; more where the shape needs them to overfill
+    # Fill at least overfill x what a random close packing (0.64) needs up to the strike-off,
+    # so that every shape's settled bed stands above truncate_height and is struck off there
+    # (21 000 spheres of r = 1 mm stand only ~0.15 m high).
+    overfill: float = 1.1
     truncate_height: float = 0.2
     periodic_y: bool = True  # the study's; False: frictional plane walls at y = 0 and depth
     settle_time: float = 1.0
@@ -98,6 +104,8 @@ class SiloConfig:
             raise InvalidParameterError(
                 f"orifice_width = {self.orifice_width}: must be < width = {self.width}"
             )
+        if not self.overfill >= 1:
+            raise InvalidParameterError(f"overfill = {self.overfill}: must be >= 1")
         if not 0 < self.stop_fraction <= 1:
             raise InvalidParameterError(f"stop_fraction = {self.stop_fraction}: must be in (0, 1]")
 
@@ -137,11 +145,22 @@ class SiloCase:
     wall_seconds: float
     steps: int
     dt: float
+    struck_off_mass: float = 0.0  # removed at the strike-off (> 0: the bed stood above it)
 
 
 def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
     v = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
     return v, [[0, 1, 2], [0, 2, 3]]
+
+
+RANDOM_CLOSE_PACKING = 0.64
+
+
+def fill_count(cfg: SiloConfig, volume: float) -> int:
+    """Particles to fill: ``n_particles``, or more where a random close packing of particles
+    of this ``volume`` would not reach ``overfill`` x the strike-off height."""
+    need = cfg.overfill * RANDOM_CLOSE_PACKING * cfg.width * cfg.depth * cfg.truncate_height
+    return max(cfg.n_particles, int(np.ceil(need / volume)))
 
 
 def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
@@ -157,6 +176,7 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
     shape = study_shape(label, cfg.edge)
     sid = w.add_shape(shape)
     rb = shape.bounding_radius
+    n_fill = fill_count(cfg, shape.volume)
     rng = np.random.default_rng(cfg.seed)
     top = cfg.truncate_height
     while True:
@@ -166,9 +186,9 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
             rb,
             rng,
             cfg.lattice_margin,
-            n_max=cfg.n_particles,
+            n_max=n_fill,
         )
-        if pos.shape[0] >= cfg.n_particles:
+        if pos.shape[0] >= n_fill:
             break
         top *= 1.3
     w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
@@ -335,6 +355,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         fields={k: rec[f"field_{k}"] for k in FIELD_KEYS} if rec["field_time"].size else {},
         orifice_width=cfg.orifice_width,
         wall_seconds=runner.wall_seconds + build_seconds,
+        struck_off_mass=float(rec["removed_at_open"]),
         steps=runner.steps_run,
         dt=w.dt,
     )
@@ -408,6 +429,7 @@ class SiloResult:
                         "particles": c.particles,
                         "initial_mass_kg": c.initial_mass,
                         "bulk_density_kg_m3": c.bulk_density,
+                        "struck_off_mass_kg": c.struck_off_mass,
                         "flow_rate_kg_s": c.flow_rate,
                         "flow_linearity": c.flow_linearity,
                         "flow_window_s": c.flow_window,
