@@ -181,11 +181,10 @@ impl Out {
         tangential: bool,
         rolling: bool,
     ) {
-        let n_springs = springs;
-        let springs = |v: &mut Vec<(ContactKey, Vec3)>, on: bool| {
+        let reset_springs = |v: &mut Vec<(ContactKey, Vec3)>, on: bool| {
             v.clear();
             if on {
-                v.reserve(n_springs);
+                v.reserve(springs);
             }
         };
         self.keep = keep;
@@ -194,8 +193,8 @@ impl Out {
             self.recs.reserve(contacts);
         }
         self.bad = None;
-        springs(&mut self.hist.tangential, tangential);
-        springs(&mut self.hist.rolling, rolling);
+        reset_springs(&mut self.hist.tangential, tangential);
+        reset_springs(&mut self.hist.rolling, rolling);
         self.hist.warm.clear();
         self.separations.axes.clear();
         self.separations.budgets.clear();
