@@ -59,15 +59,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {args.out}/accuracy.json and {args.out}/accuracy.png")
         return 0
     if args.command == "bench" and args.combine:
-        from pathlib import Path
+        from .bench.cost import combine
 
-        from .bench import load_rows, plot_files, targets
-        from .bench.cost import targets_table
-
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-        plot_files(args.combine, Path(args.out) / "cost.png")
-        print(targets_table(targets(load_rows(args.combine)[0])))
-        print(f"wrote {args.out}/cost.png")
+        table, png = combine(args.combine, args.out)
+        print(table)
+        print(f"wrote {png}")
         return 0
     if args.command == "bench":
         from .bench import cost

@@ -239,12 +239,25 @@ def load_rows(paths: list[str | Path]) -> tuple[list[_Row], list[int]]:
     return rows, sizes
 
 
+def _draw_files(rows: list[_Row], sizes: list[int], path: str | Path | None) -> Any:
+    what = ", ".join(f"{n} particles" for n in sorted(set(sizes)))
+    return _draw(rows, f"{what}; each file's own sphere run", path)
+
+
 def plot_files(paths: list[str | Path], path: str | Path | None = None) -> Any:
     """Fig. 15 from saved ``cost.json`` files, e.g. an SQ run and an MS run made side by side:
     each shape keeps the ratio to the sphere of its own run (``relative_to_sphere``)."""
+    return _draw_files(*load_rows(paths), path)
+
+
+def combine(paths: list[str | Path], out_dir: str | Path) -> tuple[str, Path]:
+    """``bench cost --combine``: the files read once, their Fig. 15 written to
+    ``out_dir/cost.png``; returns the targets' table and the figure's path."""
     rows, sizes = load_rows(paths)
-    what = ", ".join(f"{n} particles" for n in sorted(set(sizes)))
-    return _draw(rows, f"{what}; each file's own sphere run", path)
+    out = Path(out_dir) / "cost.png"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _draw_files(rows, sizes, out)
+    return targets_table(targets(rows)), out
 
 
 def targets(rows: list[_Row]) -> dict[str, dict[str, Any]]:

@@ -237,6 +237,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     rec.update({f"field_{k}": np.zeros(0) for k in FIELD_KEYS})
     if path is not None and state is not None:
         restore_world(w, path, state)
+        # Every key must be there, except rho_b in a checkpoint from before it was measured.
         rec.update({k: state[k] for k in rec if k in state or k != "rho_b"})
     runner = StageRunner(
         w, path, cfg.checkpoint_every, label if progress else False, extra=lambda: rec, state=state
@@ -268,7 +269,6 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         w.add_removal_rule(below, inside=True, every=cfg.removal_every)
     m0 = float(rec["m0"])
     t_open = float(rec["t_open"])
-    rho_nominal = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
     rho_b = float(rec["rho_b"])
     if not np.isfinite(rho_b):  # resumed from a checkpoint that predates the measurement
         warnings.warn(
@@ -276,7 +276,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
             "using bed mass / (width x depth x truncate_height)",
             stacklevel=2,
         )
-        rho_b = rho_nominal
+        rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
     rho_s = solid_density(w, [study_shape(label, cfg.edge)])
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
