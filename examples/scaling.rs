@@ -1,14 +1,20 @@
 //! Step cost against particle count, ~1e3 … 2e5 particles (issue 3, item 1):
-//!     cargo run --release --example scaling -- [label] [relax steps] [timed steps] [k,k,...]
+//!     cargo run --release --example scaling -- [label] [relax steps] [timed steps] [k,k,...] [rounds]
 //! The 10 × 10 × 9 cost bed of `label` (spheres by default) is settled once (30 000 steps, kept
 //! under target/bench_beds) and laid k × k times side by side (900 · k² particles, the same depth
-//! and packing); each size relaxes `relax` steps (the seams and the contact history) and is then
-//! timed (median of three windows of `timed` steps, at least 2e6 particle-steps each). Run it
-//! with RAYON_NUM_THREADS=1 and 2 (and two 1-thread copies at once) for the thread speed-up
-//! against the machine's own two-process throughput (scripts/scaling.sh does all three).
+//! and packing); each size relaxes `relax` steps (the seams and the contact history). Then every
+//! size is timed in `rounds` interleaved rounds (default 7): one window of `timed` steps (at least
+//! 2e6 particle-steps) per size and round, the sizes in a rotated order each round, and each
+//! size's median over the rounds. The machine's noise comes in epochs of seconds to minutes;
+//! measured one size after the other, an epoch that falls on the large sizes shows as growth
+//! with n. Interleaved, every size sees the same epochs. Run it with RAYON_NUM_THREADS=1 and 2
+//! (and two 1-thread copies at once) for the thread speed-up against the machine's own
+//! two-process throughput (scripts/scaling.sh does all three).
 
 #[path = "../benches/common/mod.rs"]
 pub mod common;
+
+use dem_shapes::world::World;
 
 /// The base bed of the size study.
 pub const BASE: (usize, usize, usize) = (10, 10, 9);
@@ -22,37 +28,86 @@ pub struct Size {
     pub builds: u64,
 }
 
-/// Tile the settled `base` k × k, relax, time three windows of `timed` steps (at least
-/// `min_particle_steps` / n each; the median).
+/// One tiled bed being timed: its world, the steps of one window, and what the windows saw.
+pub struct Bed {
+    pub w: World,
+    pub timed: u64,
+    builds: u64,
+    /// µs per particle-step of each window timed so far.
+    pub windows: Vec<f64>,
+}
+
+impl Bed {
+    /// Tile the settled `base` k × k and relax it; a window is `timed` steps, at least
+    /// `min_particle_steps` / n.
+    pub fn new(
+        label: &str,
+        base: &World,
+        dims: (usize, usize, usize),
+        k: usize,
+        relax: u64,
+        timed: u64,
+        min_particle_steps: u64,
+    ) -> Bed {
+        let mut w = common::tiled(label, base, dims, k);
+        w.step(relax).unwrap();
+        w.stats = Default::default();
+        let builds = w.neighbours.builds;
+        let timed = timed.max(min_particle_steps / w.particles.len() as u64);
+        Bed {
+            w,
+            timed,
+            builds,
+            windows: Vec::new(),
+        }
+    }
+
+    /// Time one window: µs per particle-step.
+    pub fn window(&mut self) -> f64 {
+        let t = std::time::Instant::now();
+        self.w.step(self.timed).unwrap();
+        let us = t.elapsed().as_secs_f64() / (self.w.particles.len() as f64 * self.timed as f64);
+        self.windows.push(us * 1e6);
+        us * 1e6
+    }
+
+    /// The median window, and the bed's contacts and builds per window.
+    pub fn size(&self) -> Size {
+        let mut us = self.windows.clone();
+        us.sort_by(f64::total_cmp);
+        let n = self.w.particles.len();
+        Size {
+            n,
+            us: us[us.len() / 2],
+            contacts_per_particle: self.w.stats.contacts as f64 / n as f64,
+            builds: (self.w.neighbours.builds - self.builds) / us.len().max(1) as u64,
+        }
+    }
+}
+
+/// One size on its own: tile, relax, three windows, the median.
 pub fn run(
     label: &str,
-    base: &dem_shapes::world::World,
+    base: &World,
     dims: (usize, usize, usize),
     k: usize,
     relax: u64,
     timed: u64,
     min_particle_steps: u64,
 ) -> Size {
-    let mut w = common::tiled(label, base, dims, k);
-    w.step(relax).unwrap();
-    w.stats = Default::default();
-    let builds = w.neighbours.builds;
-    let n = w.particles.len();
-    let timed = timed.max(min_particle_steps / n as u64);
-    let mut us: Vec<f64> = (0..3)
-        .map(|_| {
-            let t = std::time::Instant::now();
-            w.step(timed).unwrap();
-            t.elapsed().as_secs_f64() / (n as f64 * timed as f64) * 1e6
-        })
-        .collect();
-    us.sort_by(f64::total_cmp);
-    let us = us[1];
-    Size {
-        n,
-        us,
-        contacts_per_particle: w.stats.contacts as f64 / n as f64,
-        builds: (w.neighbours.builds - builds) / 3,
+    let mut b = Bed::new(label, base, dims, k, relax, timed, min_particle_steps);
+    for _ in 0..3 {
+        b.window();
+    }
+    b.size()
+}
+
+/// Every bed timed once per round, in an order rotated by one each round.
+pub fn interleaved(beds: &mut [Bed], rounds: usize) {
+    for r in 0..rounds {
+        for i in 0..beds.len() {
+            beds[(i + r) % beds.len()].window();
+        }
     }
 }
 
@@ -65,13 +120,30 @@ fn main() {
         Some(s) => s.split(',').filter_map(|x| x.trim().parse().ok()).collect(),
         None => vec![1, 2, 3, 5, 7, 10, 15],
     };
+    let rounds: usize = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(7);
     let base = common::settled_bed(label, BASE);
-    for k in ks {
-        // Small beds step more often: every window holds at least 2e6 particle-steps.
-        let s = run(label, &base, BASE, k, relax, timed, 2_000_000);
+    // Small beds step more often: every window holds at least 2e6 particle-steps.
+    let mut beds: Vec<Bed> = ks
+        .iter()
+        .map(|&k| Bed::new(label, &base, BASE, k, relax, timed, 2_000_000))
+        .collect();
+    interleaved(&mut beds, rounds);
+    let sizes: Vec<Size> = beds.iter().map(Bed::size).collect();
+    for s in &sizes {
         println!(
             "scaling: {label} n={} us_per_particle_step={:.4} contacts_per_particle={:.2} builds={}",
             s.n, s.us, s.contacts_per_particle, s.builds
         );
+    }
+    let (lo, hi) = sizes.iter().fold((f64::INFINITY, 0f64), |(lo, hi), s| {
+        (lo.min(s.us), hi.max(s.us))
+    });
+    println!(
+        "scaling: {label} rounds={rounds} largest/smallest={:.3}",
+        hi / lo
+    );
+    for b in &beds {
+        let w: Vec<String> = b.windows.iter().map(|u| format!("{u:.4}")).collect();
+        println!("windows: n={} {}", b.w.particles.len(), w.join(" "));
     }
 }

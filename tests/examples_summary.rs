@@ -39,6 +39,20 @@ fn scaling_example_summary() {
         "{r}"
     );
     assert!(nine.us.is_finite() && nine.us > 0.0);
+    // Interleaved rounds: every bed gets one window per round, and timing changes no state
+    // (a bed stepped in rounds is the bed stepped straight through).
+    let mut beds: Vec<_> = [1, 2]
+        .into_iter()
+        .map(|k| scaling_example::Bed::new("sphere", &base, dims, k, 20, 10, 0))
+        .collect();
+    let mut straight = scaling_example::Bed::new("sphere", &base, dims, 2, 20, 10, 0);
+    scaling_example::interleaved(&mut beds, 3);
+    straight.w.step(3 * straight.timed).unwrap();
+    for b in &beds {
+        assert_eq!(b.windows.len(), 3);
+        assert!(b.size().us.is_finite() && b.size().us > 0.0);
+    }
+    assert_eq!(beds[1].w.particles.pos, straight.w.particles.pos);
 }
 
 #[path = "../examples/insertion_speed.rs"]
