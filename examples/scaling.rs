@@ -85,23 +85,6 @@ impl Bed {
     }
 }
 
-/// One size on its own: tile, relax, three windows, the median.
-pub fn run(
-    label: &str,
-    base: &World,
-    dims: (usize, usize, usize),
-    k: usize,
-    relax: u64,
-    timed: u64,
-    min_particle_steps: u64,
-) -> Size {
-    let mut b = Bed::new(label, base, dims, k, relax, timed, min_particle_steps);
-    for _ in 0..3 {
-        b.window();
-    }
-    b.size()
-}
-
 /// Every bed timed once per round, in an order rotated by one each round.
 pub fn interleaved(beds: &mut [Bed], rounds: usize) {
     for r in 0..rounds {

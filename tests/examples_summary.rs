@@ -29,8 +29,16 @@ fn scaling_example_summary() {
     let dims = (6, 6, 4);
     let mut base = scaling_example::common::bed("sphere", dims);
     base.step(12_000).unwrap();
-    let one = scaling_example::run("sphere", &base, dims, 1, 20, 10, 0);
-    let nine = scaling_example::run("sphere", &base, dims, 3, 20, 10, 0);
+    // Interleaved rounds: every bed gets one window per round, and timing changes no state
+    // (a bed stepped in rounds is the bed stepped straight through).
+    let mut beds: Vec<_> = [1, 3]
+        .into_iter()
+        .map(|k| scaling_example::Bed::new("sphere", &base, dims, k, 20, 10, 0))
+        .collect();
+    let mut straight = scaling_example::Bed::new("sphere", &base, dims, 3, 20, 10, 0);
+    scaling_example::interleaved(&mut beds, 3);
+    straight.w.step(3 * straight.timed).unwrap();
+    let (one, nine) = (beds[0].size(), beds[1].size());
     assert_eq!(one.n, 144);
     assert_eq!(nine.n, 9 * 144);
     let r = nine.contacts_per_particle / one.contacts_per_particle;
@@ -38,16 +46,6 @@ fn scaling_example_summary() {
         one.contacts_per_particle > 0.3 && (0.75..1.25).contains(&r),
         "{r}"
     );
-    assert!(nine.us.is_finite() && nine.us > 0.0);
-    // Interleaved rounds: every bed gets one window per round, and timing changes no state
-    // (a bed stepped in rounds is the bed stepped straight through).
-    let mut beds: Vec<_> = [1, 2]
-        .into_iter()
-        .map(|k| scaling_example::Bed::new("sphere", &base, dims, k, 20, 10, 0))
-        .collect();
-    let mut straight = scaling_example::Bed::new("sphere", &base, dims, 2, 20, 10, 0);
-    scaling_example::interleaved(&mut beds, 3);
-    straight.w.step(3 * straight.timed).unwrap();
     for b in &beds {
         assert_eq!(b.windows.len(), 3);
         assert!(b.size().us.is_finite() && b.size().us > 0.0);
