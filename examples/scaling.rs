@@ -103,7 +103,7 @@ fn main() {
         Some(s) => s.split(',').filter_map(|x| x.trim().parse().ok()).collect(),
         None => vec![1, 2, 3, 5, 7, 10, 15],
     };
-    let rounds: usize = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(7);
+    let rounds: usize = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(7).max(1);
     let base = common::settled_bed(label, BASE);
     // Small beds step more often: every window holds at least 2e6 particle-steps.
     let mut beds: Vec<Bed> = ks
