@@ -6,8 +6,8 @@
 //! size is timed in `rounds` interleaved rounds (default 7): one window of `timed` steps (at least
 //! 2e6 particle-steps) per size and round, the sizes in a rotated order each round, and each
 //! size's median over the rounds. The machine's noise comes in epochs of seconds to minutes;
-//! measured one size after the other, an epoch that falls on the large sizes shows as growth
-//! with n. Interleaved, every size sees the same epochs. Run it with RAYON_NUM_THREADS=1 and 2
+//! measured one size after the other, an epoch that falls on some sizes only can show as growth
+//! (or flatness) with n. Interleaved, every size sees the same epochs. Run it with RAYON_NUM_THREADS=1 and 2
 //! (and two 1-thread copies at once) for the thread speed-up against the machine's own
 //! two-process throughput (scripts/scaling.sh does all three).
 
@@ -66,12 +66,14 @@ impl Bed {
     pub fn window(&mut self) -> f64 {
         let t = std::time::Instant::now();
         self.w.step(self.timed).unwrap();
-        let us = t.elapsed().as_secs_f64() / (self.w.particles.len() as f64 * self.timed as f64);
-        self.windows.push(us * 1e6);
-        us * 1e6
+        let us =
+            t.elapsed().as_secs_f64() * 1e6 / (self.w.particles.len() as f64 * self.timed as f64);
+        self.windows.push(us);
+        us
     }
 
-    /// The median window, and the bed's contacts and builds per window.
+    /// The median window, and the bed's contacts and builds per window (at least one window
+    /// must have been timed).
     pub fn size(&self) -> Size {
         let mut us = self.windows.clone();
         us.sort_by(f64::total_cmp);
@@ -80,7 +82,7 @@ impl Bed {
             n,
             us: us[us.len() / 2],
             contacts_per_particle: self.w.stats.contacts as f64 / n as f64,
-            builds: (self.w.neighbours.builds - self.builds) / us.len().max(1) as u64,
+            builds: (self.w.neighbours.builds - self.builds) / us.len() as u64,
         }
     }
 }
