@@ -78,6 +78,44 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A resumed scene sets its material pairs and effects again, to what the checkpoint holds:
+/// that changes nothing, so the resumed run stays bit-identical (a forced re-evaluation of the
+/// restored forces would use the end-of-step velocities, not the half-step ones). A changed
+/// pair does take effect at once.
+#[test]
+fn setting_a_pair_or_the_effects_to_their_values_keeps_a_resume_bit_identical() {
+    let mut w = scene();
+    w.step(1500).unwrap();
+    let bytes = w.checkpoint_bytes().unwrap();
+    let p = std::path::Path::new("x.ckpt");
+    w.step(400).unwrap();
+    let mut r = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    for (a, b) in [(0, 0), (0, 1), (1, 1)] {
+        let spec = r.materials.pair_spec(a, b);
+        r.set_pair(a, b, spec).unwrap();
+    }
+    let effects = r.effects;
+    r.set_effects(effects).unwrap();
+    r.step(400).unwrap();
+    assert_eq!(state(&r), state(&w));
+    // The check can fail: a re-evaluation at the restored state does move the run.
+    let mut forced = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    forced.invalidate();
+    forced.step(400).unwrap();
+    assert_ne!(state(&forced), state(&w));
+    // A changed pair takes effect at once: without friction between the particles the first
+    // step differs from the same forced re-evaluation with it.
+    let mut changed = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut spec = changed.materials.pair_spec(0, 0);
+    spec.friction = 0.0;
+    changed.set_pair(0, 0, spec).unwrap();
+    changed.step(1).unwrap();
+    let mut forced = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    forced.invalidate();
+    forced.step(1).unwrap();
+    assert_ne!(state(&changed), state(&forced));
+}
+
 #[test]
 fn truncated_or_altered_checkpoints_are_refused() {
     let mut w = scene();

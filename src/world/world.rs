@@ -103,10 +103,15 @@ impl World {
     }
 
     /// Choose the physics of the scene (see [`Effects`]).
+    ///
+    /// Setting the effects the world already has changes nothing: the forces stay valid (see
+    /// [`World::set_pair`]).
     pub fn set_effects(&mut self, effects: Effects) -> DemResult<()> {
         effects.validate()?;
-        self.effects = effects;
-        self.forces_valid = false;
+        if effects != self.effects {
+            self.effects = effects;
+            self.forces_valid = false;
+        }
         Ok(())
     }
 
@@ -120,9 +125,19 @@ impl World {
         self.materials.add(m)
     }
 
+    /// Set the restitution and friction of a material pair. Setting the spec the pair already
+    /// has changes nothing: the forces stay valid. (A scene resumed from a checkpoint sets its
+    /// pairs again; had that forced a re-evaluation of the restored forces, with the end-of-step
+    /// velocities in place of the half-step ones they were made with, the resumed run would
+    /// leave the uninterrupted one at the first step.)
     pub fn set_pair(&mut self, a: usize, b: usize, spec: PairSpec) -> DemResult<()> {
-        self.forces_valid = false;
-        self.materials.set_pair(a, b, spec)
+        let n = self.materials.len();
+        let unchanged = a < n && b < n && self.materials.pair_spec(a, b) == spec;
+        self.materials.set_pair(a, b, spec)?;
+        if !unchanged {
+            self.forces_valid = false;
+        }
+        Ok(())
     }
 
     pub fn add_shape(&mut self, shape: Shape) -> usize {
