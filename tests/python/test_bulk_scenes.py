@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 
@@ -93,15 +94,35 @@ def heap():
     )
 
 
-def test_repose_drain_runs_until_the_funnel_is_empty_and_the_heap_at_rest():
-    kw = {"labels": ["sphere"], "quick": True, "progress": False, "rolling": "epsd"}
-    kw |= {"rolling_friction": 0.3, "discharge_time": 0.1}
-    early = repose(**kw).cases["sphere"]
+_DRAIN = {"labels": ["sphere"], "quick": True, "progress": False, "rolling": "epsd"}
+_DRAIN |= {"rolling_friction": 0.3, "discharge_time": 0.1}
+
+
+@pytest.fixture(scope="module")
+def drained():
+    return repose(drain_time=0.6, **_DRAIN).cases["sphere"]
+
+
+def test_repose_drain_runs_until_the_funnel_is_empty_and_the_heap_at_rest(drained):
+    early = repose(**_DRAIN).cases["sphere"]
     assert early.in_funnel > 0.1 * early.particles  # at 0.1 s the funnel is far from empty
-    c = repose(drain_time=0.6, **kw).cases["sphere"]
+    c = drained
     assert c.in_funnel <= 0.005 * c.particles and c.in_stream == 0
     assert c.drained and 0.1 < c.discharge_seconds < 0.7  # stopped on its condition
     assert c.on_heap + c.beyond_floor == c.particles - c.in_funnel
+
+
+def test_repose_killed_while_draining_and_resumed_is_bit_identical(drained, tmp_path, monkeypatch):
+    """Killed during the drain (a stage that ends on a condition checked after each chunk) and
+    resumed from its checkpoint: the same heap, profile and counts, and the drain stops at the
+    same step."""
+    kw = _DRAIN | {"drain_time": 0.6, "checkpoint_dir": tmp_path, "checkpoint_every": 2000}
+    with _killed_after_a_save(
+        monkeypatch, lambda done: done.get("drain", 0) > 0 and "drain:ran" not in done
+    ):
+        repose(**kw)
+    got = repose(resume=True, **kw).cases["sphere"]
+    _assert_same_case(got, drained)
 
 
 def test_repose_heap_angle_positive_and_profile_monotone(heap, tmp_path):
@@ -179,6 +200,63 @@ def test_jenike_mid_section_fields(shear):
         assert np.all((ends[:, 1] > 0) & (ends[:, 1] < JQ.cell_top + JQ.edge))
 
 
+class _Killed(Exception):
+    """Stands for the process being killed right after a checkpoint was written."""
+
+
+@contextlib.contextmanager
+def _killed_after_a_save(monkeypatch, when):
+    """The scene run inside is killed right after the first checkpoint whose stage counts
+    ``done`` satisfy ``when`` (the callers ask for one in the middle of a stage)."""
+    save = _bulk.StageRunner.save
+    killed = []
+
+    def save_then_die(self):
+        save(self)
+        if when(self.done) and not killed:
+            killed.append(dict(self.done))
+            raise _Killed
+
+    monkeypatch.setattr(_bulk.StageRunner, "save", save_then_die)
+    with pytest.raises(_Killed):
+        yield
+    monkeypatch.undo()
+    assert killed
+
+
+def test_jenike_resumed_mid_shear_is_bit_identical(shear, tmp_path, monkeypatch):
+    """A shear test killed half-way through shearing and resumed from its checkpoint gives the
+    uninterrupted test's records bit for bit: τ(D), the lid, the consolidation record, the
+    cumulative rotations θ (carried over as their sum and the last orientations) and the end
+    fields. The long runs of the study are done in such pieces."""
+    ref = shear["dense"]
+    cfg = dataclasses.replace(JQ, checkpoint_every=1000)
+    n_shear = round(cfg.shear_displacement / cfg.ring_speed / ref.dt)
+    with _killed_after_a_save(
+        monkeypatch, lambda done: n_shear // 2 <= done.get("shear", 0) < n_shear
+    ):
+        jenike_case(("sphere", "dense", cfg, False, str(tmp_path), False))
+    got = jenike_case(("sphere", "dense", cfg, False, str(tmp_path), True))
+    assert got.displacement.size == ref.displacement.size
+    _assert_same_case(got, ref)
+
+
+def _assert_same(a, b, name):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), name
+        for k in a:
+            _assert_same(a[k], b[k], f"{name}[{k}]")
+    else:
+        np.testing.assert_array_equal(a, b, err_msg=name)
+
+
+def _assert_same_case(got, ref):
+    """Every field of two scene cases equal bit for bit, but the wall-clock time."""
+    for f in dataclasses.fields(ref):
+        if f.name != "wall_seconds":
+            _assert_same(getattr(got, f.name), getattr(ref, f.name), f.name)
+
+
 def test_jenike_result_writes_json(shear, tmp_path):
     res = JenikeResult({("sphere", k): c for k, c in shear.items()}, {"quick": True}, 1.0)
     j, p = res.save(tmp_path)
@@ -205,6 +283,14 @@ def discharge(tmp_path_factory):
         first.cases["sphere"][0].discharged_mass[-1] < 0.5 * first.cases["sphere"][0].initial_mass
     )
     return silo(resume=True, checkpoint_every=5000, **kw)
+
+
+def test_silo_resumed_is_bit_identical_to_the_uninterrupted_run(discharge):
+    """The fixture's silo, stopped after 0.25 s of discharge and resumed, against one run
+    straight through: the same discharge record, snapshots and fields, bit for bit (removal
+    rule, removal log and the records of the scene carried over)."""
+    ref = silo(quick=True, progress=False, processes=1).cases["sphere"][0]
+    _assert_same_case(discharge.cases["sphere"][0], ref)
 
 
 def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):

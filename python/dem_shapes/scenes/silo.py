@@ -318,8 +318,12 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     if rec["times"].size == 0:
         sample()
     n_max = int(round(cfg.max_discharge_time / w.dt))
+    # The stop fraction is checked at whole blocks of the discharge, counted from the opening
+    # (not from where this session started), so a resumed run stops where the uninterrupted
+    # one does.
+    block = 20 * cfg.sample_every
     while runner.done.get("discharge", 0) < n_max:
-        goal = min(n_max, runner.done.get("discharge", 0) + 20 * cfg.sample_every)
+        goal = min(n_max, (runner.done.get("discharge", 0) // block + 1) * block)
         runner.run("discharge", goal, cfg.sample_every, sample)
         if discharged() >= cfg.stop_fraction * m0:
             break
@@ -356,7 +360,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         orifice_width=cfg.orifice_width,
         wall_seconds=runner.wall_seconds + build_seconds,
         struck_off_mass=float(rec["removed_at_open"]),
-        steps=runner.steps_run,
+        steps=w.steps,  # since the fill, over every session of a resumed run
         dt=w.dt,
     )
 
