@@ -25,6 +25,12 @@ pub(crate) struct StepBuffers {
     /// Every particle's rotation matrix, filled for one contact pass only (a pair's two bodies
     /// each made theirs from the quaternion again, several times a step); empty outside it.
     pub rots: Vec<crate::math::Mat3>,
+    /// Every multi-sphere's sub-sphere centres in world coordinates, particle i's at
+    /// `ms_world[ms_at[i] .. ms_at[i + 1]]` (none for other shapes), filled for one contact pass
+    /// only like `rots`: a cluster's centres were transformed again for each of its candidate
+    /// pairs and walls, a dozen times a step in a packing.
+    pub ms_world: Vec<crate::math::Vec3>,
+    pub ms_at: Vec<u32>,
 }
 
 /// Capacities only: the contents are stale by design.

@@ -25,7 +25,33 @@ pub(super) enum Body<'a> {
         radii: &'a [f64],
         pos: Vec3,
         rot: Mat3,
+        /// The contact pass's world centres (`StepBuffers::ms_world`), where they apply.
+        world: Option<&'a [Vec3]>,
     },
+}
+
+/// Sub-sphere `s` of a multi-sphere at `pos`, `rot` in world coordinates: the contact pass's
+/// cached centre where there is one (the same arithmetic, done once a step), else made here.
+#[inline(always)]
+pub(super) fn ms_centre(
+    world: Option<&[Vec3]>,
+    centres: &[Vec3],
+    pos: &Vec3,
+    rot: &Mat3,
+    s: usize,
+) -> Vec3 {
+    match world {
+        Some(w) => w[s],
+        None => pos + rot * centres[s],
+    }
+}
+
+/// `d² < (r + R)²` with a relative margin far above rounding: true wherever `|d| < r + R` is
+/// (a test that may keep a few more, never fewer; the sphere tests after it decide), without the
+/// square root.
+#[inline(always)]
+pub(super) fn within(d: &Vec3, reach: f64) -> bool {
+    d.norm_squared() < reach * reach * (1.0 + 1e-12)
 }
 
 pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
@@ -56,6 +82,13 @@ pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
             radii: &ms.radii,
             pos,
             rot: rot(),
+            // The cache holds the particle itself, not a periodic image of it.
+            world: match w.spare.ms_at.get(i..i + 2) {
+                Some(&[a, b]) if shift.iter().all(|x| x.to_bits() == 0) => {
+                    Some(&w.spare.ms_world[a as usize..b as usize])
+                }
+                _ => None,
+            },
         },
     }
 }
@@ -170,8 +203,8 @@ pub(super) fn pair_geometry(
         sub_a: sa as u32,
         sub_b: sb as u32,
     };
-    let world_ball = |centres: &[Vec3], radii: &[f64], pos: &Vec3, rot: &Mat3, s: usize| BallPose {
-        centre: pos + rot * centres[s],
+    let world_ball = |world, centres, radii: &[f64], pos, rot, s: usize| BallPose {
+        centre: ms_centre(world, centres, pos, rot, s),
         radius: radii[s],
     };
     match (&bi, &bj) {
@@ -266,12 +299,14 @@ pub(super) fn pair_geometry(
                 radii,
                 pos,
                 rot,
+                world,
             },
             Body::Ms {
                 centres: c2,
                 radii: r2,
                 pos: p2,
                 rot: q2,
+                world: w2,
             },
         ) => {
             let bounding = |k: usize| w.shapes[w.particles.shape[k] as usize].bounding_radius;
@@ -282,6 +317,7 @@ pub(super) fn pair_geometry(
                     pos: *pos,
                     rot: *rot,
                     bounding_radius: bounding(i),
+                    world: *world,
                 },
                 &Cluster {
                     centres: c2,
@@ -289,6 +325,7 @@ pub(super) fn pair_geometry(
                     pos: *p2,
                     rot: *q2,
                     bounding_radius: bounding(j),
+                    world: *w2,
                 },
                 key,
                 out,
@@ -300,6 +337,7 @@ pub(super) fn pair_geometry(
                 radii,
                 pos,
                 rot,
+                world,
             },
             other,
         ) => {
@@ -308,8 +346,8 @@ pub(super) fn pair_geometry(
                 w.particles.pos[j] + shift,
             );
             for s in 0..centres.len() {
-                let ba = world_ball(centres, radii, pos, rot, s);
-                if (ba.centre - co).norm() >= ba.radius + ro {
+                let ba = world_ball(*world, centres, radii, pos, rot, s);
+                if !within(&(ba.centre - co), ba.radius + ro) {
                     continue;
                 }
                 match other {
@@ -342,6 +380,7 @@ pub(super) fn pair_geometry(
                 radii,
                 pos,
                 rot,
+                world,
             },
         ) => {
             let (ro, co) = (
@@ -349,8 +388,8 @@ pub(super) fn pair_geometry(
                 w.particles.pos[i],
             );
             for t in 0..centres.len() {
-                let bb = world_ball(centres, radii, pos, rot, t);
-                if (bb.centre - co).norm() >= bb.radius + ro {
+                let bb = world_ball(*world, centres, radii, pos, rot, t);
+                if !within(&(bb.centre - co), bb.radius + ro) {
                     continue;
                 }
                 match first {

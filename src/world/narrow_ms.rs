@@ -3,17 +3,28 @@
 
 use super::contacts::ContactKey;
 use super::kernel::Sub;
-use super::narrow::ball_sub;
-use crate::contact::contact_ball_ball;
+use super::narrow::{ball_sub, ms_centre, within};
+use crate::contact::{contact_ball_ball, ContactGeometry};
 use crate::math::{Mat3, Vec3};
+use std::cell::RefCell;
 
-/// One cluster in world coordinates: body-frame centres and radii, pose, bounding radius.
+/// One cluster in world coordinates: body-frame centres and radii, pose, bounding radius, and
+/// the contact pass's world centres where it has them.
 pub(super) struct Cluster<'a> {
     pub centres: &'a [Vec3],
     pub radii: &'a [f64],
     pub pos: Vec3,
     pub rot: Mat3,
     pub bounding_radius: f64,
+    pub world: Option<&'a [Vec3]>,
+}
+
+/// B's sub-spheres near A (projection, index, world centre, radius) and one sub-sphere of A's
+/// hits: kept per thread, so a pair allocates nothing.
+type Scratch = (Vec<(f64, usize, Vec3, f64)>, Vec<(usize, ContactGeometry)>);
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = const { RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// Push the sub-contacts of A and B in (sub_a, sub_b) order, as the all-pairs loop would.
@@ -23,6 +34,17 @@ pub(super) fn ms_ms_subs(
     key: impl Fn(usize, usize) -> ContactKey,
     out: &mut Vec<Sub>,
 ) {
+    SCRATCH.with_borrow_mut(|(bl, hits)| sweep(a, b, key, out, bl, hits));
+}
+
+fn sweep(
+    a: &Cluster,
+    b: &Cluster,
+    key: impl Fn(usize, usize) -> ContactKey,
+    out: &mut Vec<Sub>,
+    bl: &mut Vec<(f64, usize, Vec3, f64)>,
+    hits: &mut Vec<(usize, ContactGeometry)>,
+) {
     let d = b.pos - a.pos;
     let u = if d.norm_squared() > 0.0 {
         d.normalize()
@@ -30,11 +52,13 @@ pub(super) fn ms_ms_subs(
         Vec3::x()
     };
     // B's sub-spheres that reach into A's bounding sphere, sorted by their projection on u.
-    let mut bl: Vec<(f64, usize, Vec3, f64)> = Vec::new();
+    // (`within` may keep a sphere at the bound's rounding edge that |d| < r + R would drop:
+    // that only widens the sweep, whose sphere tests decide.)
+    bl.clear();
     let mut rb_max: f64 = 0.0;
-    for (t, (c, &r)) in b.centres.iter().zip(b.radii).enumerate() {
-        let cw = b.pos + b.rot * c;
-        if (cw - a.pos).norm() < r + a.bounding_radius {
+    for (t, &r) in b.radii.iter().enumerate() {
+        let cw = ms_centre(b.world, b.centres, &b.pos, &b.rot, t);
+        if within(&(cw - a.pos), r + a.bounding_radius) {
             bl.push((cw.dot(&u), t, cw, r));
             rb_max = rb_max.max(r);
         }
@@ -43,10 +67,9 @@ pub(super) fn ms_ms_subs(
         return;
     }
     bl.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let mut hits = Vec::new();
-    for (s, (c, &r)) in a.centres.iter().zip(a.radii).enumerate() {
-        let cw = a.pos + a.rot * c;
-        if (cw - b.pos).norm() >= r + b.bounding_radius {
+    for (s, &r) in a.radii.iter().enumerate() {
+        let cw = ms_centre(a.world, a.centres, &a.pos, &a.rot, s);
+        if !within(&(cw - b.pos), r + b.bounding_radius) {
             continue;
         }
         let p = cw.dot(&u);
@@ -59,7 +82,7 @@ pub(super) fn ms_ms_subs(
             }
         }
         hits.sort_by_key(|h| h.0);
-        for &(t, g) in &hits {
+        for &(t, g) in hits.iter() {
             ball_sub(key(s, t), Some(g), out);
         }
     }
@@ -118,6 +141,7 @@ mod tests {
                 pos: Vec3::zeros(),
                 rot: q(&mut rng),
                 bounding_radius: bound(&ca, &ra),
+                world: None,
             };
             let dir = Vec3::new(
                 uniform(&mut rng, -1.0, 1.0),
@@ -130,6 +154,7 @@ mod tests {
                 pos: dir.normalize() * uniform(&mut rng, 0.0, 3.5),
                 rot: q(&mut rng),
                 bounding_radius: bound(&cb, &rb),
+                world: None,
             };
             let key = |s: usize, t: usize| ContactKey {
                 a: 0,

@@ -6,7 +6,7 @@ use super::contacts::{ContactKey, WALL_FLAG};
 use super::history::HistoryCursors;
 use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
 use super::mesh_contacts::mesh_contacts;
-use super::narrow::{ball_sub, body, is_ms, Body};
+use super::narrow::{ball_sub, body, is_ms, ms_centre, Body};
 use super::wall::{Wall, WallKind};
 use super::World;
 use crate::contact::{
@@ -173,11 +173,12 @@ pub(super) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) 
             radii,
             pos,
             rot,
+            world,
         } => {
-            for s in 0..centres.len() {
+            for (s, &radius) in radii.iter().enumerate() {
                 let ball = BallPose {
-                    centre: pos + rot * centres[s],
-                    radius: radii[s],
+                    centre: ms_centre(world, centres, &pos, &rot, s),
+                    radius,
                 };
                 if !wall.may_touch(&ball.centre, ball.radius) {
                     continue;

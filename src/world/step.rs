@@ -19,7 +19,7 @@ use super::settings::StepStats;
 use super::World;
 use crate::dynamics::VerletBody;
 use crate::error::{DemError, DemResult};
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
 use crate::shape::Shape;
 use rayon::prelude::*;
 
@@ -244,6 +244,10 @@ impl World {
             );
         }
         self.spare.rots = rots;
+        let mut ms_world = std::mem::take(&mut self.spare.ms_world);
+        let mut ms_at = std::mem::take(&mut self.spare.ms_at);
+        fill_ms_world(&mut ms_world, &mut ms_at, &self.spare.rots, self);
+        (self.spare.ms_world, self.spare.ms_at) = (ms_world, ms_at);
         let this: &World = self;
         let bad: Vec<Option<ContactKey>> = slices
             .into_par_iter()
@@ -316,6 +320,8 @@ impl World {
             })
             .collect();
         self.spare.rots.clear();
+        self.spare.ms_world.clear();
+        self.spare.ms_at.clear();
         self.particles.force = force;
         self.particles.torque = torque;
         self.spare.block_contacts.clear();
@@ -356,6 +362,55 @@ impl World {
         self.forces_valid = true;
         Ok(())
     }
+}
+
+/// The multi-spheres' world sub-sphere centres for a contact pass (`StepBuffers::ms_world`,
+/// `ms_at`), made as the narrow phase made them, `(x + 0) + R c` with the pass's rotation
+/// matrices `rots`, so that no result changes by a bit; nothing without multi-spheres.
+fn fill_ms_world(world: &mut Vec<Vec3>, at: &mut Vec<u32>, rots: &[Mat3], w: &World) {
+    world.clear();
+    at.clear();
+    let subs: Vec<Option<&[Vec3]>> = w
+        .shapes
+        .iter()
+        .map(|s| match &s.shape {
+            Shape::MultiSphere(ms) => Some(&ms.centres[..]),
+            _ => None,
+        })
+        .collect();
+    if subs.iter().all(Option::is_none) {
+        return;
+    }
+    let p = &w.particles;
+    at.reserve(p.len() + 1);
+    at.push(0);
+    let mut end = 0u32;
+    for &s in &p.shape {
+        end += subs[s as usize].map_or(0, |c| c.len() as u32);
+        at.push(end);
+    }
+    // One task per block of particles, each writing its particles' disjoint run of centres.
+    world.resize(end as usize, Vec3::zeros());
+    let n = p.len();
+    let mut tasks = Vec::with_capacity(n.div_ceil(PARTICLES_PER_TASK));
+    let mut rest = &mut world[..];
+    for b0 in (0..n).step_by(PARTICLES_PER_TASK) {
+        let b1 = (b0 + PARTICLES_PER_TASK).min(n);
+        let (run, tail) = rest.split_at_mut((at[b1] - at[b0]) as usize);
+        tasks.push((b0..b1, run));
+        rest = tail;
+    }
+    tasks.into_par_iter().for_each(|(particles, run)| {
+        let mut k = 0;
+        for i in particles {
+            let x = p.pos[i] + Vec3::zeros();
+            let r = &rots[i];
+            for c in subs[p.shape[i] as usize].unwrap_or(&[]) {
+                run[k] = x + r * c;
+                k += 1;
+            }
+        }
+    });
 }
 
 /// About this many candidates (pairs, or wall pairs) per parallel task (`particle_blocks`; a
