@@ -98,22 +98,31 @@ fn setting_a_pair_or_the_effects_to_their_values_keeps_a_resume_bit_identical() 
     r.set_effects(effects).unwrap();
     r.step(400).unwrap();
     assert_eq!(state(&r), state(&w));
-    // The check can fail: a re-evaluation at the restored state does move the run.
-    let mut forced = World::from_checkpoint_bytes(&bytes, p).unwrap();
-    forced.invalidate();
-    forced.step(400).unwrap();
-    assert_ne!(state(&forced), state(&w));
-    // A changed pair takes effect at once: without friction between the particles the first
-    // step differs from the same forced re-evaluation with it.
+    // The check can fail: the pair set to another value and back (what setting it again did
+    // before: the forces re-evaluated at the restored state) moves the run.
+    let mut again = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let spec = again.materials.pair_spec(0, 0);
+    let other = dem_shapes::material::PairSpec {
+        friction: 0.0,
+        ..spec
+    };
+    again.set_pair(0, 0, other).unwrap();
+    again.set_pair(0, 0, spec).unwrap();
+    again.step(400).unwrap();
+    assert_ne!(state(&again), state(&w));
+    // A changed pair takes effect at once: its first step is the step from forces evaluated
+    // anew with the new pair, not from the restored ones (made with friction).
     let mut changed = World::from_checkpoint_bytes(&bytes, p).unwrap();
-    let mut spec = changed.materials.pair_spec(0, 0);
-    spec.friction = 0.0;
-    changed.set_pair(0, 0, spec).unwrap();
+    changed.set_pair(0, 0, other).unwrap();
     changed.step(1).unwrap();
-    let mut forced = World::from_checkpoint_bytes(&bytes, p).unwrap();
-    forced.invalidate();
-    forced.step(1).unwrap();
-    assert_ne!(state(&changed), state(&forced));
+    let mut fresh = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    fresh.set_pair(0, 0, other).unwrap();
+    fresh.compute_forces().unwrap();
+    fresh.step(1).unwrap();
+    assert_eq!(state(&changed), state(&fresh));
+    let mut stale = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    stale.step(1).unwrap();
+    assert_ne!(state(&changed), state(&stale));
 }
 
 #[test]

@@ -30,6 +30,16 @@ pub(super) enum Body<'a> {
     },
 }
 
+/// Whether `x + shift` is bit for bit `x + 0`, as the contact pass's cached centres were made:
+/// a zero shift, whose sign matters only to a coordinate that is −0 itself (a periodic
+/// `shift` is −0 along an axis where the pair lies within half a period in the + direction).
+#[inline(always)]
+fn unshifted(x: &Vec3, shift: &Vec3) -> bool {
+    x.iter()
+        .zip(shift.iter())
+        .all(|(x, s)| *s == 0.0 && (s.to_bits() == 0 || x.to_bits() != (-0.0f64).to_bits()))
+}
+
 /// Sub-sphere `s` of a multi-sphere at `pos`, `rot` in world coordinates: the contact pass's
 /// cached centre where there is one (the same arithmetic, done once a step), else made here.
 #[inline(always)]
@@ -46,12 +56,13 @@ pub(super) fn ms_centre(
     }
 }
 
-/// `d² < (r + R)²` with a relative margin far above rounding: true wherever `|d| < r + R` is
-/// (a test that may keep a few more, never fewer; the sphere tests after it decide), without the
-/// square root.
+/// `|d| < reach`, exactly as `d.norm() < reach` decides it, with the square root taken only in
+/// a thin shell about the bound (relative width 1e-12, far above rounding) where comparing
+/// squares could decide otherwise.
 #[inline(always)]
 pub(super) fn within(d: &Vec3, reach: f64) -> bool {
-    d.norm_squared() < reach * reach * (1.0 + 1e-12)
+    let (n2, r2) = (d.norm_squared(), reach * reach);
+    n2 < r2 * (1.0 - 1e-12) || (n2 < r2 * (1.0 + 1e-12) && n2.sqrt() < reach)
 }
 
 pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
@@ -84,7 +95,7 @@ pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
             rot: rot(),
             // The cache holds the particle itself, not a periodic image of it.
             world: match w.spare.ms_at.get(i..i + 2) {
-                Some(&[a, b]) if shift.iter().all(|x| x.to_bits() == 0) => {
+                Some(&[a, b]) if unshifted(&p.pos[i], shift) => {
                     Some(&w.spare.ms_world[a as usize..b as usize])
                 }
                 _ => None,

@@ -378,7 +378,7 @@ fn fill_ms_world(world: &mut Vec<Vec3>, at: &mut Vec<u32>, rots: &[Mat3], w: &Wo
             _ => None,
         })
         .collect();
-    if subs.iter().all(Option::is_none) {
+    if w.ms_centres_uncached || subs.iter().all(Option::is_none) {
         return;
     }
     let p = &w.particles;

@@ -65,6 +65,12 @@ pub struct World {
     /// Removal rules and the log of removed particles (see `removal.rs`).
     pub removal: super::removal::Removal,
     pub(crate) forces_valid: bool,
+    /// For tests and benchmarks: make every multi-sphere's sub-sphere centres on the spot for
+    /// each pair and wall, as the narrow phase did before the contact pass cached them once per
+    /// pass (`StepBuffers::ms_world`). The results are the same bit for bit (tested).
+    #[serde(skip)]
+    #[doc(hidden)]
+    pub ms_centres_uncached: bool,
     /// The time the springs advance by in the current force evaluation: dt in a step, 0 in a
     /// re-evaluation at an unchanged time (after a set_* call), which must not advance them.
     pub(crate) spring_dt: f64,
@@ -98,6 +104,7 @@ impl World {
             next_id: 0,
             removal: Default::default(),
             forces_valid: false,
+            ms_centres_uncached: false,
             spring_dt: 0.0,
         })
     }

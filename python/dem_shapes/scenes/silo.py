@@ -321,12 +321,14 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     # The stop fraction is checked at whole blocks of the discharge, counted from the opening
     # (not from where this session started), so a resumed run stops where the uninterrupted
     # one does.
+    # (At the top of the loop, so that a run resumed from the checkpoint written where the
+    # discharge stopped stops there too, without another block.)
     block = 20 * cfg.sample_every
-    while runner.done.get("discharge", 0) < n_max:
-        goal = min(n_max, (runner.done.get("discharge", 0) // block + 1) * block)
-        runner.run("discharge", goal, cfg.sample_every, sample)
-        if discharged() >= cfg.stop_fraction * m0:
+    while (done := runner.done.get("discharge", 0)) < n_max:
+        if done > 0 and done % block == 0 and discharged() >= cfg.stop_fraction * m0:
             break
+        goal = min(n_max, (done // block + 1) * block)
+        runner.run("discharge", goal, cfg.sample_every, sample)
     times = rec["times"]
     log = w.removed_log()
     k0 = int(rec["events_at_open"])  # the strike-off's events come before
