@@ -17,13 +17,7 @@ fn periodic_flow(w: &mut World, shapes: &[usize], pitch: f64) -> f64 {
     let (nx, ny, nz) = (5, 4, 5);
     let period = ny as f64 * pitch;
     w.set_periodic(1, 0.0, period).unwrap();
-    let mut k = 0u64;
-    let mut rnd = || {
-        k = k
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (k >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rnd = uniform_sequence();
     for i in 0..nx {
         for j in 0..ny {
             for l in 0..nz {

@@ -10,13 +10,7 @@ use dem_shapes::shape::{Shape, Sphere};
 fn neighbour_list_finds_every_contact_and_rebuilds_rarely() {
     let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.3, 0.9, 0.3);
     let s = w.add_shape(Shape::Sphere(Sphere::new(1e-3).unwrap()));
-    let mut k = 0u64;
-    let mut rnd = || {
-        k = k
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (k >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rnd = uniform_sequence();
     for i in 0..6 {
         for j in 0..6 {
             for l in 0..6 {

@@ -81,3 +81,14 @@ pub fn mixed_lattice(w: &mut World, n: u32, dz: f64, z0: f64) {
         }
     }
 }
+
+/// A fixed sequence of numbers in [-0.5, 0.5) (a 64-bit LCG from 0), for reproducible jitter.
+pub fn uniform_sequence() -> impl FnMut() -> f64 {
+    let mut k = 0u64;
+    move || {
+        k = k
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (k >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
