@@ -87,9 +87,9 @@ fn setting_a_pair_or_the_effects_to_their_values_keeps_a_resume_bit_identical() 
     let mut w = scene();
     w.step(1500).unwrap();
     let bytes = w.checkpoint_bytes().unwrap();
-    let p = std::path::Path::new("x.ckpt");
+    let restore = || World::from_checkpoint_bytes(&bytes, std::path::Path::new("x.ckpt")).unwrap();
     w.step(400).unwrap();
-    let mut r = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut r = restore();
     for (a, b) in [(0, 0), (0, 1), (1, 1)] {
         let spec = r.materials.pair_spec(a, b);
         r.set_pair(a, b, spec).unwrap();
@@ -100,7 +100,7 @@ fn setting_a_pair_or_the_effects_to_their_values_keeps_a_resume_bit_identical() 
     assert_eq!(state(&r), state(&w));
     // The check can fail: the pair set to another value and back (what setting it again did
     // before: the forces re-evaluated at the restored state) moves the run.
-    let mut again = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut again = restore();
     let spec = again.materials.pair_spec(0, 0);
     let other = dem_shapes::material::PairSpec {
         friction: 0.0,
@@ -112,15 +112,15 @@ fn setting_a_pair_or_the_effects_to_their_values_keeps_a_resume_bit_identical() 
     assert_ne!(state(&again), state(&w));
     // A changed pair takes effect at once: its first step is the step from forces evaluated
     // anew with the new pair, not from the restored ones (made with friction).
-    let mut changed = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut changed = restore();
     changed.set_pair(0, 0, other).unwrap();
     changed.step(1).unwrap();
-    let mut fresh = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut fresh = restore();
     fresh.set_pair(0, 0, other).unwrap();
     fresh.compute_forces().unwrap();
     fresh.step(1).unwrap();
     assert_eq!(state(&changed), state(&fresh));
-    let mut stale = World::from_checkpoint_bytes(&bytes, p).unwrap();
+    let mut stale = restore();
     stale.step(1).unwrap();
     assert_ne!(state(&changed), state(&stale));
 }

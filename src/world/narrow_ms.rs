@@ -52,8 +52,6 @@ fn sweep(
         Vec3::x()
     };
     // B's sub-spheres that reach into A's bounding sphere, sorted by their projection on u.
-    // (`within` may keep a sphere at the bound's rounding edge that |d| < r + R would drop:
-    // that only widens the sweep, whose sphere tests decide.)
     bl.clear();
     let mut rb_max: f64 = 0.0;
     for (t, &r) in b.radii.iter().enumerate() {

@@ -319,10 +319,9 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         sample()
     n_max = int(round(cfg.max_discharge_time / w.dt))
     # The stop fraction is checked at whole blocks of the discharge, counted from the opening
-    # (not from where this session started), so a resumed run stops where the uninterrupted
-    # one does.
-    # (At the top of the loop, so that a run resumed from the checkpoint written where the
-    # discharge stopped stops there too, without another block.)
+    # (not from where this session started), and before each block (a run resumed from the
+    # checkpoint written where it stopped stops there, without another block): a resumed run
+    # stops where the uninterrupted one does.
     block = 20 * cfg.sample_every
     while (done := runner.done.get("discharge", 0)) < n_max:
         if done > 0 and done % block == 0 and discharged() >= cfg.stop_fraction * m0:
