@@ -1,0 +1,53 @@
+"""Dense against loose in a half-size Jenike cell, for shapes given on the command line.
+
+    RAYON_NUM_THREADS=1 python scripts/jenike_mid.py OUT "SQ(N4)" "MS(8)"
+
+The full cell (60 mm, 15 + 15 mm, 2 mm/s to D = 6 mm) takes 6–10 h per shape and packing on this
+machine, so the study's dense-against-loose trends were measured in a cell of half the size
+(30 mm, 7.5 + 7.5 mm: an eighth of the particles) with the ring at 20 mm/s, still quasi-static
+(inertial number about 5e-3 with the shear band ~5 mm thick), to the full run's D = 6 mm. Every
+shape and packing is one case on its own process. Writes what the scene's save writes
+(OUT/jenike.json, .png, the fields) and prints its table and the dilation the study compares.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from dem_shapes.scenes.jenike import jenike
+
+
+def main() -> None:
+    """The four cases (spawned processes need the guard below)."""
+    out = Path(sys.argv[1])
+    labels = sys.argv[2:] or ["SQ(N4)", "MS(8)"]
+    res = jenike(
+        labels=labels,
+        packings=["dense", "loose"],
+        diameter=30e-3,
+        base_height=7.5e-3,
+        ring_height=7.5e-3,
+        ring_speed=20e-3,
+        shear_displacement=6e-3,
+        settle_time=0.2,
+        consolidation_time=0.1,
+        sample_every=250,
+        checkpoint_every=0,
+        dt=0.0,
+        processes=2,
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    res.save(out)
+    print(res.table())
+    print("shape      packing  lid min mm (at D)   lid at D=6 mm  volume change %")
+    for (lb, pk), c in res.cases.items():
+        D = c.displacement * 1e3
+        lid = c.lid_displacement * 1e3
+        k = int(np.argmin(lid))
+        vol = 100 * ((1 - c.porosity_initial) / (1 - c.porosity_final) - 1)
+        print(f"{lb:10s} {pk:7s} {lid[k]:+.3f} ({D[k]:.2f})     {lid[-1]:+.3f}        {vol:+.2f}")
+
+
+if __name__ == "__main__":
+    main()
