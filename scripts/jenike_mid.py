@@ -1,6 +1,6 @@
 """Dense against loose in a half-size Jenike cell, for shapes given on the command line.
 
-    RAYON_NUM_THREADS=1 python scripts/jenike_mid.py OUT "SQ(N4)" "MS(8)"
+    RAYON_NUM_THREADS=1 python scripts/jenike_mid.py OUT "SQ(N4)" "MS(8)" [--packings dense loose]
 
 The full cell (60 mm, 15 + 15 mm, 2 mm/s to D = 6 mm) takes 6–10 h per shape and packing on this
 machine, so the study's dense-against-loose trends were measured in a cell of half the size
@@ -10,7 +10,7 @@ shape and packing is one case on its own process. Writes what the scene's save w
 (OUT/jenike.json, .png, the fields) and prints its table and the dilation the study compares.
 """
 
-import sys
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -20,11 +20,17 @@ from dem_shapes.scenes.jenike import jenike
 
 def main() -> None:
     """The four cases (spawned processes need the guard below)."""
-    out = Path(sys.argv[1])
-    labels = sys.argv[2:] or ["SQ(N4)", "MS(8)"]
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("out", type=Path)
+    p.add_argument("labels", nargs="+", help='shape labels, e.g. "SQ(N4)" "MS(8)"')
+    p.add_argument("--packings", nargs="+", choices=["dense", "loose"], default=["dense", "loose"])
+    p.add_argument("--seed", type=int, default=1, help="the fill's seed (a replicate)")
+    a = p.parse_args()
+    out = a.out
+    labels = a.labels
     res = jenike(
         labels=labels,
-        packings=["dense", "loose"],
+        packings=a.packings,
         diameter=30e-3,
         base_height=7.5e-3,
         ring_height=7.5e-3,
@@ -35,6 +41,7 @@ def main() -> None:
         sample_every=250,
         checkpoint_every=0,
         dt=0.0,
+        seed=a.seed,
         processes=2,
     )
     out.mkdir(parents=True, exist_ok=True)
