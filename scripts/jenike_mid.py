@@ -1,4 +1,4 @@
-"""Dense against loose in a half-size Jenike cell, for shapes given on the command line.
+"""A half-size Jenike cell, dense and loose, for the shapes given on the command line.
 
     RAYON_NUM_THREADS=1 python scripts/jenike_mid.py OUT "SQ(N4)" "MS(8)" [--packings dense loose]
 
