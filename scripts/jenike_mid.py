@@ -15,21 +15,19 @@ from pathlib import Path
 
 import numpy as np
 
-from dem_shapes.scenes.jenike import jenike
+from dem_shapes.scenes.jenike import PACKINGS, jenike
 
 
 def main() -> None:
-    """The four cases (spawned processes need the guard below)."""
+    """The cases, one per shape and packing (spawned processes need the guard below)."""
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("out", type=Path)
     p.add_argument("labels", nargs="+", help='shape labels, e.g. "SQ(N4)" "MS(8)"')
-    p.add_argument("--packings", nargs="+", choices=["dense", "loose"], default=["dense", "loose"])
+    p.add_argument("--packings", nargs="+", choices=PACKINGS, default=PACKINGS)
     p.add_argument("--seed", type=int, default=1, help="the fill's seed (a replicate)")
     a = p.parse_args()
-    out = a.out
-    labels = a.labels
     res = jenike(
-        labels=labels,
+        labels=a.labels,
         packings=a.packings,
         diameter=30e-3,
         base_height=7.5e-3,
@@ -44,8 +42,8 @@ def main() -> None:
         seed=a.seed,
         processes=2,
     )
-    out.mkdir(parents=True, exist_ok=True)
-    res.save(out)
+    a.out.mkdir(parents=True, exist_ok=True)
+    res.save(a.out)
     print(res.table())
     print("shape      packing  lid min mm (at D)   lid at D=6 mm  volume change %")
     for (lb, pk), c in res.cases.items():
