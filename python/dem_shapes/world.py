@@ -197,6 +197,14 @@ class World(_core.World):
             if bar is not None:
                 bar.close()
 
+    def dt_limit(self) -> float:
+        """The time step above which a mode of the linearised packing grows, at the contacts
+        of the last force evaluation (s; inf without contacts): the positive root of
+        λ_K dt² + 2 λ_C dt = 4 (``stability_limit``, ``stability.rs``). Unlike the Rayleigh
+        time it sees damping and the state: a loaded cluster packing has many damped
+        sub-sphere contacts in parallel."""
+        return float(self.stability_limit()["dt_limit"])
+
     def suggested_dt(self, fraction: float = 0.2) -> float:
         """``fraction`` × the smallest Rayleigh time (LIGGGHTS warns above 20 %)."""
         return fraction * self.rayleigh_time()

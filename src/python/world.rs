@@ -556,6 +556,16 @@ impl PyWorld {
     fn kinetic_energy(&self) -> f64 {
         self.w.kinetic_energy()
     }
+    /// The linearised packing at the last force evaluation: the largest damping rate λ_C
+    /// (1/s), the largest squared frequency λ_K (1/s²) and the time-step limit they allow (s).
+    fn stability_limit<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.w.stability_limit();
+        let d = PyDict::new(py);
+        d.set_item("damping_rate", s.damping_rate)?;
+        d.set_item("stiffness_rate", s.stiffness_rate)?;
+        d.set_item("dt_limit", s.dt_limit)?;
+        Ok(d)
+    }
     /// Recompute contacts and forces at the current state without stepping.
     fn compute_forces(&mut self, py: Python<'_>) -> PyResult<()> {
         let w = &mut self.w;
