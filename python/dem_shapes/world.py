@@ -38,12 +38,17 @@ class World(_core.World):
     Time step: before stepping, ``dt`` is compared with ``STABLE_FRACTION`` × the smallest
     Rayleigh time of the particles (LIGGGHTS' 20 % rule); above it a ``TimeStepWarning`` names
     the suggested value, and with ``refuse_unstable_dt = True`` the step is refused
-    (``InvalidParameterError``) instead.
+    (``InvalidParameterError``) instead. The Rayleigh time does not see damping: every
+    ``LIMIT_CHECK_EVERY`` steps dt is also compared with the stability limit of the contacts as
+    they are (``dt_limit``), with the same warning or refusal.
     """
 
     STABLE_FRACTION = 0.2
     refuse_unstable_dt: bool = False
     _dt_checked: tuple[float, int] | None = None
+    LIMIT_CHECK_EVERY = 1000
+    _limit_checked_at: int = -(10**9)
+    _limit_warned_dt: float = 0.0
 
     def check_time_step(self) -> float | None:
         """The suggested dt if the current one exceeds the stable limit, else None."""
@@ -64,7 +69,27 @@ class World(_core.World):
                     raise InvalidParameterError(msg)
                 warnings.warn(msg, TimeStepWarning, stacklevel=2)
             self._dt_checked = key
+        if abs(self.steps - self._limit_checked_at) >= self.LIMIT_CHECK_EVERY:
+            self._check_stability_limit()
         super().step(n)
+
+    def _check_stability_limit(self) -> None:
+        """Warn (or refuse, with ``refuse_unstable_dt``) when dt is above the stability limit of
+        the last force evaluation's contacts (``dt_limit``): there a mode of the packing grows
+        every step. Checked every ``LIMIT_CHECK_EVERY`` steps, warned once per dt."""
+        self._limit_checked_at = self.steps
+        limit = self.dt_limit()
+        if self.dt <= limit or self._limit_warned_dt == self.dt:
+            return
+        self._limit_warned_dt = self.dt
+        msg = (
+            f"dt = {self.dt:.3e} s is above the stability limit {limit:.3e} s of the current "
+            "contacts (their damping and stiffness, World.dt_limit): a mode of the packing "
+            f"grows each step; use dt <= {0.7 * limit:.3e}"
+        )
+        if self.refuse_unstable_dt:
+            raise InvalidParameterError(msg)
+        warnings.warn(msg, TimeStepWarning, stacklevel=3)
 
     def add_particles(  # type: ignore[override]
         self,

@@ -153,6 +153,22 @@ def test_consolidated_cluster_packing_comes_to_rest_at_the_default_dt():
     assert r.lid_load_error < 0.02, r
 
 
+def test_jenike_ms64_keeps_its_lid_with_the_automatic_step():
+    # Session 17: at the Rayleigh-based automatic step (6.2e-6 s) this loaded MS(64) packing
+    # stood at 1.9 x its stability limit (the damping of a face's 16 sub-sphere contacts in
+    # parallel), a cluster spun up to 1000 rad/s, the lid lost every contact at D = 0.7 mm and
+    # sank through the sample: 162 of 184 clusters above it. The runner now lowers the step
+    # as the limit falls.
+    c = jenike_case(("MS(64)", "dense", JQ, False, None, False))
+    assert c.escaped == 0
+    assert c.dt < 0.5 * c.dt_initial
+    load = c.lid_load / c.target_force
+    assert load.min() > 0.5 and 0.8 < np.median(load) < 1.3, load
+    assert c.lid_displacement.min() > -0.1 * JQ.edge  # no sinking into the sample
+    assert 0.3 < c.porosity_initial < c.porosity_final < 0.6
+    assert np.isfinite(c.tau).all()
+
+
 @pytest.fixture(scope="module")
 def shear():
     cfg = JQ

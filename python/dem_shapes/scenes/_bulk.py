@@ -217,11 +217,22 @@ def solid_density(w: World, shapes: list[Any]) -> float:
 
 
 class StageRunner:
-    """Runs a scene's stages (named step counts) in chunks with a progress bar, calling
-    ``on_chunk`` after each chunk, and saving a checkpoint every ``every`` steps (and at the end of
-    each stage) to ``path`` with the arrays ``extra()`` returns. Built from a checkpoint
-    (``state``), it skips the steps already done; the scene restores its records from ``state``.
-    ``wall_seconds`` counts the wall-clock time of this and every earlier (resumed) session."""
+    """Runs a scene's stages (named step counts, ``run``, or simulated durations, ``run_for``)
+    in chunks with a progress bar, calling ``on_chunk`` after each chunk, and saving a
+    checkpoint every ``every`` steps (and at the end of each stage) to ``path`` with the arrays
+    ``extra()`` returns. Built from a checkpoint (``state``), it skips the steps already done;
+    the scene restores its records from ``state``. ``wall_seconds`` counts the wall-clock time
+    of this and every earlier (resumed) session.
+
+    With ``adapt_dt`` (a scene's automatic time step), after each chunk of a ``run_for`` stage
+    the time step is compared with the stability limit of the packing as it is then
+    (``World.dt_limit``): above ``ADAPT_ABOVE`` × the limit it is lowered to ``ADAPT_TO`` ×
+    the limit, never raised (``dt_changes`` lists (time, dt)). The Rayleigh time the automatic
+    step starts from does not see damping; a loaded cluster packing's limit fell to half of it
+    (ARCHITECTURE.md, session 17)."""
+
+    ADAPT_ABOVE = 0.9
+    ADAPT_TO = 0.7
 
     def __init__(
         self,
@@ -231,6 +242,7 @@ class StageRunner:
         progress: bool | str = False,
         extra: Callable[[], dict[str, Any]] | None = None,
         state: dict[str, Any] | None = None,
+        adapt_dt: bool = False,
     ) -> None:
         import time
 
@@ -241,12 +253,20 @@ class StageRunner:
         self.progress = progress
         self.extra = extra or dict
         self.done: dict[str, int] = {}
+        self.time_done: dict[str, float] = {}  # simulated seconds of the run_for stages
+        self.adapt_dt = adapt_dt
+        self.dt_changes: list[tuple[float, float]] = []
         self._prior_seconds = 0.0
         self.steps_run = 0
         if state is not None:
             names = [str(s) for s in state.get("stage_names", [])]
             counts = [int(c) for c in state.get("stage_done", [])]
             self.done = dict(zip(names, counts, strict=True))
+            if "stage_time" in state:  # older checkpoints: from the steps, at the restored dt
+                times = [float(t) for t in state["stage_time"]]
+                self.time_done = {k: t for k, t in zip(names, times, strict=True) if t >= 0}
+            if "dt_changes" in state:
+                self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
             self._prior_seconds = float(state.get("wall_seconds", 0.0))
         self._t0 = self._clock()
         self._since_save = 0
@@ -266,6 +286,8 @@ class StageRunner:
             self.w,
             stage_names=np.array(list(self.done), dtype=str),
             stage_done=np.array(list(self.done.values()), dtype=np.int64),
+            stage_time=np.array([self.time_done.get(k, -1.0) for k in self.done]),
+            dt_changes=np.array(self.dt_changes, dtype=np.float64).reshape(-1, 2),
             wall_seconds=self.wall_seconds,
             **self.extra(),
         )
@@ -317,3 +339,60 @@ class StageRunner:
                 bar.close()
         self.save()
         return self.done.get(f"{stage}:ran", k)
+
+    def _adapt(self) -> None:
+        limit = self.w.dt_limit()
+        if self.w.dt > self.ADAPT_ABOVE * limit:
+            self.w.dt = self.ADAPT_TO * limit
+            self.dt_changes.append((self.w.time, self.w.dt))
+
+    def run_for(
+        self,
+        stage: str,
+        duration: float,
+        chunk: int = 1000,
+        on_chunk: Callable[[], None] | None = None,
+    ) -> int:
+        """Run ``stage`` for ``duration`` simulated seconds in chunks of ``chunk`` steps (the
+        last one shortened), adapting the time step after each chunk with ``adapt_dt``.
+        Returns the steps the stage ran, in this session and the ones it resumes."""
+        w = self.w
+        k = self.done.get(stage, 0)
+        t = self.time_done.get(stage, k * w.dt)
+        if duration - t <= 0.5 * w.dt:
+            return k
+        bar: Any = None
+        if self.progress:
+            from tqdm.auto import tqdm
+
+            prefix = self.progress if isinstance(self.progress, str) else ""
+            bar = tqdm(
+                total=k + round((duration - t) / w.dt),
+                initial=k,
+                desc=f"{prefix} {stage}".strip(),
+                unit="step",
+            )
+        try:
+            while duration - t > 0.5 * w.dt:
+                m = max(1, min(chunk, round((duration - t) / w.dt)))
+                w.step(m)
+                t += m * w.dt
+                k += m
+                self.steps_run += m
+                self._since_save += m
+                self.done[stage] = k
+                self.time_done[stage] = t
+                if on_chunk is not None:
+                    on_chunk()
+                if self.adapt_dt:
+                    self._adapt()
+                if bar is not None:
+                    bar.total = k + max(0, round((duration - t) / w.dt))
+                    bar.update(m)
+                if self.every > 0 and self._since_save >= self.every:
+                    self.save()
+        finally:
+            if bar is not None:
+                bar.close()
+        self.save()
+        return k

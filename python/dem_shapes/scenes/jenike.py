@@ -73,7 +73,9 @@ class JenikeConfig:
     fill_fraction: float = 0.65  # lattice sites = fill_fraction x cell volume / particle volume
     settle_time: float = 0.4
     consolidation_time: float = 0.2
-    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit)
+    # 0: auto, min(1e-5, 0.9 x 0.2 Rayleigh times) and lowered as the packing's stability
+    # limit falls (StageRunner adapt_dt; it did to 0.36 of that for MS(64) under the lid)
+    dt: float = materials.TABLE1.dt
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
@@ -161,7 +163,8 @@ class JenikeCase:
     section: dict[str, NDArray[np.float64]]  # mid-section fields at the end (``_fields``)
     wall_seconds: float
     steps: int
-    dt: float
+    dt: float  # at the end
+    dt_initial: float = math.nan  # at the start (differs with the automatic dt, cfg.dt = 0)
 
 
 def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[Any]]:
@@ -339,10 +342,12 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         "theta": np.zeros((0, 3)),
         "q_prev": np.zeros((0, 4)),
         "z_at_D0": np.zeros(0),
+        "dt_initial": np.array(w.dt),
     }
     if path is not None and state is not None:
         restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
-        missing = [k for k in rec if k not in state]
+        # (dt_initial: from session 17; an older record keeps NaN)
+        missing = [k for k in rec if k not in state and k != "dt_initial"]
         # A record from before the rotation came from the orientations (session 10) lacks
         # q_prev; it is needed only once shearing has started (theta holds its sum).
         if missing == ["q_prev"] and np.asarray(state["theta"]).shape[0] == 0:
@@ -352,6 +357,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
                 f"{path}: the scene record lacks {missing} (written by an older dem_shapes "
                 "during shear); start the case again without resume"
             )
+        rec["dt_initial"] = np.array(np.nan)
         for k in rec:
             if k in state:
                 rec[k] = state[k]
@@ -362,12 +368,10 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         f"{label} {packing}" if progress else False,
         extra=lambda: rec,
         state=state,
+        adapt_dt=not cfg.dt,
     )
     build_seconds = time.perf_counter() - t0
-    n_settle = int(round(cfg.settle_time / w.dt))
-    n_cons = int(round(cfg.consolidation_time / w.dt))
-    n_shear = int(round(cfg.shear_displacement / cfg.ring_speed / w.dt))
-    runner.run("settle", n_settle, cfg.chunk)
+    n_settle = runner.run_for("settle", cfg.settle_time, cfg.chunk)
 
     # Strike off every particle whose centre is above the top of the ring, put the lid on and
     # start its servo (on a resume past this point all of it is in the engine checkpoint).
@@ -378,10 +382,10 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     w.set_pair(mp, mp, e_pp, cfg.friction_pp)  # dense: friction on from consolidation
 
     def sample_consolidation() -> None:
-        rec["c_t"] = np.append(rec["c_t"], runner.done.get("consolidate", 0) * w.dt)
+        rec["c_t"] = np.append(rec["c_t"], runner.time_done.get("consolidate", 0.0))
         rec["c_load"] = np.append(rec["c_load"], w.wall_forces[lid, 2])
 
-    runner.run("consolidate", n_cons, cfg.chunk, sample_consolidation)
+    n_cons = runner.run_for("consolidate", cfg.consolidation_time, cfg.chunk, sample_consolidation)
     if not np.isfinite(rec["lid_at_D0"]):
         rec["lid_at_D0"] = np.array(float(w.wall_positions[lid, 2]))
         rec["z_at_D0"] = w.positions[:, 2]
@@ -410,7 +414,8 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
 
     if rec["D"].size == 0:
         sample_shear()
-    runner.run("shear", n_shear, cfg.sample_every, sample_shear)
+    shear_time = cfg.shear_displacement / cfg.ring_speed
+    n_shear = runner.run_for("shear", shear_time, cfg.sample_every, sample_shear)
 
     # Figs. 19 and 25: porosity, horizontal stress and force network in the mid-section y = 0
     # at the end of shear (one snapshot, computed on the final state, so a resume redoes it).
@@ -455,6 +460,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         wall_seconds=runner.wall_seconds + build_seconds,
         steps=n_settle + n_cons + n_shear,
         dt=w.dt,
+        dt_initial=float(rec["dt_initial"]),
     )
 
 
@@ -503,6 +509,7 @@ class JenikeResult:
                     wall_seconds=num(r["wall_seconds"]),
                     steps=int(steps.get(f"{lb} {pk}", 0)),
                     dt=num(r["dt_s"]),
+                    dt_initial=num(r.get("dt_initial_s", r["dt_s"])),
                 )
         return cls(cases, doc["config"], num(doc["timing"].get("wall_seconds")))
 
@@ -606,6 +613,7 @@ class JenikeResult:
                 "rotation_histogram_edges": dist.edges,
                 "rotation_histogram_share": dist.share,
                 "dt_s": c.dt,
+                "dt_initial_s": c.dt_initial,
                 "wall_seconds": c.wall_seconds,
             }
         timing = {
