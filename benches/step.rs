@@ -1,4 +1,5 @@
-//! One step of a ~2000-particle bed per shape, and the same bed with leaner effect sets.
+//! One step of a ~2000-particle bed per shape, the same bed with leaner effect sets, and the
+//! price of the time-step stability limit against a step.
 //!
 //!     cargo bench --bench step
 //!
@@ -58,5 +59,22 @@ fn bench_effects(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_shapes, bench_effects);
+/// The stability limit's price (`World::stability_limit`: two power iterations over the live
+/// contacts) against one step of the same bed: the Python `World.step` pays it once per 1000
+/// steps, a scene with the automatic step once per chunk.
+fn bench_stability_limit(c: &mut Criterion) {
+    let mut g = c.benchmark_group("stability_limit_2025");
+    g.sample_size(20);
+    for label in ["sphere", "SQ(N4)", "MS(27)"] {
+        let mut w = common::settled_bed(label, (15, 15, 9));
+        w.step(1).unwrap();
+        g.bench_function(format!("{label}/step"), |b| b.iter(|| w.step(1).unwrap()));
+        g.bench_function(format!("{label}/stability_limit"), |b| {
+            b.iter(|| w.stability_limit())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_shapes, bench_effects, bench_stability_limit);
 criterion_main!(benches);

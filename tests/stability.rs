@@ -79,14 +79,14 @@ fn growth(mut w: World, factor: f64, steps: u64) -> f64 {
     w.kinetic_energy() / e0
 }
 
-fn sphere_on_floor(e: f64) -> World {
-    let r = 1e-3;
+/// One particle of `shape` resting on a floor (centre at height `z`), wall restitution `e`.
+fn on_floor(shape: Shape, z: f64, e: f64) -> World {
     // μ large: the nudge stays in stick, where the tangential spring is linear.
     let mut w = study_world(2e-7, Vec3::new(0.0, 0.0, -9.81), e, 100.0, 0.15, 0.5);
     add(
         &mut w,
-        Shape::Sphere(Sphere::new(r).unwrap()),
-        Vec3::new(0.0, 0.0, r),
+        shape,
+        Vec3::new(0.0, 0.0, z),
         Quat::identity(),
         Vec3::zeros(),
     );
@@ -94,29 +94,29 @@ fn sphere_on_floor(e: f64) -> World {
     w
 }
 
+fn sphere_on_floor(e: f64) -> World {
+    on_floor(Shape::Sphere(Sphere::new(1e-3).unwrap()), 1e-3, e)
+}
+
+/// MS(64) face down: 16 sub-sphere contacts with the floor in parallel.
 fn cluster_on_floor(e: f64) -> World {
-    let edge = 2e-3;
-    let mut w = study_world(2e-7, Vec3::new(0.0, 0.0, -9.81), e, 100.0, 0.15, 0.5);
-    let ms = MultiSphere::cube(4, edge, false).unwrap();
-    add(
-        &mut w,
-        Shape::MultiSphere(ms),
-        Vec3::new(0.0, 0.0, 0.5 * edge),
-        Quat::identity(),
-        Vec3::zeros(),
-    );
-    floor(&mut w);
-    w
+    let ms = MultiSphere::cube(4, 2e-3, false).unwrap();
+    on_floor(Shape::MultiSphere(ms), 1e-3, e)
+}
+
+/// Decays at 0.9 × the limit, grows (energy × more than `grown`) at `above` × it.
+fn check_limit(make: fn(f64) -> World, restitutions: &[f64], above: f64, grown: f64) {
+    for &e in restitutions {
+        let low = growth(make(e), 0.9, 3000);
+        let high = growth(make(e), above, 3000);
+        assert!(low < 1.0, "e {e}: 0.9 × limit, energy × {low}");
+        assert!(high > grown, "e {e}: {above} × limit, energy × {high}");
+    }
 }
 
 #[test]
 fn a_sphere_grows_above_the_limit_and_decays_below_it() {
-    for e in [0.15, 0.5, 0.9] {
-        let below = growth(sphere_on_floor(e), 0.9, 3000);
-        let above = growth(sphere_on_floor(e), 1.1, 3000);
-        assert!(below < 1.0, "e {e}: 0.9 × limit, energy × {below}");
-        assert!(above > 1e3, "e {e}: 1.1 × limit, energy × {above}");
-    }
+    check_limit(sphere_on_floor, &[0.15, 0.5, 0.9], 1.1, 1e3);
 }
 
 /// The bound pairs the largest stiffness and damping rates, which for a cluster belong to
@@ -124,20 +124,10 @@ fn a_sphere_grows_above_the_limit_and_decays_below_it() {
 /// e = 0.15 and 0.5), so "above" is 1.5 ×.
 #[test]
 fn a_cluster_face_on_a_floor_grows_above_the_limit_and_decays_below_it() {
-    // MS(64) face down: 16 sub-sphere contacts with the floor in parallel.
     let mut w = cluster_on_floor(0.15);
     w.step(40_000).unwrap();
-    assert_eq!(
-        w.contacts.len(),
-        16,
-        "the face's 16 sub-spheres on the floor"
-    );
-    for e in [0.15, 0.5] {
-        let below = growth(cluster_on_floor(e), 0.9, 3000);
-        let above = growth(cluster_on_floor(e), 1.5, 3000);
-        assert!(below < 1.0, "e {e}: 0.9 × limit, energy × {below}");
-        assert!(above > 10.0, "e {e}: 1.5 × limit, energy × {above}");
-    }
+    assert_eq!(w.contacts.len(), 16, "the face's sub-spheres on the floor");
+    check_limit(cluster_on_floor, &[0.15, 0.5], 1.5, 10.0);
 }
 
 #[test]

@@ -309,36 +309,51 @@ class StageRunner:
         start = self.done.get(stage, 0)
         if start >= n:
             return start
-        bar: Any = None
-        if self.progress:
-            from tqdm.auto import tqdm
-
-            prefix = self.progress if isinstance(self.progress, str) else ""
-            bar = tqdm(total=n, initial=start, desc=f"{prefix} {stage}".strip(), unit="step")
+        bar = self._bar(stage, n, start)
         k = start
         try:
             while k < n:
                 m = min(chunk, n - k)
                 self.w.step(m)
                 k += m
-                self.steps_run += m
-                self._since_save += m
-                self.done[stage] = k
-                if on_chunk is not None:
-                    on_chunk()
-                if bar is not None:
-                    bar.update(m)
+                self._ran(stage, m, k, on_chunk)
+                self._tick(bar, m)
                 if until is not None and until():
                     self.done[f"{stage}:ran"] = k
                     self.done[stage] = n
                     break
-                if self.every > 0 and self._since_save >= self.every:
-                    self.save()
         finally:
             if bar is not None:
                 bar.close()
         self.save()
         return self.done.get(f"{stage}:ran", k)
+
+    def _bar(self, stage: str, total: int, initial: int) -> Any:
+        """The stage's progress bar (None without ``progress``)."""
+        if not self.progress:
+            return None
+        from tqdm.auto import tqdm
+
+        prefix = self.progress if isinstance(self.progress, str) else ""
+        return tqdm(total=total, initial=initial, desc=f"{prefix} {stage}".strip(), unit="step")
+
+    def _ran(self, stage: str, m: int, k: int, on_chunk: Callable[[], None] | None) -> None:
+        """Book a chunk of ``m`` steps that brought ``stage`` to ``k`` and call ``on_chunk``."""
+        self.steps_run += m
+        self._since_save += m
+        self.done[stage] = k
+        if on_chunk is not None:
+            on_chunk()
+
+    def _tick(self, bar: Any, m: int, total: int | None = None) -> None:
+        """After a chunk of ``m`` steps: the bar forward (its total reset where given) and the
+        periodic checkpoint."""
+        if bar is not None:
+            if total is not None:
+                bar.total = total
+            bar.update(m)
+        if self.every > 0 and self._since_save >= self.every:
+            self.save()
 
     def _adapt(self) -> None:
         limit = self.w.dt_limit()
@@ -361,36 +376,18 @@ class StageRunner:
         t = self.time_done.get(stage, k * w.dt)
         if duration - t <= 0.5 * w.dt:
             return k
-        bar: Any = None
-        if self.progress:
-            from tqdm.auto import tqdm
-
-            prefix = self.progress if isinstance(self.progress, str) else ""
-            bar = tqdm(
-                total=k + round((duration - t) / w.dt),
-                initial=k,
-                desc=f"{prefix} {stage}".strip(),
-                unit="step",
-            )
+        bar = self._bar(stage, k + round((duration - t) / w.dt), k)
         try:
             while duration - t > 0.5 * w.dt:
                 m = max(1, min(chunk, round((duration - t) / w.dt)))
                 w.step(m)
                 t += m * w.dt
                 k += m
-                self.steps_run += m
-                self._since_save += m
-                self.done[stage] = k
                 self.time_done[stage] = t
-                if on_chunk is not None:
-                    on_chunk()
+                self._ran(stage, m, k, on_chunk)
                 if self.adapt_dt:
                     self._adapt()
-                if bar is not None:
-                    bar.total = k + max(0, round((duration - t) / w.dt))
-                    bar.update(m)
-                if self.every > 0 and self._since_save >= self.every:
-                    self.save()
+                self._tick(bar, m, k + max(0, round((duration - t) / w.dt)))
         finally:
             if bar is not None:
                 bar.close()
