@@ -225,14 +225,15 @@ class StageRunner:
     of this and every earlier (resumed) session.
 
     With ``adapt_dt`` (a scene's automatic time step), after each chunk of a ``run_for`` stage
-    the time step is compared with the stability limit of the packing as it is then
-    (``World.dt_limit``): above ``ADAPT_ABOVE`` × the limit it is lowered to ``ADAPT_TO`` ×
-    the limit, never raised (``dt_changes`` lists (time, dt)). The Rayleigh time the automatic
-    step starts from does not see damping; a loaded cluster packing's limit fell to half of it
-    (ARCHITECTURE.md, session 17)."""
+    that passes a multiple of ``ADAPT_EVERY`` world steps, the time step is compared with the
+    stability limit of the packing as it is then (``World.dt_limit``): above ``ADAPT_ABOVE`` ×
+    the limit it is lowered to ``ADAPT_TO`` × the limit, never raised (``dt_changes`` lists
+    (time, dt)). The Rayleigh time the automatic step starts from does not see damping; a
+    loaded cluster packing's limit fell to a seventh of it (ARCHITECTURE.md, session 17)."""
 
     ADAPT_ABOVE = 0.9
     ADAPT_TO = 0.7
+    ADAPT_EVERY = 1000
 
     def __init__(
         self,
@@ -357,6 +358,7 @@ class StageRunner:
 
     def _adapt(self) -> None:
         limit = self.w.dt_limit()
+        self.w._limit_checked_at = self.w.steps  # World.step's own check would repeat this one
         if self.w.dt > self.ADAPT_ABOVE * limit:
             self.w.dt = self.ADAPT_TO * limit
             self.dt_changes.append((self.w.time, self.w.dt))
@@ -385,7 +387,12 @@ class StageRunner:
                 k += m
                 self.time_done[stage] = t
                 self._ran(stage, m, k, on_chunk)
-                if self.adapt_dt:
+                # At most once per ADAPT_EVERY world steps (the limit costs 6-30 steps),
+                # counted on the world's steps, so a resume decides the same.
+                if (
+                    self.adapt_dt
+                    and w.steps // self.ADAPT_EVERY != (w.steps - m) // self.ADAPT_EVERY
+                ):
                     self._adapt()
                 self._tick(bar, m, k + max(0, round((duration - t) / w.dt)))
         finally:
