@@ -74,7 +74,7 @@ class JenikeConfig:
     settle_time: float = 0.4
     consolidation_time: float = 0.2
     # 0: auto, min(1e-5, 0.9 x 0.2 Rayleigh times) and lowered as the packing's stability
-    # limit falls (StageRunner adapt_dt; it did to 0.36 of that for MS(64) under the lid)
+    # limit falls (StageRunner adapt_dt; to 0.14 of it for MS(64) in the half-size cell)
     dt: float = materials.TABLE1.dt
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
