@@ -61,7 +61,7 @@ fn bench_effects(c: &mut Criterion) {
 
 /// The stability limit's price (`World::stability_limit`: two power iterations over the live
 /// contacts) against one step of the same bed: the Python `World.step` pays it once per 1000
-/// steps, a scene with the automatic step once per chunk.
+/// steps, and so does a scene with the automatic step (`StageRunner.ADAPT_EVERY`).
 fn bench_stability_limit(c: &mut Criterion) {
     let mut g = c.benchmark_group("stability_limit_2025");
     g.sample_size(20);

@@ -17,6 +17,12 @@ pub fn rotate_history(history: &Vec3, n: &Vec3) -> Vec3 {
     }
 }
 
+/// k_t = 8 G* sqrt(R* δ), the Mindlin spring's stiffness (`sqrt_rd` is sqrt(R* δ)).
+#[inline(always)]
+pub fn tangential_stiffness(p: &PairParams, sqrt_rd: f64) -> f64 {
+    8.0 * p.g_eff * sqrt_rd
+}
+
 /// Mindlin–Deresiewicz tangential spring with history (LIGGGHTS `tangential history`):
 /// k_t = 8 G* sqrt(R* δ), S_t = k_t, γ_t = −2 sqrt(5/6) β sqrt(S_t m*),
 /// F_t = −k_t ξ − γ_t v_t capped at μ |F_n|; when capped the spring is rescaled so that it
@@ -32,8 +38,8 @@ pub fn mindlin_tangential(
     dt: f64,
     history: &mut Vec3,
 ) -> Vec3 {
-    let k_t = 8.0 * p.g_eff * sqrt_rd;
-    let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * p.beta * (k_t * m_eff).sqrt();
+    let k_t = tangential_stiffness(p, sqrt_rd);
+    let gamma_t = super::damping(p.beta, k_t, m_eff);
     *history += v_t * dt;
     let mut f = -k_t * *history - gamma_t * v_t;
     let cap = p.friction * fn_abs;
@@ -57,8 +63,8 @@ pub fn tangential_no_history(
     v_t: &Vec3,
     fn_abs: f64,
 ) -> Vec3 {
-    let k_t = 8.0 * p.g_eff * sqrt_rd;
-    let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * p.beta * (k_t * m_eff).sqrt();
+    let k_t = tangential_stiffness(p, sqrt_rd);
+    let gamma_t = super::damping(p.beta, k_t, m_eff);
     let mut f = -gamma_t * v_t;
     let cap = p.friction * fn_abs;
     let fm = f.norm();

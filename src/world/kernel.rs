@@ -210,6 +210,16 @@ impl Out {
     }
 }
 
+/// The factor on each of a pair's `n_sub` sub-contacts: 1 / n_sub under the advanced MS rule
+/// for a pair with a cluster, else 1 (also read by the stability limit, `stability.rs`).
+pub(crate) fn ms_scale(w: &World, ms_pair: bool, n_sub: usize) -> f64 {
+    if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
+        1.0 / n_sub as f64
+    } else {
+        1.0
+    }
+}
+
 /// Forces for the sub-contacts of one pair (particle a with particle b or a wall); b is seen at
 /// its periodic image `pos[b] + shift` (zero for walls and pairs inside the domain).
 #[allow(clippy::too_many_arguments)]
@@ -222,12 +232,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
     shift: &Vec3,
     out: &mut Out,
 ) {
-    let n_sub = subs.len();
-    let scale = if ms_pair && w.settings.ms_rule == MsRule::Advanced && n_sub > 1 {
-        1.0 / n_sub as f64
-    } else {
-        1.0
-    };
+    let scale = ms_scale(w, ms_pair, subs.len());
     let p = &w.particles;
     for s in subs.drain(..) {
         {

@@ -1,4 +1,4 @@
-//! The damping limit of the time step, from the live contacts.
+//! The stability limit of the time step (damping and stiffness), from the live contacts.
 //!
 //! The Rayleigh time bounds the elastic part of the time step by one sphere's wave speed. It
 //! does not see damping, and damping has its own explicit limit: in velocity Verlet the
@@ -23,12 +23,12 @@
 //! (each the largest over all modes, so the pair is a bound for any one mode) the limit is
 //! the positive root of λ_K dt² + 2 λ_C dt = 4.
 
+use super::kernel::ms_scale;
 use super::narrow::is_ms;
 use super::World;
-use crate::force::reduced;
+use crate::force::{damping, normal_stiffness, reduced, tangential_stiffness};
 use crate::math::Vec3;
 use crate::world::effects::Tangential;
-use crate::world::settings::MsRule;
 
 /// The largest rates of the linearised packing at the last force evaluation and the time step
 /// they allow (module docs).
@@ -68,8 +68,7 @@ impl World {
         let mut links = Vec::with_capacity(recs.len());
         let mut k = 0;
         while k < recs.len() {
-            // The records of one pair are adjacent (key order): the advanced MS rule scales
-            // each of them by 1 / their number, as the force pass does.
+            // The records of one pair are adjacent (key order): scaled as the force pass does.
             let (a, b) = (recs[k].key.a, recs[k].key.b);
             let end = k + recs[k..]
                 .iter()
@@ -77,11 +76,7 @@ impl World {
                 .count();
             let ms_pair =
                 is_ms(self, a as usize) || (!recs[k].key.is_wall() && is_ms(self, b as usize));
-            let scale = if ms_pair && self.settings.ms_rule == MsRule::Advanced && end - k > 1 {
-                1.0 / (end - k) as f64
-            } else {
-                1.0
-            };
+            let scale = ms_scale(self, ms_pair, end - k);
             for r in &recs[k..end] {
                 let i = r.key.a as usize;
                 let g = &r.geom;
@@ -98,19 +93,15 @@ impl World {
                     .params(p.material[i] as usize, mat_b as usize);
                 let m_eff = reduced(p.mass[i], m_b);
                 let sqrt_rd = (g.effective_radius() * g.overlap.max(0.0)).sqrt();
-                // The normal stiffness is Hertz's incremental one, dF/dδ = 2 Y* sqrt(R* δ) (the
-                // secant k_n is 2/3 of it); the tangential spring's is k_t.
-                let (k_n, k_t) = (
-                    2.0 * params.y_eff * sqrt_rd,
-                    if tangential {
-                        8.0 * params.g_eff * sqrt_rd
-                    } else {
-                        0.0
-                    },
-                );
-                let damp = 2.0 * (5.0f64 / 6.0).sqrt() * params.beta.abs();
-                let c_n = damp * (2.0 * params.y_eff * sqrt_rd * m_eff).sqrt();
-                let c_t = damp * (k_t * m_eff).sqrt();
+                // The force laws' own stiffnesses (Hertz's incremental one) and damping.
+                let k_n = normal_stiffness(params, sqrt_rd);
+                let k_t = if tangential {
+                    tangential_stiffness(params, sqrt_rd)
+                } else {
+                    0.0
+                };
+                let c_n = damping(params.beta, k_n, m_eff);
+                let c_t = damping(params.beta, k_t, m_eff);
                 let rj = match j {
                     Some(j) => {
                         let mut d = g.point - p.pos[j];
