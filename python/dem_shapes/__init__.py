@@ -7,6 +7,7 @@ parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and a
 from . import analysis, errors, materials
 from ._core import MultiSphere, Region, Sphere, Superquadric, __version__
 from .errors import (
+    CasesFailedError,
     DemShapesError,
     InvalidParameterError,
     NumericalError,
@@ -18,6 +19,7 @@ from .sweeps import SweepResult, sweep
 from .world import World
 
 __all__ = [
+    "CasesFailedError",
     "DemShapesError",
     "InvalidParameterError",
     "MultiSphere",

@@ -103,3 +103,21 @@ def test_removal_keeps_ids_and_logs_the_mass(study_world):
     np.testing.assert_allclose(log["mass"].sum(), w.removed_mass, rtol=1e-14)
     assert np.all(np.round(log["time"][2:] / w.dt) % 5 == 0)
     np.testing.assert_array_equal(np.sort(log["ids"]), np.arange(30))
+
+
+@pytest.mark.parametrize("processes", [1, 2])
+def test_a_failing_case_keeps_the_other_cases_results(processes):
+    import math
+
+    from dem_shapes.scenes._common import run_cases
+
+    with pytest.raises(ds.CasesFailedError) as info:
+        run_cases(math.sqrt, [4.0, -1.0, 9.0, "x"], processes=processes)
+    err = info.value
+    assert err.results == [2.0, None, 3.0, None]  # sqrt of the valid inputs, computed anyway
+    assert sorted(err.errors) == [1, 3]
+    assert isinstance(err.errors[1], ValueError) and isinstance(err.errors[3], TypeError)
+    assert "2 of 4 cases failed" in str(err) and "case 1 (-1.0)" in str(err)
+    assert run_cases(math.sqrt, [16.0, 25.0], processes=processes) == [4.0, 5.0]
+    with pytest.raises(ValueError):  # one case: its own error, unwrapped
+        run_cases(math.sqrt, [-4.0], processes=processes)

@@ -12,6 +12,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from .. import materials
+from ..errors import CasesFailedError
 from ..shapes import EDGE, study_shape
 from ..world import World
 
@@ -72,7 +73,11 @@ def run_cases(
 ) -> list[R]:
     """Run independent cases, in order, on ``processes`` worker processes (default: CPU count;
     1 runs in this process). Workers are spawned, so a script that calls a scene with several
-    processes must guard its entry point with ``if __name__ == "__main__":``."""
+    processes must guard its entry point with ``if __name__ == "__main__":``.
+
+    A failing case does not stop the others: when every case has run, ``CasesFailedError`` is
+    raised with the finished results (``None`` for the failed ones) and each failure. A single
+    case's error is raised as it is."""
     items = list(cases)
     n = processes if processes is not None else (os.cpu_count() or 1)
     bar: Any = None
@@ -80,10 +85,16 @@ def run_cases(
         from tqdm.auto import tqdm
 
         bar = tqdm(total=len(items), desc=progress if isinstance(progress, str) else "cases")
-    out: list[R] = []
+    out: list[R | None] = [None] * len(items)
+    errors: dict[int, Exception] = {}
     if n <= 1 or len(items) <= 1:
-        for it in items:
-            out.append(fn(it))
+        for i, it in enumerate(items):
+            try:
+                out[i] = fn(it)
+            except Exception as e:  # the other cases still run: a sweep keeps what it computed
+                if len(items) == 1:
+                    raise
+                errors[i] = e
             if bar is not None:
                 bar.update(1)
     else:
@@ -91,10 +102,16 @@ def run_cases(
         # the pool without its threads and hang in the first parallel step.
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as ex:
-            for res in ex.map(fn, items):
-                out.append(res)
+            futures = [ex.submit(fn, it) for it in items]
+            for i, fut in enumerate(futures):
+                try:
+                    out[i] = fut.result()
+                except Exception as e:
+                    errors[i] = e
                 if bar is not None:
                     bar.update(1)
     if bar is not None:
         bar.close()
-    return out
+    if errors:
+        raise CasesFailedError(out, errors, items)
+    return out  # type: ignore[return-value]  # no case failed, so none is None
