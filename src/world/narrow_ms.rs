@@ -1,5 +1,7 @@
 //! MS–MS narrow phase: sub-sphere pairs of two clusters, found by a sweep along the line of
-//! centres instead of all k_A × k_B pairs (an MS(729) pair was 531 441 sphere tests).
+//! centres instead of all k_A × k_B pairs (an MS(729) pair was 531 441 sphere tests). Small
+//! clusters take the direct double loop: for MS(8) the sweep's sort and searches cost more than
+//! the 64 distance tests they save (ARCHITECTURE.md, session 18).
 
 use super::contacts::ContactKey;
 use super::kernel::Sub;
@@ -34,7 +36,54 @@ pub(super) fn ms_ms_subs(
     key: impl Fn(usize, usize) -> ContactKey,
     out: &mut Vec<Sub>,
 ) {
-    SCRATCH.with_borrow_mut(|(bl, hits)| sweep(a, b, key, out, bl, hits));
+    SCRATCH.with_borrow_mut(|(bl, hits)| {
+        if a.radii.len() * b.radii.len() <= DIRECT_MAX {
+            direct(a, b, key, out, bl)
+        } else {
+            sweep(a, b, key, out, bl, hits)
+        }
+    });
+}
+
+/// Pairs of sub-spheres up to which the direct loop is taken (measured: `narrow_ms` bench).
+const DIRECT_MAX: usize = 64;
+
+/// B's sub-spheres that reach into A's bounding sphere, in index order: (index, world centre,
+/// radius) in the first slots of `bl` (the projection unused); returns the largest radius.
+fn near_b(a: &Cluster, b: &Cluster, bl: &mut Vec<(f64, usize, Vec3, f64)>) -> f64 {
+    bl.clear();
+    let mut rb_max: f64 = 0.0;
+    for (t, &r) in b.radii.iter().enumerate() {
+        let cw = ms_centre(b.world, b.centres, &b.pos, &b.rot, t);
+        if within(&(cw - a.pos), r + a.bounding_radius) {
+            bl.push((0.0, t, cw, r));
+            rb_max = rb_max.max(r);
+        }
+    }
+    rb_max
+}
+
+/// Every sub-sphere of A near B against every one of B near A, in (sub_a, sub_b) order.
+fn direct(
+    a: &Cluster,
+    b: &Cluster,
+    key: impl Fn(usize, usize) -> ContactKey,
+    out: &mut Vec<Sub>,
+    bl: &mut Vec<(f64, usize, Vec3, f64)>,
+) {
+    near_b(a, b, bl);
+    if bl.is_empty() {
+        return;
+    }
+    for (s, &r) in a.radii.iter().enumerate() {
+        let cw = ms_centre(a.world, a.centres, &a.pos, &a.rot, s);
+        if !within(&(cw - b.pos), r + b.bounding_radius) {
+            continue;
+        }
+        for e in bl.iter() {
+            ball_sub(key(s, e.1), contact_ball_ball(&cw, r, &e.2, e.3), out);
+        }
+    }
 }
 
 fn sweep(
@@ -52,17 +101,12 @@ fn sweep(
         Vec3::x()
     };
     // B's sub-spheres that reach into A's bounding sphere, sorted by their projection on u.
-    bl.clear();
-    let mut rb_max: f64 = 0.0;
-    for (t, &r) in b.radii.iter().enumerate() {
-        let cw = ms_centre(b.world, b.centres, &b.pos, &b.rot, t);
-        if within(&(cw - a.pos), r + a.bounding_radius) {
-            bl.push((cw.dot(&u), t, cw, r));
-            rb_max = rb_max.max(r);
-        }
-    }
+    let rb_max = near_b(a, b, bl);
     if bl.is_empty() {
         return;
+    }
+    for e in bl.iter_mut() {
+        e.0 = e.2.dot(&u);
     }
     bl.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     for (s, &r) in a.radii.iter().enumerate() {
@@ -162,6 +206,11 @@ mod tests {
             };
             let mut fast = Vec::new();
             ms_ms_subs(&a, &b, key, &mut fast);
+            // Both paths, whichever the sizes choose.
+            let (mut swept, mut looped) = (Vec::new(), Vec::new());
+            let (mut bl, mut hits) = (Vec::new(), Vec::new());
+            sweep(&a, &b, key, &mut swept, &mut bl, &mut hits);
+            direct(&a, &b, key, &mut looped, &mut bl);
             let mut brute = Vec::new();
             for s in 0..ca.len() {
                 for t in 0..cb.len() {
@@ -175,9 +224,13 @@ mod tests {
                 }
             }
             let keys = |v: &[Sub]| v.iter().map(|s| s.key).collect::<Vec<_>>();
-            assert_eq!(keys(&fast), keys(&brute), "case {case}");
-            for (f, b) in fast.iter().zip(&brute) {
-                assert_eq!(f.geom.overlap.to_bits(), b.geom.overlap.to_bits());
+            for found in [&fast, &swept, &looped] {
+                assert_eq!(keys(found), keys(&brute), "case {case}");
+                for (f, b) in found.iter().zip(&brute) {
+                    assert_eq!(f.geom.overlap.to_bits(), b.geom.overlap.to_bits());
+                    assert_eq!(f.geom.point, b.geom.point);
+                    assert_eq!(f.geom.normal, b.geom.normal);
+                }
             }
         }
     }
