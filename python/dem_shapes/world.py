@@ -49,6 +49,9 @@ class World(_core.World):
     LIMIT_CHECK_EVERY = 1000
     _limit_checked_at: int = -(10**9)
     _limit_warned_dt: float = 0.0
+    last_limit_check: tuple[int, float, float] | None = None
+    """(world step, dt, limit) of the last stability check (``check_stability_limit``), by
+    ``step``'s own periodic check or a scene's."""
 
     def check_time_step(self) -> float | None:
         """The suggested dt if the current one exceeds the stable limit, else None."""
@@ -70,15 +73,23 @@ class World(_core.World):
                 warnings.warn(msg, TimeStepWarning, stacklevel=2)
             self._dt_checked = key
         if abs(self.steps - self._limit_checked_at) >= self.LIMIT_CHECK_EVERY:
-            self._check_stability_limit()
+            self._warn_above_stability_limit()
         super().step(n)
 
-    def _check_stability_limit(self) -> None:
+    def check_stability_limit(self) -> float:
+        """``dt_limit`` now, recorded as this world's periodic check (``last_limit_check``):
+        ``step`` does not repeat it for the next ``LIMIT_CHECK_EVERY`` steps. Warns of nothing;
+        a caller that checks on its own schedule (a scene adapting its step) acts on the value."""
+        limit = self.dt_limit()
+        self._limit_checked_at = self.steps
+        self.last_limit_check = (self.steps, self.dt, limit)
+        return limit
+
+    def _warn_above_stability_limit(self) -> None:
         """Warn (or refuse, with ``refuse_unstable_dt``) when dt is above the stability limit of
         the last force evaluation's contacts (``dt_limit``): there a mode of the packing grows
         every step. Checked every ``LIMIT_CHECK_EVERY`` steps, warned once per dt."""
-        self._limit_checked_at = self.steps
-        limit = self.dt_limit()
+        limit = self.check_stability_limit()
         if self.dt <= limit or self._limit_warned_dt == self.dt:
             return
         self._limit_warned_dt = self.dt

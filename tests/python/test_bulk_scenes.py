@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 import pytest
-from rayleigh_reference import rayleigh_time
+from rayleigh_reference import loaded_cluster, rayleigh_time
 
 import dem_shapes as ds
 from dem_shapes import materials
@@ -68,6 +68,30 @@ def test_stage_runner_resume_is_bit_identical(tmp_path):
     np.testing.assert_array_equal(w2.positions, ref.positions)
     np.testing.assert_array_equal(w2.angular_velocities, ref.angular_velocities)
     assert len(list(tmp_path.glob("ck.*.ckpt"))) == 1  # older engine files are cleaned up
+
+
+def test_stage_runner_lowers_an_unstable_step_in_a_step_count_stage(tmp_path):
+    """A step above the contacts' stability limit (0.9 x the Rayleigh suggestion) grows a mode
+    of the resting cluster; the adapting runner lowers it to 0.7 x the limit at its check and
+    the cluster comes back to rest. A ``run`` stage keeps its step count; ``limit_ratio_max`` is
+    dt / limit of the settled state, measured here on an independent copy, and is checkpointed.
+    ``run_for`` with ``until`` stops early and then counts as finished."""
+    probe = loaded_cluster(2e-7)
+    limit = probe.dt_limit()
+    dt = 0.9 * probe.suggested_dt()
+    assert dt > 1.2 * limit  # the premise: Rayleigh passes, the limit does not
+    w = loaded_cluster(dt)
+    r = _bulk.StageRunner(w, tmp_path / "ck", adapt_dt=True)
+    with pytest.warns(ds.TimeStepWarning, match="stability limit"):  # World.step's own check
+        r.run("hold", 6000, 250)
+    assert r.done["hold"] == 6000 and w.steps == 26_000
+    assert len(r.dt_changes) == 1 and w.dt < 0.71 * limit  # lowered once, at the first check
+    assert r.limit_ratio_max == pytest.approx(dt / limit, rel=1e-9)
+    assert w.kinetic_energy() < 1e-20  # at rest again (unadapted it grows x1000 in 2000 steps)
+    assert float(_bulk.load_state(tmp_path / "ck")["limit_ratio_max"]) == r.limit_ratio_max
+    n = r.run_for("rest", 0.05, 100, until=lambda: w.steps >= 26_500)
+    assert n == 500 and "rest:ran" in r.done and r.time_done["rest"] < 0.05
+    assert r.run_for("rest", 0.05, 100) == 500 and w.steps == 26_500  # finished: not run again
 
 
 def test_restore_refuses_a_mismatched_pair(tmp_path):

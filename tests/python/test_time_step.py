@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
-from rayleigh_reference import rayleigh_time
+from rayleigh_reference import loaded_cluster, rayleigh_time
 
 import dem_shapes as ds
 
@@ -65,27 +65,12 @@ def test_rayleigh_time_of_a_cluster_is_that_of_its_smallest_sphere():
     assert w2.rayleigh_time() == pytest.approx(rayleigh_time(0.2e-3), rel=1e-12)
 
 
-def _loaded_cluster(dt):
-    """MS(64) face down on a floor under 1000 g (its sub-sphere contacts as loaded as in a
-    consolidated cell), e_pw = 0.15, settled at a small step and then set to ``dt``."""
-    w = ds.World(dt=2e-7, gravity=(0.0, 0.0, -9810.0))
-    mp, mw = ds.materials.setup(w)
-    w.set_pair(mp, mw, 0.15, 0.5)
-    w.add_particles(w.add_shape(ds.MultiSphere.cube(4, 2e-3)), mp, [[0, 0, 1e-3]])
-    w.add_plane((0, 0, 0), (0, 0, 1), mw)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        w.step(20_000)
-    w.dt = dt
-    return w
-
-
 def test_a_step_above_the_stability_limit_of_the_contacts_warns_though_rayleigh_passes():
-    probe = _loaded_cluster(2e-7)
+    probe = loaded_cluster(2e-7)
     limit = probe.dt_limit()
     dt = 0.9 * probe.suggested_dt()  # silent for the Rayleigh check
     assert limit < 0.8 * dt, (limit, dt)  # the face's 16 damped contacts in parallel
-    w = _loaded_cluster(dt)
+    w = loaded_cluster(dt)
     assert w.check_time_step() is None
     with pytest.warns(ds.TimeStepWarning, match="stability limit"):
         w.step(1)
@@ -94,12 +79,12 @@ def test_a_step_above_the_stability_limit_of_the_contacts_warns_though_rayleigh_
         warnings.simplefilter("ignore")
         w.step(2000)
     assert not w.kinetic_energy() < 1e3 * max(ke0, 1e-18)  # energy from nowhere (or NaN)
-    r = _loaded_cluster(dt)
+    r = loaded_cluster(dt)
     r.refuse_unstable_dt = True
     with pytest.raises(ds.InvalidParameterError, match="stability limit"):
         r.step(1)
     # Below the limit: silent, and the cluster stays at rest.
-    ok = _loaded_cluster(0.8 * limit)
+    ok = loaded_cluster(0.8 * limit)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ok.step(2000)

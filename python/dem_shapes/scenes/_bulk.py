@@ -224,12 +224,18 @@ class StageRunner:
     the scene restores its records from ``state``. ``wall_seconds`` counts the wall-clock time
     of this and every earlier (resumed) session.
 
-    With ``adapt_dt`` (a scene's automatic time step), after each chunk of a ``run_for`` stage
-    that passes a multiple of ``ADAPT_EVERY`` world steps, the time step is compared with the
-    stability limit of the packing as it is then (``World.dt_limit``): above ``ADAPT_ABOVE`` ×
-    the limit it is lowered to ``ADAPT_TO`` × the limit, never raised (``dt_changes`` lists
-    (time, dt)). The Rayleigh time the automatic step starts from does not see damping; a
-    loaded cluster packing's limit fell to a seventh of it (ARCHITECTURE.md, session 17)."""
+    With ``adapt_dt`` (a scene's automatic time step), after each chunk that passes a multiple
+    of ``ADAPT_EVERY`` world steps, the time step is compared with the stability limit of the
+    packing as it is then (``World.check_stability_limit``): above ``ADAPT_ABOVE`` × the limit
+    it is lowered to ``ADAPT_TO`` × the limit, never raised (``dt_changes`` lists (time, dt)).
+    A ``run_for`` stage keeps its simulated duration (it takes more steps), a ``run`` stage its
+    step count. The Rayleigh time the automatic step starts from does not see damping; a loaded
+    cluster packing's limit fell to a seventh of it (ARCHITECTURE.md, session 17).
+
+    ``limit_ratio_max`` is the largest dt / limit of every check during the run (the runner's,
+    and with a fixed step ``World.step``'s own, every ``LIMIT_CHECK_EVERY`` steps), before any
+    lowering; NaN if none ran. Below 1 at every check, no mode of the packing grew when checked;
+    an adapted run shows how far above the limit it got between two checks."""
 
     ADAPT_ABOVE = 0.9
     ADAPT_TO = 0.7
@@ -257,6 +263,8 @@ class StageRunner:
         self.time_done: dict[str, float] = {}  # simulated seconds of the run_for stages
         self.adapt_dt = adapt_dt
         self.dt_changes: list[tuple[float, float]] = []
+        self.limit_ratio_max = float("nan")
+        self._limit_seen: tuple[int, float, float] | None = None
         self._prior_seconds = 0.0
         self.steps_run = 0
         if state is not None:
@@ -268,6 +276,7 @@ class StageRunner:
                 self.time_done = {k: t for k, t in zip(names, times, strict=True) if t >= 0}
             if "dt_changes" in state:
                 self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
+            self.limit_ratio_max = float(state.get("limit_ratio_max", np.nan))
             self._prior_seconds = float(state.get("wall_seconds", 0.0))
         self._t0 = self._clock()
         self._since_save = 0
@@ -289,6 +298,7 @@ class StageRunner:
             stage_done=np.array(list(self.done.values()), dtype=np.int64),
             stage_time=np.array([self.time_done.get(k, -1.0) for k in self.done]),
             dt_changes=np.array(self.dt_changes, dtype=np.float64).reshape(-1, 2),
+            limit_ratio_max=np.array(self.limit_ratio_max),
             wall_seconds=self.wall_seconds,
             **self.extra(),
         )
@@ -339,12 +349,25 @@ class StageRunner:
         return tqdm(total=total, initial=initial, desc=f"{prefix} {stage}".strip(), unit="step")
 
     def _ran(self, stage: str, m: int, k: int, on_chunk: Callable[[], None] | None) -> None:
-        """Book a chunk of ``m`` steps that brought ``stage`` to ``k`` and call ``on_chunk``."""
+        """Book a chunk of ``m`` steps that brought ``stage`` to ``k``, call ``on_chunk``, and
+        with ``adapt_dt`` adapt the step where the chunk passed a multiple of ``ADAPT_EVERY``
+        world steps (counted on the world's steps, so a resume decides the same)."""
         self.steps_run += m
         self._since_save += m
         self.done[stage] = k
         if on_chunk is not None:
             on_chunk()
+        w = self.w
+        if self.adapt_dt and w.steps // self.ADAPT_EVERY != (w.steps - m) // self.ADAPT_EVERY:
+            self._adapt()
+        self._note_limit()
+
+    def _note_limit(self) -> None:
+        """Fold the world's last stability check, if new, into ``limit_ratio_max``."""
+        c = self.w.last_limit_check
+        if c is not None and c != self._limit_seen:
+            self._limit_seen = c
+            self.limit_ratio_max = float(np.fmax(self.limit_ratio_max, c[1] / c[2]))
 
     def _tick(self, bar: Any, m: int, total: int | None = None) -> None:
         """After a chunk of ``m`` steps: the bar forward (its total reset where given) and the
@@ -357,8 +380,8 @@ class StageRunner:
             self.save()
 
     def _adapt(self) -> None:
-        limit = self.w.dt_limit()
-        self.w._limit_checked_at = self.w.steps  # World.step's own check would repeat this one
+        limit = self.w.check_stability_limit()  # World.step's own check then skips
+        self._note_limit()
         if self.w.dt > self.ADAPT_ABOVE * limit:
             self.w.dt = self.ADAPT_TO * limit
             self.dt_changes.append((self.w.time, self.w.dt))
@@ -369,10 +392,15 @@ class StageRunner:
         duration: float,
         chunk: int = 1000,
         on_chunk: Callable[[], None] | None = None,
+        until: Callable[[], bool] | None = None,
     ) -> int:
         """Run ``stage`` for ``duration`` simulated seconds in chunks of ``chunk`` steps (the
-        last one shortened), adapting the time step after each chunk with ``adapt_dt``.
-        Returns the steps the stage ran, in this session and the ones it resumes."""
+        last one shortened), adapting the time step after each chunk with ``adapt_dt``; with
+        ``until``, stop early where it returns True after a chunk (as in ``run``: the stage
+        then counts as finished). Returns the steps the stage ran, in this session and the ones
+        it resumes."""
+        if f"{stage}:ran" in self.done:  # stopped on its condition earlier: finished
+            return self.done[f"{stage}:ran"]
         w = self.w
         k = self.done.get(stage, 0)
         t = self.time_done.get(stage, k * w.dt)
@@ -386,15 +414,11 @@ class StageRunner:
                 t += m * w.dt
                 k += m
                 self.time_done[stage] = t
-                self._ran(stage, m, k, on_chunk)
-                # At most once per ADAPT_EVERY world steps (the limit costs 6-30 steps),
-                # counted on the world's steps, so a resume decides the same.
-                if (
-                    self.adapt_dt
-                    and w.steps // self.ADAPT_EVERY != (w.steps - m) // self.ADAPT_EVERY
-                ):
-                    self._adapt()
+                self._ran(stage, m, k, on_chunk)  # adapts dt (the limit costs 6-30 steps)
                 self._tick(bar, m, k + max(0, round((duration - t) / w.dt)))
+                if until is not None and until():
+                    self.done[f"{stage}:ran"] = k  # time_done keeps the time it ran
+                    break
         finally:
             if bar is not None:
                 bar.close()

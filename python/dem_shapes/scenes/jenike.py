@@ -165,6 +165,7 @@ class JenikeCase:
     steps: int
     dt: float  # at the end
     dt_initial: float = math.nan  # at the start (differs with the automatic dt, cfg.dt = 0)
+    limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
 
 
 def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[Any]]:
@@ -461,6 +462,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         steps=n_settle + n_cons + n_shear,
         dt=w.dt,
         dt_initial=float(rec["dt_initial"]),
+        limit_ratio_max=runner.limit_ratio_max,
     )
 
 
@@ -510,20 +512,21 @@ class JenikeResult:
                     steps=int(steps.get(f"{lb} {pk}", 0)),
                     dt=num(r["dt_s"]),
                     dt_initial=num(r.get("dt_initial_s", r["dt_s"])),
+                    limit_ratio_max=num(r.get("dt_over_limit_max", math.nan)),
                 )
         return cls(cases, doc["config"], num(doc["timing"].get("wall_seconds")))
 
     def table(self) -> str:
         lines = [
             f"{'shape':<10}{'packing':>8}{'N':>7}{'mass g':>9}{'phi0':>8}{'phi_end':>9}"
-            f"{'dphi %':>8}{'Phi_p °':>9}{'tau_res kPa':>12}{'wall s':>8}"
+            f"{'dphi %':>8}{'Phi_p °':>9}{'tau_res kPa':>12}{'wall s':>8}{'dt/lim':>8}"
         ]
         for (lb, pk), c in self.cases.items():
             lines.append(
                 f"{lb:<10}{pk:>8}{c.particles:>7d}{c.mass * 1e3:>9.2f}{c.porosity_initial:>8.4f}"
                 f"{c.porosity_final:>9.4f}{c.porosity_change_percent:>8.2f}"
                 f"{c.peak_friction_angle_deg:>9.2f}{c.residual_tau / 1e3:>12.2f}"
-                f"{c.wall_seconds:>8.1f}"
+                f"{c.wall_seconds:>8.1f}{c.limit_ratio_max:>8.2f}"
             )
         return "\n".join(lines)
 
@@ -614,6 +617,7 @@ class JenikeResult:
                 "rotation_histogram_share": dist.share,
                 "dt_s": c.dt,
                 "dt_initial_s": c.dt_initial,
+                "dt_over_limit_max": c.limit_ratio_max,
                 "wall_seconds": c.wall_seconds,
             }
         timing = {

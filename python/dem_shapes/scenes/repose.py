@@ -151,6 +151,8 @@ class ReposeCase:
     steps: int
     discharge_seconds: float = 0.0  # discharge + drain, s
     drained: bool = False  # the drain stage stopped on its condition (funnel empty, heap at rest)
+    dt: float = math.nan  # at the end (the automatic step may have been lowered)
+    limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
 
     @property
     def us_per_particle_step(self) -> float:
@@ -251,16 +253,17 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         f"{label}" if progress else False,
         extra=lambda: {"settle_speeds": speeds},
         state=state,
+        adapt_dt=not cfg.dt,
     )
-    n_settle = int(round(cfg.settle_time / w.dt))
-    n_dis = int(round(cfg.discharge_time / w.dt))
-    if not runner.finished("settle", n_settle) or not np.isfinite(speeds).all():
-        runner.run("settle", n_settle, cfg.chunk)
+    # The stages are simulated durations: with the automatic step (cfg.dt = 0) the runner
+    # lowers dt where the packing's stability limit falls below it (StageRunner).
+    n_settle = runner.run_for("settle", cfg.settle_time, cfg.chunk)
+    if not np.isfinite(speeds).all():
         speeds[:] = residual_speeds(w)
         runner.save()
     if "discharge" not in runner.done:  # a resume has it closed already in its checkpoint
         w.set_wall_active(closure, False)
-    runner.run("discharge", n_dis, cfg.chunk)
+    n_dis = runner.run_for("discharge", cfg.discharge_time, cfg.chunk)
 
     def split() -> tuple[
         NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]
@@ -281,8 +284,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
             floor.size and floor.max() < cfg.heap_rest_speed and floor.mean() < cfg.drain_rest_speed
         )
 
-    n_drain = int(round(cfg.drain_time / w.dt))
-    ran = runner.run("drain", n_drain, cfg.chunk, until=drained) if n_drain > 0 else 0
+    ran = runner.run_for("drain", cfg.drain_time, cfg.chunk, until=drained)
     stopped_drained = "drain:ran" in runner.done
     pos, speed, in_funnel, beyond = split()
     # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
@@ -312,8 +314,10 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         fill_top=fill_top,
         wall_seconds=wall,
         steps=n_settle + n_dis + ran,
-        discharge_seconds=(n_dis + ran) * w.dt,
+        discharge_seconds=sum(runner.time_done.get(k, 0.0) for k in ("discharge", "drain")),
         drained=stopped_drained,
+        dt=w.dt,
+        limit_ratio_max=runner.limit_ratio_max,
     )
 
 
@@ -355,6 +359,8 @@ class ReposeResult:
                 steps=int(steps.get(k, 0)),
                 discharge_seconds=num(r.get("discharge_seconds", undrained)),
                 drained=bool(r.get("drained", False)),
+                dt=num(r.get("dt_s")),
+                limit_ratio_max=num(r.get("dt_over_limit_max")),
             )
             for k, r in doc["results"].items()
         }
@@ -370,13 +376,14 @@ class ReposeResult:
         rel = self.relative_cost()
         lines = [
             f"{'shape':<10}{'angle °':>9}{'heap':>7}{'lost':>6}{'<|v|> m/s':>12}"
-            f"{'<|w|> rad/s':>13}{'wall s':>9}{'x sphere':>10}"
+            f"{'<|w|> rad/s':>13}{'wall s':>9}{'x sphere':>10}{'dt/lim':>8}"
         ]
         for k, c in self.cases.items():
             lines.append(
                 f"{k:<10}{c.angle_deg:>9.2f}{c.on_heap:>7d}{c.beyond_floor:>6d}"
                 f"{c.residual_speed:>12.2e}{c.residual_angular_speed:>13.2e}"
                 f"{c.wall_seconds:>9.1f}{rel.get(k, float('nan')):>10.2f}"
+                f"{c.limit_ratio_max:>8.2f}"
             )
         return "\n".join(lines)
 
@@ -426,6 +433,8 @@ class ReposeResult:
                 "fill_top_m": c.fill_top,
                 "discharge_seconds": c.discharge_seconds,
                 "drained": c.drained,
+                "dt_s": c.dt,
+                "dt_over_limit_max": c.limit_ratio_max,
                 "wall_seconds": c.wall_seconds,
                 "us_per_particle_step": c.us_per_particle_step,
                 "cost_relative_to_sphere": rel.get(k),

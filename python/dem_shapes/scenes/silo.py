@@ -28,6 +28,7 @@ particles centred in the lower half of the bed over that volume (``analysis.bulk
 
 from __future__ import annotations
 
+import math
 import time
 import warnings
 from dataclasses import asdict, dataclass, field, replace
@@ -144,8 +145,9 @@ class SiloCase:
     orifice_width: float
     wall_seconds: float
     steps: int
-    dt: float
+    dt: float  # at the end (the automatic step may have been lowered)
     struck_off_mass: float = 0.0  # removed at the strike-off (> 0: the bed stood above it)
+    limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
 
 
 def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
@@ -239,15 +241,23 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         restore_world(w, path, state)
         # Every key must be there, except rho_b in a checkpoint from before it was measured.
         rec.update({k: state[k] for k in rec if k in state or k != "rho_b"})
+    # With the automatic step (cfg.dt = 0) the runner lowers dt where the bed's stability limit
+    # falls below it; the settling stages are simulated durations (StageRunner).
     runner = StageRunner(
-        w, path, cfg.checkpoint_every, label if progress else False, extra=lambda: rec, state=state
+        w,
+        path,
+        cfg.checkpoint_every,
+        label if progress else False,
+        extra=lambda: rec,
+        state=state,
+        adapt_dt=not cfg.dt,
     )
     build_seconds = time.perf_counter() - t0
-    runner.run("settle", int(round(cfg.settle_time / w.dt)), 1000)
+    runner.run_for("settle", cfg.settle_time, 1000)
     if not runner.finished("truncate", 1):
         w.remove_in_region(Region.half_space((0, 0, cfg.truncate_height), (0, 0, 1)))
         runner.done["truncate"] = 1
-    runner.run("after_truncation", int(round(cfg.after_truncation_time / w.dt)), 1000)
+    runner.run_for("after_truncation", cfg.after_truncation_time, 1000)
     if not bool(rec["opened"]):  # open the orifice (on a resume past this: in the checkpoint)
         rec["opened"] = np.array(True)
         rec["t_open"] = np.array(w.time)
@@ -317,16 +327,17 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
 
     if rec["times"].size == 0:
         sample()
-    n_max = int(round(cfg.max_discharge_time / w.dt))
     # The stop fraction is checked at whole blocks of the discharge, counted from the opening
     # (not from where this session started), and before each block (a run resumed from the
     # checkpoint written where it stopped stops there, without another block): a resumed run
-    # stops where the uninterrupted one does.
+    # stops where the uninterrupted one does. The discharge ends at max_discharge_time after
+    # the opening, counted in steps of the step as it is (the runner may lower it).
     block = 20 * cfg.sample_every
-    while (done := runner.done.get("discharge", 0)) < n_max:
+    while (left := round((cfg.max_discharge_time - (w.time - t_open)) / w.dt)) > 0:
+        done = runner.done.get("discharge", 0)
         if done > 0 and done % block == 0 and discharged() >= cfg.stop_fraction * m0:
             break
-        goal = min(n_max, (done // block + 1) * block)
+        goal = min(done + left, (done // block + 1) * block)
         runner.run("discharge", goal, cfg.sample_every, sample)
     times = rec["times"]
     log = w.removed_log()
@@ -363,6 +374,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         struck_off_mass=float(rec["removed_at_open"]),
         steps=w.steps,  # since the fill, over every session of a resumed run
         dt=w.dt,
+        limit_ratio_max=runner.limit_ratio_max,
     )
 
 
@@ -415,6 +427,7 @@ class SiloResult:
                     steps=int(steps.get(lb, [0] * (i + 1))[i]),
                     dt=num(o["dt_s"]),
                     struck_off_mass=num(o.get("struck_off_mass_kg", 0.0)),
+                    limit_ratio_max=num(o.get("dt_over_limit_max")),
                 )
                 for i, o in enumerate(r["orifices"])
             ]
@@ -424,7 +437,7 @@ class SiloResult:
     def table(self) -> str:
         lines = [
             f"{'shape':<10}{'D0 mm':>7}{'N':>7}{'M0 g':>8}{'rho_b':>8}{'W g/s':>9}"
-            f"{'lin %':>7}{'k d mm':>8}{'leaked':>7}{'wall s':>8}"
+            f"{'lin %':>7}{'k d mm':>8}{'leaked':>7}{'wall s':>8}{'dt/lim':>8}"
         ]
         for lb, cs in self.cases.items():
             kd = self.beverloo.get(lb, {}).get("kd_m", float("nan"))
@@ -433,7 +446,7 @@ class SiloResult:
                     f"{lb:<10}{c.orifice_width * 1e3:>7.1f}{c.particles:>7d}"
                     f"{c.initial_mass * 1e3:>8.2f}{c.bulk_density:>8.0f}{c.flow_rate * 1e3:>9.3f}"
                     f"{c.flow_linearity * 100:>7.2f}{kd * 1e3:>8.2f}{c.leaked:>7d}"
-                    f"{c.wall_seconds:>8.1f}"
+                    f"{c.wall_seconds:>8.1f}{c.limit_ratio_max:>8.2f}"
                 )
         return "\n".join(lines)
 
@@ -495,6 +508,7 @@ class SiloResult:
                             for f, sn in c.snapshots.items()
                         },
                         "dt_s": c.dt,
+                        "dt_over_limit_max": c.limit_ratio_max,
                         "wall_seconds": c.wall_seconds,
                     }
                     for c in cs
