@@ -121,3 +121,15 @@ def test_a_failing_case_keeps_the_other_cases_results(processes):
     assert run_cases(math.sqrt, [16.0, 25.0], processes=processes) == [4.0, 5.0]
     with pytest.raises(ValueError):  # one case: its own error, unwrapped
         run_cases(math.sqrt, [-4.0], processes=processes)
+
+
+def test_a_single_case_runs_in_this_process_and_can_show_its_stage_bars():
+    """One case (or processes = 1) runs here, whatever ``processes`` says, so a scene gives it
+    its per-stage progress bars; several cases on several processes run in workers."""
+    import os
+
+    from dem_shapes.scenes._common import run_cases, runs_in_process
+
+    assert run_cases(lambda _: os.getpid(), [0], processes=None) == [os.getpid()]
+    assert runs_in_process(None, 1) and runs_in_process(1, 5) and runs_in_process(4, 1)
+    assert not runs_in_process(2, 2)

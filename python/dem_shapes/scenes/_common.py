@@ -65,6 +65,13 @@ def settle(
     return w.time - t0
 
 
+def runs_in_process(processes: int | None, n_cases: int) -> bool:
+    """Whether ``run_cases`` runs ``n_cases`` cases in this process (``processes`` = 1, one CPU,
+    or a single case), where each case can show its own progress bars."""
+    n = processes if processes is not None else (os.cpu_count() or 1)
+    return n <= 1 or n_cases <= 1
+
+
 def run_cases(
     fn: Callable[[T], R],
     cases: Iterable[T],
@@ -79,7 +86,6 @@ def run_cases(
     raised with the finished results (``None`` for the failed ones) and each failure. A single
     case's error is raised as it is."""
     items = list(cases)
-    n = processes if processes is not None else (os.cpu_count() or 1)
     bar: Any = None
     if progress:
         from tqdm.auto import tqdm
@@ -87,7 +93,7 @@ def run_cases(
         bar = tqdm(total=len(items), desc=progress if isinstance(progress, str) else "cases")
     out: list[R | None] = [None] * len(items)
     errors: dict[int, Exception] = {}
-    if n <= 1 or len(items) <= 1:
+    if runs_in_process(processes, len(items)):
         for i, it in enumerate(items):
             try:
                 out[i] = fn(it)
@@ -101,6 +107,7 @@ def run_cases(
         # Spawn, not fork: a child forked after the engine's thread pool started would inherit
         # the pool without its threads and hang in the first parallel step.
         ctx = multiprocessing.get_context("spawn")
+        n = processes if processes is not None else (os.cpu_count() or 1)
         with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as ex:
             futures = [ex.submit(fn, it) for it in items]
             for i, fut in enumerate(futures):

@@ -54,7 +54,7 @@ from ._bulk import (
     slug,
     solid_density,
 )
-from ._common import run_cases
+from ._common import run_cases, runs_in_process
 from ._fields import FieldSpec, draw_field, draw_network, mid_section
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
@@ -665,7 +665,7 @@ def jenike(
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
     cases = [(lb, pk, cfg, False, ck, resume) for lb in labels for pk in packings]
-    if processes == 1 and progress:
+    if progress and runs_in_process(processes, len(cases)):  # the stages' own bars
         cases = [(lb, pk, cfg, True, ck, resume) for lb, pk, *_ in cases]
     res = run_cases(jenike_case, cases, processes, "jenike" if progress else False)
     conf = asdict(cfg) | {"labels": labels, "packings": packings, "quick": quick}

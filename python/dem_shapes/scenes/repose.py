@@ -44,7 +44,7 @@ from ._bulk import (
     restore_world,
     slug,
 )
-from ._common import run_cases
+from ._common import run_cases, runs_in_process
 
 LABELS = [
     "sphere",
@@ -476,7 +476,7 @@ def repose(
         cfg = replace(cfg, **overrides)
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
-    prog: bool | str = bool(progress) and (processes == 1)
+    prog: bool | str = bool(progress) and runs_in_process(processes, len(labels))
     res = run_cases(repose_case, [(lb, cfg, prog, ck, resume) for lb in labels], processes)
     conf = asdict(cfg) | {"labels": labels, "quick": quick, "processes": processes}
     conf["fill"] = "jittered lattice in funnel + fill column (scenes/_bulk.py), random orientations"

@@ -55,7 +55,7 @@ from ._bulk import (
     slug,
     solid_density,
 )
-from ._common import run_cases
+from ._common import run_cases, runs_in_process
 from ._fields import FieldSpec, depth_averaged, draw_field
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
@@ -569,7 +569,7 @@ def silo(
     widths = orifice_widths or [cfg.orifice_width]
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
-    one = processes == 1 and progress
+    one = progress and runs_in_process(processes, len(labels) * len(widths))
     cases = [(lb, replace(cfg, orifice_width=d), one, ck, resume) for lb in labels for d in widths]
     if len(widths) > 1 and ck is not None:
         cases = [
