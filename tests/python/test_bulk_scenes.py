@@ -88,7 +88,13 @@ def test_stage_runner_lowers_an_unstable_step_in_a_step_count_stage(tmp_path):
     assert len(r.dt_changes) == 1 and w.dt < 0.71 * limit  # lowered once, at the first check
     assert r.limit_ratio_max == pytest.approx(dt / limit, rel=1e-9)
     assert w.kinetic_energy() < 1e-20  # at rest again (unadapted it grows x1000 in 2000 steps)
-    assert float(_bulk.load_state(tmp_path / "ck")["limit_ratio_max"]) == r.limit_ratio_max
+    state = _bulk.load_state(tmp_path / "ck")
+    assert float(state["limit_ratio_max"]) == r.limit_ratio_max
+    assert _bulk.StageRunner(w, state=state).limit_ratio_since == 0  # the whole run
+    older = {k: v for k, v in state.items() if not k.startswith(("limit_ratio", "stage_time"))}
+    old_runner = _bulk.StageRunner(w, state=older)  # a checkpoint from before the record
+    assert old_runner.limit_ratio_since == w.steps and np.isnan(old_runner.limit_ratio_max)
+    assert old_runner.seconds("hold") == 6000 * w.dt  # no stage times: its steps at this dt
     n = r.run_for("rest", 0.05, 100, until=lambda: w.steps >= 26_500)
     assert n == 500 and "rest:ran" in r.done and r.time_done["rest"] < 0.05
     assert r.run_for("rest", 0.05, 100) == 500 and w.steps == 26_500  # finished: not run again

@@ -235,7 +235,9 @@ class StageRunner:
     ``limit_ratio_max`` is the largest dt / limit of every check during the run (the runner's,
     and with a fixed step ``World.step``'s own, every ``LIMIT_CHECK_EVERY`` steps), before any
     lowering; NaN if none ran. Below 1 at every check, no mode of the packing grew when checked;
-    an adapted run shows how far above the limit it got between two checks."""
+    an adapted run shows how far above the limit it got between two checks. It covers the
+    checks from world step ``limit_ratio_since`` on: 0 for a run from the start, the resume's
+    step for a run resumed from a checkpoint that predates the record."""
 
     ADAPT_ABOVE = 0.9
     ADAPT_TO = 0.7
@@ -264,6 +266,7 @@ class StageRunner:
         self.adapt_dt = adapt_dt
         self.dt_changes: list[tuple[float, float]] = []
         self.limit_ratio_max = float("nan")
+        self.limit_ratio_since = 0
         self._limit_seen: tuple[int, float, float] | None = None
         self._prior_seconds = 0.0
         self.steps_run = 0
@@ -277,6 +280,9 @@ class StageRunner:
             if "dt_changes" in state:
                 self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
             self.limit_ratio_max = float(state.get("limit_ratio_max", np.nan))
+            self.limit_ratio_since = int(
+                state.get("limit_ratio_since", 0 if "limit_ratio_max" in state else w.steps)
+            )
             self._prior_seconds = float(state.get("wall_seconds", 0.0))
         self._t0 = self._clock()
         self._since_save = 0
@@ -284,6 +290,13 @@ class StageRunner:
     @property
     def wall_seconds(self) -> float:
         return self._prior_seconds + self._clock() - self._t0
+
+    def seconds(self, stage: str) -> float:
+        """Simulated seconds ``stage`` ran (from a checkpoint without stage times: its steps at
+        the current dt, as ``run_for`` resumes it)."""
+        if stage in self.time_done:
+            return self.time_done[stage]
+        return self.done.get(f"{stage}:ran", self.done.get(stage, 0)) * self.w.dt
 
     def finished(self, stage: str, n: int) -> bool:
         return self.done.get(stage, 0) >= n
@@ -299,6 +312,7 @@ class StageRunner:
             stage_time=np.array([self.time_done.get(k, -1.0) for k in self.done]),
             dt_changes=np.array(self.dt_changes, dtype=np.float64).reshape(-1, 2),
             limit_ratio_max=np.array(self.limit_ratio_max),
+            limit_ratio_since=np.array(self.limit_ratio_since),
             wall_seconds=self.wall_seconds,
             **self.extra(),
         )

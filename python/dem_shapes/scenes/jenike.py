@@ -166,6 +166,7 @@ class JenikeCase:
     dt: float  # at the end
     dt_initial: float = math.nan  # at the start (differs with the automatic dt, cfg.dt = 0)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
+    limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
 
 
 def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[Any]]:
@@ -463,6 +464,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         dt=w.dt,
         dt_initial=float(rec["dt_initial"]),
         limit_ratio_max=runner.limit_ratio_max,
+        limit_ratio_since=runner.limit_ratio_since,
     )
 
 
@@ -513,6 +515,7 @@ class JenikeResult:
                     dt=num(r["dt_s"]),
                     dt_initial=num(r.get("dt_initial_s", r["dt_s"])),
                     limit_ratio_max=num(r.get("dt_over_limit_max", math.nan)),
+                    limit_ratio_since=int(r.get("dt_over_limit_max_since_step", 0)),
                 )
         return cls(cases, doc["config"], num(doc["timing"].get("wall_seconds")))
 
@@ -618,6 +621,7 @@ class JenikeResult:
                 "dt_s": c.dt,
                 "dt_initial_s": c.dt_initial,
                 "dt_over_limit_max": c.limit_ratio_max,
+                "dt_over_limit_max_since_step": c.limit_ratio_since,
                 "wall_seconds": c.wall_seconds,
             }
         timing = {

@@ -153,6 +153,7 @@ class ReposeCase:
     drained: bool = False  # the drain stage stopped on its condition (funnel empty, heap at rest)
     dt: float = math.nan  # at the end (the automatic step may have been lowered)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
+    limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
 
     @property
     def us_per_particle_step(self) -> float:
@@ -314,10 +315,11 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         fill_top=fill_top,
         wall_seconds=wall,
         steps=n_settle + n_dis + ran,
-        discharge_seconds=sum(runner.time_done.get(k, 0.0) for k in ("discharge", "drain")),
+        discharge_seconds=runner.seconds("discharge") + runner.seconds("drain"),
         drained=stopped_drained,
         dt=w.dt,
         limit_ratio_max=runner.limit_ratio_max,
+        limit_ratio_since=runner.limit_ratio_since,
     )
 
 
@@ -361,6 +363,7 @@ class ReposeResult:
                 drained=bool(r.get("drained", False)),
                 dt=num(r.get("dt_s")),
                 limit_ratio_max=num(r.get("dt_over_limit_max")),
+                limit_ratio_since=int(r.get("dt_over_limit_max_since_step", 0)),
             )
             for k, r in doc["results"].items()
         }
@@ -435,6 +438,7 @@ class ReposeResult:
                 "drained": c.drained,
                 "dt_s": c.dt,
                 "dt_over_limit_max": c.limit_ratio_max,
+                "dt_over_limit_max_since_step": c.limit_ratio_since,
                 "wall_seconds": c.wall_seconds,
                 "us_per_particle_step": c.us_per_particle_step,
                 "cost_relative_to_sphere": rel.get(k),

@@ -148,6 +148,7 @@ class SiloCase:
     dt: float  # at the end (the automatic step may have been lowered)
     struck_off_mass: float = 0.0  # removed at the strike-off (> 0: the bed stood above it)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
+    limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
 
 
 def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
@@ -375,6 +376,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         steps=w.steps,  # since the fill, over every session of a resumed run
         dt=w.dt,
         limit_ratio_max=runner.limit_ratio_max,
+        limit_ratio_since=runner.limit_ratio_since,
     )
 
 
@@ -428,6 +430,7 @@ class SiloResult:
                     dt=num(o["dt_s"]),
                     struck_off_mass=num(o.get("struck_off_mass_kg", 0.0)),
                     limit_ratio_max=num(o.get("dt_over_limit_max")),
+                    limit_ratio_since=int(o.get("dt_over_limit_max_since_step", 0)),
                 )
                 for i, o in enumerate(r["orifices"])
             ]
@@ -509,6 +512,7 @@ class SiloResult:
                         },
                         "dt_s": c.dt,
                         "dt_over_limit_max": c.limit_ratio_max,
+                        "dt_over_limit_max_since_step": c.limit_ratio_since,
                         "wall_seconds": c.wall_seconds,
                     }
                     for c in cs
