@@ -47,7 +47,6 @@ class World(_core.World):
     refuse_unstable_dt: bool = False
     _dt_checked: tuple[float, int] | None = None
     LIMIT_CHECK_EVERY = 1000
-    _limit_checked_at: int = -(10**9)
     _limit_warned_dt: float = 0.0
     last_limit_check: tuple[int, float, float] | None = None
     """(world step, dt, limit) of the last stability check (``check_stability_limit``), by
@@ -72,7 +71,8 @@ class World(_core.World):
                     raise InvalidParameterError(msg)
                 warnings.warn(msg, TimeStepWarning, stacklevel=2)
             self._dt_checked = key
-        if abs(self.steps - self._limit_checked_at) >= self.LIMIT_CHECK_EVERY:
+        last = self.last_limit_check
+        if last is None or abs(self.steps - last[0]) >= self.LIMIT_CHECK_EVERY:
             self._warn_above_stability_limit()
         super().step(n)
 
@@ -81,7 +81,6 @@ class World(_core.World):
         ``step`` does not repeat it for the next ``LIMIT_CHECK_EVERY`` steps. Warns of nothing;
         a caller that checks on its own schedule (a scene adapting its step) acts on the value."""
         limit = self.dt_limit()
-        self._limit_checked_at = self.steps
         self.last_limit_check = (self.steps, self.dt, limit)
         return limit
 

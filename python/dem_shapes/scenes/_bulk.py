@@ -394,8 +394,7 @@ class StageRunner:
             self.save()
 
     def _adapt(self) -> None:
-        limit = self.w.check_stability_limit()  # World.step's own check then skips
-        self._note_limit()
+        limit = self.w.check_stability_limit()  # World.step's own check then skips; _ran notes it
         if self.w.dt > self.ADAPT_ABOVE * limit:
             self.w.dt = self.ADAPT_TO * limit
             self.dt_changes.append((self.w.time, self.w.dt))

@@ -65,11 +65,15 @@ def settle(
     return w.time - t0
 
 
+def _workers(processes: int | None) -> int:
+    """``run_cases``' worker count: ``processes``, by default the CPU count."""
+    return processes if processes is not None else (os.cpu_count() or 1)
+
+
 def runs_in_process(processes: int | None, n_cases: int) -> bool:
     """Whether ``run_cases`` runs ``n_cases`` cases in this process (``processes`` = 1, one CPU,
     or a single case), where each case can show its own progress bars."""
-    n = processes if processes is not None else (os.cpu_count() or 1)
-    return n <= 1 or n_cases <= 1
+    return _workers(processes) <= 1 or n_cases <= 1
 
 
 def run_cases(
@@ -107,8 +111,7 @@ def run_cases(
         # Spawn, not fork: a child forked after the engine's thread pool started would inherit
         # the pool without its threads and hang in the first parallel step.
         ctx = multiprocessing.get_context("spawn")
-        n = processes if processes is not None else (os.cpu_count() or 1)
-        with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as ex:
+        with ProcessPoolExecutor(max_workers=_workers(processes), mp_context=ctx) as ex:
             futures = [ex.submit(fn, it) for it in items]
             for i, fut in enumerate(futures):
                 try:
