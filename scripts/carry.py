@@ -1,0 +1,97 @@
+"""Carry a long run's last checkpoint from one machine to the next, through git.
+
+    python scripts/carry.py pack CKPT_DIR OUT.tar.xz
+    python scripts/carry.py unpack OUT.tar.xz CKPT_DIR
+    python scripts/carry.py show OUT.tar.xz
+
+A full Jenike run at the stable step takes 3-7 h; a session's machine lasts 3 h and keeps nothing
+outside the repository. `pack` takes the scene's records (`*.npz`) in CKPT_DIR (a
+`full_run.py` run's `DIR/checkpoints`) with the one engine file each names, checks that they match
+(the engine file's step is the records'), and writes them xz-compressed; `unpack` puts them back
+into a fresh CKPT_DIR so that `full_run.py ... --resume` continues the run, bit for bit (the engine
+file carries the whole world, ARCHITECTURE.md). `show` prints what a carry file holds: the stages
+done, the simulated time, the step changes and the largest dt / limit so far.
+"""
+
+import argparse
+import io
+import tarfile
+from pathlib import Path
+
+import numpy as np
+
+import dem_shapes as ds
+
+
+def records(z: dict) -> str:
+    names = [str(s) for s in z["stage_names"]]
+    done = [int(c) for c in z["stage_done"]]
+    times = [float(t) for t in z["stage_time"]] if "stage_time" in z else [-1.0] * len(names)
+    lines = [f"world step {int(z['world_steps'])}, engine file {z['engine_file']}"]
+    for n, d, t in zip(names, done, times, strict=True):
+        lines.append(f"  {n}: {d} steps" + (f", {t:.6f} s" if t >= 0 else ""))
+    for t, dt in np.asarray(z.get("dt_changes", np.zeros((0, 2)))).reshape(-1, 2):
+        lines.append(f"  dt lowered at t = {t:.4f} s to {dt:.4e} s")
+    if "limit_ratio_max" in z:
+        since = int(z.get("limit_ratio_since", 0))
+        lines.append(
+            f"  dt / limit, largest: {float(z['limit_ratio_max']):.3f} (from step {since})"
+        )
+    lines.append(f"  wall seconds so far: {float(z.get('wall_seconds', np.nan)):.0f}")
+    return "\n".join(lines)
+
+
+def pack(ckpt_dir: Path, out: Path) -> None:
+    found = sorted(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name)
+    if not found:
+        raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
+    with tarfile.open(out, "w:xz") as tar:
+        for rec in found:
+            with np.load(rec, allow_pickle=False) as f:
+                z = {k: f[k] for k in f.files}
+            engine = ckpt_dir / str(z["engine_file"])
+            w = ds.World(dt=1e-5)
+            w.load_checkpoint(engine)  # checks length and CRC
+            if w.steps != int(z["world_steps"]):
+                raise SystemExit(f"{engine}: step {w.steps}, its records {int(z['world_steps'])}")
+            tar.add(rec, arcname=rec.name)
+            tar.add(engine, arcname=engine.name)
+            print(records(z))
+    print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
+
+
+def unpack(src: Path, ckpt_dir: Path) -> None:
+    ckpt_dir.mkdir(parents=True, exist_ok=True)
+    with tarfile.open(src, "r:xz") as tar:
+        tar.extractall(ckpt_dir, filter="data")
+    show(src)
+
+
+def show(src: Path) -> None:
+    with tarfile.open(src, "r:xz") as tar:
+        for m in tar.getmembers():
+            if m.name.endswith(".npz"):
+                data = tar.extractfile(m)
+                assert data is not None
+                with np.load(io.BytesIO(data.read()), allow_pickle=False) as f:
+                    print(f"{m.name}: " + records({k: f[k] for k in f.files}))
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    a_pack = sub.add_parser("pack")
+    a_pack.add_argument("ckpt_dir", type=Path)
+    a_pack.add_argument("out", type=Path)
+    a_unpack = sub.add_parser("unpack")
+    a_unpack.add_argument("src", type=Path)
+    a_unpack.add_argument("ckpt_dir", type=Path)
+    a_show = sub.add_parser("show")
+    a_show.add_argument("src", type=Path)
+    a = p.parse_args()
+    if a.cmd == "pack":
+        pack(a.ckpt_dir, a.out)
+    elif a.cmd == "unpack":
+        unpack(a.src, a.ckpt_dir)
+    else:
+        show(a.src)

@@ -1,0 +1,75 @@
+"""scripts/carry.py: a run's last checkpoint, packed on one machine and unpacked on another,
+resumes to the same bits as the run that never stopped; a records file naming the wrong engine
+file is refused."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dem_shapes as ds
+from dem_shapes import materials
+from dem_shapes.scenes import _bulk
+
+SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "carry.py"
+
+
+def _carry():
+    spec = importlib.util.spec_from_file_location("carry", SCRIPT)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _build() -> ds.World:
+    w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
+    mp, mw = materials.setup(w)
+    s = w.add_shape(ds.Superquadric.cube(1e-3, 4.0))
+    rng = np.random.default_rng(11)
+    pos = _bulk.lattice_fill((-4e-3, -4e-3, 0), (4e-3, 4e-3, 10e-3), 1.8e-3, rng)
+    _bulk.fill_world(w, s, mp, pos, rng)
+    w.add_plane((0, 0, 0), (0, 0, 1), mw)
+    return w
+
+
+def test_a_carried_checkpoint_resumes_bit_identically(tmp_path):
+    carry = _carry()
+    ref = _build()
+    _bulk.StageRunner(ref).run("fall", 2500, 500)
+    assert ref.contacts()["i"].size > 0  # there are springs to carry
+
+    here = tmp_path / "machine1" / "checkpoints"
+    _bulk.StageRunner(_build(), here / "case", every=500).run("fall", 1000, 500)
+    packed = tmp_path / "case.tar.xz"
+    carry.pack(here, packed)
+    shutil.rmtree(tmp_path / "machine1")  # the first machine is gone
+
+    there = tmp_path / "machine2" / "checkpoints"
+    carry.unpack(packed, there)
+    _, state = _bulk.checkpoint(str(there), "case", resume=True)
+    assert state is not None
+    w = _build()
+    _bulk.restore_world(w, there / "case", state)
+    r = _bulk.StageRunner(w, there / "case", state=state)
+    r.run("fall", 2500, 500)
+    assert r.steps_run == 1500
+    np.testing.assert_array_equal(w.positions, ref.positions)
+    np.testing.assert_array_equal(w.velocities, ref.velocities)
+    np.testing.assert_array_equal(w.angular_velocities, ref.angular_velocities)
+
+
+def test_pack_refuses_records_that_name_another_step(tmp_path):
+    carry = _carry()
+    d = tmp_path / "checkpoints"
+    w = _build()
+    _bulk.StageRunner(w, d / "case").run("fall", 200, 100)
+    engine = next(d.glob("case.*.ckpt"))
+    w.step(10)
+    w.save_checkpoint(engine)  # the engine file now holds step 210, its records say 200
+    with pytest.raises(SystemExit, match="step 210"):
+        carry.pack(d, tmp_path / "x.tar.xz")
