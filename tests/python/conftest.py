@@ -19,3 +19,22 @@ def study_world():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def sq_pile():
+    """A builder of a small SQ(N4) pile over a floor, lattice-filled up to ``top`` (m) with the
+    fill's ``seed``, dt = 1e-5 s: a run with friction history to checkpoint and resume."""
+    from dem_shapes.scenes import _bulk
+
+    def make(top=12e-3, seed=5):
+        w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
+        mp, mw = ds.materials.setup(w)
+        s = w.add_shape(ds.Superquadric.cube(1e-3, 4.0))
+        r = np.random.default_rng(seed)
+        pos = _bulk.lattice_fill((-4e-3, -4e-3, 0), (4e-3, 4e-3, top), 1.8e-3, r)
+        _bulk.fill_world(w, s, mp, pos, r)
+        w.add_plane((0, 0, 0), (0, 0, 1), mw)
+        return w
+
+    return make

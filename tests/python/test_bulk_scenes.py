@@ -35,29 +35,18 @@ def test_lattice_fill_is_overlap_free_and_inside():
     assert pos[:, 2].min() >= rb and pos[:, 2].max() <= 30e-3 - rb
 
 
-def test_stage_runner_resume_is_bit_identical(tmp_path):
+def test_stage_runner_resume_is_bit_identical(tmp_path, sq_pile):
     """A pile with friction history, interrupted by a checkpoint and resumed on a rebuilt world,
     ends bit-identically where the uninterrupted run ends; the stage records carry over."""
-
-    def build():
-        w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
-        mp, mw = materials.setup(w)
-        s = w.add_shape(ds.Superquadric.cube(1e-3, 4.0))
-        rng = np.random.default_rng(5)
-        pos = _bulk.lattice_fill((-4e-3, -4e-3, 0), (4e-3, 4e-3, 12e-3), 1.8e-3, rng)
-        _bulk.fill_world(w, s, mp, pos, rng)
-        w.add_plane((0, 0, 0), (0, 0, 1), mw)
-        return w
-
-    ref = build()
+    ref = sq_pile()
     _bulk.StageRunner(ref).run("fall", 3000, 500)
     assert ref.contacts()["i"].size > 0  # the run has contacts (and springs) to carry over
-    w = build()
+    w = sq_pile()
     path = tmp_path / "ck"
     _bulk.StageRunner(w, path, every=1000, extra=lambda: {"mine": np.arange(3)}).run(
         "fall", 1000, 500
     )  # "crash" after 1000
-    w2 = build()
+    w2 = sq_pile()
     _, state = _bulk.checkpoint(str(tmp_path), "ck", resume=True)
     assert state is not None and np.array_equal(state["mine"], np.arange(3))
     _bulk.restore_world(w2, path, state)

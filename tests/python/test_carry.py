@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import importlib.util
 import shutil
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-import dem_shapes as ds
-from dem_shapes import materials
 from dem_shapes.scenes import _bulk
 
 SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "carry.py"
@@ -26,25 +25,15 @@ def _carry():
     return mod
 
 
-def _build() -> ds.World:
-    w = ds.World(dt=1e-5, gravity=(0, 0, -9.81))
-    mp, mw = materials.setup(w)
-    s = w.add_shape(ds.Superquadric.cube(1e-3, 4.0))
-    rng = np.random.default_rng(11)
-    pos = _bulk.lattice_fill((-4e-3, -4e-3, 0), (4e-3, 4e-3, 10e-3), 1.8e-3, rng)
-    _bulk.fill_world(w, s, mp, pos, rng)
-    w.add_plane((0, 0, 0), (0, 0, 1), mw)
-    return w
-
-
-def test_a_carried_checkpoint_resumes_bit_identically(tmp_path):
+def test_a_carried_checkpoint_resumes_bit_identically(tmp_path, sq_pile):
     carry = _carry()
-    ref = _build()
+    build = partial(sq_pile, 10e-3, 11)
+    ref = build()
     _bulk.StageRunner(ref).run("fall", 2500, 500)
     assert ref.contacts()["i"].size > 0  # there are springs to carry
 
     here = tmp_path / "machine1" / "checkpoints"
-    _bulk.StageRunner(_build(), here / "case", every=500).run("fall", 1000, 500)
+    _bulk.StageRunner(build(), here / "case", every=500).run("fall", 1000, 500)
     packed = tmp_path / "case.tar.xz"
     carry.pack(here, packed)
     shutil.rmtree(tmp_path / "machine1")  # the first machine is gone
@@ -53,7 +42,7 @@ def test_a_carried_checkpoint_resumes_bit_identically(tmp_path):
     carry.unpack(packed, there)
     _, state = _bulk.checkpoint(str(there), "case", resume=True)
     assert state is not None
-    w = _build()
+    w = build()
     _bulk.restore_world(w, there / "case", state)
     r = _bulk.StageRunner(w, there / "case", state=state)
     r.run("fall", 2500, 500)
@@ -63,10 +52,11 @@ def test_a_carried_checkpoint_resumes_bit_identically(tmp_path):
     np.testing.assert_array_equal(w.angular_velocities, ref.angular_velocities)
 
 
-def test_pack_refuses_records_that_name_another_step(tmp_path):
+def test_pack_refuses_records_that_name_another_step(tmp_path, sq_pile):
     carry = _carry()
+    build = partial(sq_pile, 10e-3, 11)
     d = tmp_path / "checkpoints"
-    w = _build()
+    w = build()
     _bulk.StageRunner(w, d / "case").run("fall", 200, 100)
     engine = next(d.glob("case.*.ckpt"))
     w.step(10)
