@@ -24,9 +24,9 @@ import dem_shapes as ds
 
 
 def records(z: dict) -> str:
-    names = [str(s) for s in z["stage_names"]]
-    done = [int(c) for c in z["stage_done"]]
-    times = [float(t) for t in z["stage_time"]] if "stage_time" in z else [-1.0] * len(names)
+    names = [str(s) for s in z.get("stage_names", [])]
+    done = [int(c) for c in z.get("stage_done", [])]
+    times = [float(t) for t in z.get("stage_time", [-1.0] * len(names))]
     lines = [f"world step {int(z['world_steps'])}, engine file {z['engine_file']}"]
     for n, d, t in zip(names, done, times, strict=True):
         lines.append(f"  {n}: {d} steps" + (f", {t:.6f} s" if t >= 0 else ""))
@@ -42,25 +42,36 @@ def records(z: dict) -> str:
 
 
 def pack(ckpt_dir: Path, out: Path) -> None:
+    """Check every records file's engine file, then write them all to ``out`` (through a
+    temporary file, so a refused or failed pack leaves an earlier ``out`` as it was)."""
     found = sorted(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name)
     if not found:
         raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
-    with tarfile.open(out, "w:xz") as tar:
-        for rec in found:
-            with np.load(rec, allow_pickle=False) as f:
-                z = {k: f[k] for k in f.files}
-            engine = ckpt_dir / str(z["engine_file"])
-            w = ds.World(dt=1e-5)
-            w.load_checkpoint(engine)  # checks length and CRC
-            if w.steps != int(z["world_steps"]):
-                raise SystemExit(f"{engine}: step {w.steps}, its records {int(z['world_steps'])}")
+    pairs = []
+    for rec in found:
+        with np.load(rec, allow_pickle=False) as f:
+            z = {k: f[k] for k in f.files}
+        engine = ckpt_dir / str(z["engine_file"])
+        w = ds.World(dt=1e-5)
+        w.load_checkpoint(engine)  # checks length and CRC
+        if w.steps != int(z["world_steps"]):
+            raise SystemExit(f"{engine}: step {w.steps}, its records {int(z['world_steps'])}")
+        pairs.append((rec, engine))
+        print(records(z))
+    tmp = out.with_name(out.name + ".tmp")
+    with tarfile.open(tmp, "w:xz") as tar:
+        for rec, engine in pairs:
             tar.add(rec, arcname=rec.name)
             tar.add(engine, arcname=engine.name)
-            print(records(z))
+    tmp.replace(out)
     print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
 
 
 def unpack(src: Path, ckpt_dir: Path) -> None:
+    """Put a carry file's checkpoints into ``ckpt_dir``, which must hold no records yet (so a
+    run that went further on this machine is not overwritten)."""
+    if ckpt_dir.exists() and any(ckpt_dir.glob("*.npz")):
+        raise SystemExit(f"{ckpt_dir}: holds checkpoint records already; unpack into a new one")
     ckpt_dir.mkdir(parents=True, exist_ok=True)
     with tarfile.open(src, "r:xz") as tar:
         tar.extractall(ckpt_dir, filter="data")

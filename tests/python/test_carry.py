@@ -1,6 +1,6 @@
 """scripts/carry.py: a run's last checkpoint, packed on one machine and unpacked on another,
 resumes to the same bits as the run that never stopped; a records file naming the wrong engine
-file is refused."""
+file is refused, and neither leaves a good file clobbered."""
 
 from __future__ import annotations
 
@@ -40,6 +40,8 @@ def test_a_carried_checkpoint_resumes_bit_identically(tmp_path, sq_pile):
 
     there = tmp_path / "machine2" / "checkpoints"
     carry.unpack(packed, there)
+    with pytest.raises(SystemExit, match="already"):
+        carry.unpack(packed, there)  # would overwrite the run's records
     _, state = _bulk.checkpoint(str(there), "case", resume=True)
     assert state is not None
     w = build()
@@ -61,5 +63,8 @@ def test_pack_refuses_records_that_name_another_step(tmp_path, sq_pile):
     engine = next(d.glob("case.*.ckpt"))
     w.step(10)
     w.save_checkpoint(engine)  # the engine file now holds step 210, its records say 200
+    out = tmp_path / "x.tar.xz"
+    out.write_bytes(b"an earlier carry file")
     with pytest.raises(SystemExit, match="step 210"):
-        carry.pack(d, tmp_path / "x.tar.xz")
+        carry.pack(d, out)
+    assert out.read_bytes() == b"an earlier carry file"  # left as it was
