@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 import dem_shapes as ds
+from dem_shapes.errors import CheckpointError
+from dem_shapes.scenes._bulk import load_state, restore_world
 
 
 def records(z: dict) -> str:
@@ -49,14 +51,13 @@ def pack(ckpt_dir: Path, out: Path) -> None:
         raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
     pairs = []
     for rec in found:
-        with np.load(rec, allow_pickle=False) as f:
-            z = {k: f[k] for k in f.files}
-        engine = ckpt_dir / str(z["engine_file"])
-        w = ds.World(dt=1e-5)
-        w.load_checkpoint(engine)  # checks length and CRC
-        if w.steps != int(z["world_steps"]):
-            raise SystemExit(f"{engine}: step {w.steps}, its records {int(z['world_steps'])}")
-        pairs.append((rec, engine))
+        path = rec.with_suffix("")  # the checkpoint path the scenes' records are named for
+        z = load_state(path)
+        try:  # the engine file is there, whole (length, CRC) and at the records' step
+            restore_world(ds.World(dt=1e-5), path, z)
+        except CheckpointError as e:
+            raise SystemExit(str(e)) from e
+        pairs.append((rec, ckpt_dir / str(z["engine_file"])))
         print(records(z))
     tmp = out.with_name(out.name + ".tmp")
     with tarfile.open(tmp, "w:xz") as tar:
