@@ -4,10 +4,11 @@
     python scripts/carry.py unpack OUT.tar.xz CKPT_DIR
     python scripts/carry.py show OUT.tar.xz
 
-A full Jenike run at the stable step takes 3-7 h; a session's machine lasts 3 h and keeps nothing
-outside the repository. `pack` takes the scene's records (`*.npz`) in CKPT_DIR (a
-`full_run.py` run's `DIR/checkpoints`) with the one engine file each names, checks that they match
-(the engine file's step is the records'), and writes them xz-compressed; `unpack` puts them back
+A full Jenike run at the stable step takes 3-7 h; a session lasts 3 h, its processes stop with it,
+and the next one may get another machine. `pack` copies the scene's records (`*.npz`) in CKPT_DIR
+(a `full_run.py` run's `DIR/checkpoints`) with the one engine file each names, checks that the
+copies match (the engine file's step is the records') and writes them xz-compressed, so it may be
+pointed at the directory of a run that is still going; `unpack` puts them back
 into a fresh CKPT_DIR so that `full_run.py ... --resume` continues the run, bit for bit (the engine
 file carries the whole world, ARCHITECTURE.md). `show` prints what a carry file holds: the stages
 done, the simulated time, the step changes and the largest dt / limit so far.
@@ -15,7 +16,10 @@ done, the simulated time, the step changes and the largest dt / limit so far.
 
 import argparse
 import io
+import shutil
 import tarfile
+import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -43,29 +47,62 @@ def records(z: dict) -> str:
     return "\n".join(lines)
 
 
-def pack(ckpt_dir: Path, out: Path) -> None:
-    """Check every records file's engine file, then write them all to ``out`` (through a
-    temporary file, so a refused or failed pack leaves an earlier ``out`` as it was)."""
+def _snapshot(ckpt_dir: Path, snap: Path) -> list[Path]:
+    """Copy each records file of ``ckpt_dir`` into ``snap``, then the engine file it names (if
+    it is there), and return the copied records. The scenes write the engine file before the
+    records that name it and delete it only after newer records are in place, so a live run can
+    at worst delete it between the two copies (checked afterwards, then taken again)."""
     found = sorted(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name)
-    if not found:
-        raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
-    pairs = []
+    copied = []
     for rec in found:
-        path = rec.with_suffix("")  # the checkpoint path the scenes' records are named for
+        mine = Path(shutil.copy2(rec, snap / rec.name))
+        engine = ckpt_dir / str(load_state(mine.with_suffix(""))["engine_file"])
+        try:
+            shutil.copy2(engine, snap / engine.name)
+        except FileNotFoundError:
+            pass  # missing, or replaced just now: the check below says which
+        copied.append(mine)
+    return copied
+
+
+def _check(snap: Path, copied: list[Path]) -> list[Path]:
+    """Every copied records file with its engine file: there, whole (length, CRC) and at the
+    records' step (the scenes' own ``restore_world``); raises ``CheckpointError`` otherwise."""
+    members = []
+    for mine in copied:
+        path = mine.with_suffix("")  # the checkpoint path the scenes' records are named for
         z = load_state(path)
-        try:  # the engine file is there, whole (length, CRC) and at the records' step
-            restore_world(ds.World(dt=1e-5), path, z)
-        except CheckpointError as e:
-            raise SystemExit(str(e)) from e
-        pairs.append((rec, ckpt_dir / str(z["engine_file"])))
+        restore_world(ds.World(dt=1e-5), path, z)
+        members += [mine, snap / str(z["engine_file"])]
         print(records(z))
-    tmp = out.with_name(out.name + ".tmp")
-    with tarfile.open(tmp, "w:xz") as tar:
-        for rec, engine in pairs:
-            tar.add(rec, arcname=rec.name)
-            tar.add(engine, arcname=engine.name)
-    tmp.replace(out)
-    print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
+    return members
+
+
+def pack(ckpt_dir: Path, out: Path, tries: int = 3) -> None:
+    """Snapshot ``ckpt_dir``, check every records file's engine file in the snapshot, then write
+    them all to ``out`` (through a temporary file, so a refused or failed pack leaves an earlier
+    ``out`` as it was). A directory a run is still writing checkpoints into is safe: what is
+    checked is what is packed, and a snapshot taken while a checkpoint landed is taken again."""
+    if not any(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name):
+        raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
+    for attempt in range(tries):
+        with tempfile.TemporaryDirectory(dir=out.parent) as tmpdir:
+            snap = Path(tmpdir)
+            copied = _snapshot(ckpt_dir, snap)
+            try:
+                members = _check(snap, copied)
+            except CheckpointError as e:
+                if attempt + 1 < tries:
+                    time.sleep(1.0)  # a checkpoint may have landed between the copies
+                    continue
+                raise SystemExit(str(e).replace(str(snap), str(ckpt_dir))) from e
+            tmp = out.with_name(out.name + ".tmp")
+            with tarfile.open(tmp, "w:xz") as tar:
+                for m in members:
+                    tar.add(m, arcname=m.name)
+            tmp.replace(out)
+            print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
+            return
 
 
 def unpack(src: Path, ckpt_dir: Path) -> None:
