@@ -66,6 +66,10 @@ class World(_core.World):
                     f"dt = {self.dt:.3e} s is above the stable limit {suggested:.3e} s "
                     f"({self.STABLE_FRACTION:.0%} of the Rayleigh time "
                     f"{self.rayleigh_time():.3e} s): use dt <= {suggested:.3e}"
+                    if suggested > 0.0
+                    else f"dt = {self.dt:.3e} s: the Rayleigh time of these particles is "
+                    f"{self.rayleigh_time():.3e} s, so no step is stable (a density or Young's "
+                    "modulus so extreme that sqrt(density / shear modulus) underflows in f64?)"
                 )
                 if self.refuse_unstable_dt:
                     raise InvalidParameterError(msg)

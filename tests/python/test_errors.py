@@ -68,5 +68,7 @@ def test_non_finite_state_raises_instead_of_propagating():
     sid = w.add_shape(ds.Sphere(1.0))
     w.add_particles(sid, mp, [[0, 0, 0.5]])
     w.add_plane((0, 0, 0), (0, 0, 1), mw)
-    with pytest.raises(ds.NumericalError):
+    # sqrt(density / shear modulus) underflows to 0: the warning says no step is stable,
+    # not "use dt <= 0"
+    with pytest.raises(ds.NumericalError), pytest.warns(ds.TimeStepWarning, match="no step"):
         w.step(50)
