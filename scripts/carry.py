@@ -47,31 +47,34 @@ def records(z: dict) -> str:
     return "\n".join(lines)
 
 
-def _snapshot(ckpt_dir: Path, snap: Path) -> list[Path]:
+def _snapshot(ckpt_dir: Path, snap: Path) -> list[tuple[Path, dict]]:
     """Copy each records file of ``ckpt_dir`` into ``snap``, then the engine file it names (if
-    it is there), and return the copied records. The scenes write the engine file before the
-    records that name it and delete it only after newer records are in place, so a live run can
-    at worst delete it between the two copies (checked afterwards, then taken again)."""
+    it is there), and return the copied records with their contents; exits if there are none.
+    The scenes write the engine file before the records that name it and delete it only after
+    newer records are in place, so a live run can at worst delete it between the two copies
+    (checked afterwards, then taken again)."""
     found = sorted(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name)
+    if not found:
+        raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
     copied = []
     for rec in found:
         mine = Path(shutil.copy2(rec, snap / rec.name))
-        engine = ckpt_dir / str(load_state(mine.with_suffix(""))["engine_file"])
+        z = load_state(mine.with_suffix(""))
+        engine = ckpt_dir / str(z["engine_file"])
         try:
             shutil.copy2(engine, snap / engine.name)
         except FileNotFoundError:
             pass  # missing, or replaced just now: the check below says which
-        copied.append(mine)
+        copied.append((mine, z))
     return copied
 
 
-def _check(snap: Path, copied: list[Path]) -> list[Path]:
+def _check(snap: Path, copied: list[tuple[Path, dict]]) -> list[Path]:
     """Every copied records file with its engine file: there, whole (length, CRC) and at the
     records' step (the scenes' own ``restore_world``); raises ``CheckpointError`` otherwise."""
     members = []
-    for mine in copied:
+    for mine, z in copied:
         path = mine.with_suffix("")  # the checkpoint path the scenes' records are named for
-        z = load_state(path)
         restore_world(ds.World(dt=1e-5), path, z)
         members += [mine, snap / str(z["engine_file"])]
         print(records(z))
@@ -83,8 +86,6 @@ def pack(ckpt_dir: Path, out: Path, tries: int = 3) -> None:
     them all to ``out`` (through a temporary file, so a refused or failed pack leaves an earlier
     ``out`` as it was). A directory a run is still writing checkpoints into is safe: what is
     checked is what is packed, and a snapshot taken while a checkpoint landed is taken again."""
-    if not any(p for p in ckpt_dir.glob("*.npz") if ".tmp." not in p.name):
-        raise SystemExit(f"{ckpt_dir}: no checkpoint records (*.npz)")
     for attempt in range(tries):
         with tempfile.TemporaryDirectory(dir=out.parent) as tmpdir:
             snap = Path(tmpdir)
