@@ -134,3 +134,15 @@ def test_pack_takes_the_snapshot_again_when_a_checkpoint_lands_between_the_copie
     carry.pack(d, packed)
     assert landed
     assert _packed_step(carry, packed, tmp_path / "there") == 210
+
+
+def test_pack_of_a_directory_without_records_exits_naming_it(tmp_path):
+    carry = _carry()
+    empty = tmp_path / "checkpoints"
+    empty.mkdir()
+    (empty / "case.tmp.npz").write_bytes(b"half-written")  # an unfinished write is no record
+    packed = tmp_path / "case.tar.xz"
+    with pytest.raises(SystemExit, match=f"{empty}: no checkpoint records"):
+        carry.pack(empty, packed)
+    assert not packed.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoints"]  # no snapshot left
