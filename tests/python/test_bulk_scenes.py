@@ -307,6 +307,11 @@ def test_jenike_result_writes_json(shear, tmp_path):
         lo, hi = fig.axes[0].get_ylim()
         tops = [v for c in cases.values() for v in (c.porosity_initial, c.porosity_final)]
         assert lo < min(tops) and max(tops) < hi, (lo, hi, tops)
+        # The Φ_p points lie inside their panel, with room either side (a single case's point
+        # sat on the left edge and its tick label on the right one).
+        x0, x1 = fig.axes[3].get_xlim()
+        xs = np.concatenate([ln.get_xdata() for ln in fig.axes[3].get_lines()])
+        assert x0 + 0.25 < xs.min() and xs.max() < x1 - 0.25, (x0, x1, xs)
 
 
 @pytest.fixture(scope="module")

@@ -567,6 +567,10 @@ class JenikeResult:
         a_phi.set_ylim(max(0.0, lo - pad), hi + pad)
         a_phi.set_title("porosity at D = 0 (bars) and its change to the end")
         a_phip.set_xticks(range(len(labels)), labels, fontsize=8)
+        # Room around the shapes' slots, so a single point does not sit on the panel's edge
+        # with its tick label at the other one.
+        for a in (a_phi, a_phip):
+            a.set_xlim(-0.5, len(labels) - 0.5)
         a_phip.set_title("peak friction angle Φ_p (°)")
         a_lid.set(xlabel="D (mm)", ylabel="lid displacement (mm)", title="dilation")
         a_tau.set(xlabel="D (mm)", ylabel="τ (kPa)", title="shear stress")
