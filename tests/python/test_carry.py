@@ -5,6 +5,7 @@ file is refused, and neither leaves a good file clobbered."""
 from __future__ import annotations
 
 import importlib.util
+import re
 import shutil
 import tarfile
 from functools import partial
@@ -142,7 +143,7 @@ def test_pack_of_a_directory_without_records_exits_naming_it(tmp_path):
     empty.mkdir()
     (empty / "case.tmp.npz").write_bytes(b"half-written")  # an unfinished write is no record
     packed = tmp_path / "case.tar.xz"
-    with pytest.raises(SystemExit, match=f"{empty}: no checkpoint records"):
+    with pytest.raises(SystemExit, match=re.escape(f"{empty}: no checkpoint records")):
         carry.pack(empty, packed)
     assert not packed.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoints"]  # no snapshot left
