@@ -1,4 +1,4 @@
-"""One full (study-size) bulk-scene run for one shape, resumable (scenes.md §6–8).
+"""One full (study-size) bulk-scene run for one shape, resumable (docs/scenes.md, scenes 6–8).
 
     python scripts/full_run.py repose "SQ(N8)" DIR [--drain SECONDS] [--resume]
     python scripts/full_run.py jenike "SQ(N4)" DIR [--packing dense|loose] [--resume]

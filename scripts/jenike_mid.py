@@ -2,8 +2,8 @@
 
     RAYON_NUM_THREADS=1 python scripts/jenike_mid.py OUT "SQ(N4)" "MS(8)" [--packings dense loose]
 
-The full cell (60 mm, 15 + 15 mm, 2 mm/s to D = 6 mm) takes 6–10 h per shape and packing on this
-machine, so the study's dense-against-loose trends were measured in a cell of half the size
+The full cell (60 mm, 15 + 15 mm, 2 mm/s to D = 6 mm) takes 6–10 h per shape and packing on two
+cores, so the study's dense-against-loose trends were measured in a cell of half the size
 (30 mm, 7.5 + 7.5 mm: an eighth of the particles) with the ring at 20 mm/s, still quasi-static
 (inertial number about 5e-3 with the shear band ~5 mm thick), to the full run's D = 6 mm. Every
 shape and packing is one case on its own process. Writes what the scene's save writes

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Step cost against particle count (the settled 900-particle cost bed laid k x k side by side,
 # 900 ... 202 500 particles, timed in interleaved rounds), and the thread speed-up next to the
-# machine's own two-process throughput gain, measured in one run.
+# two-process throughput gain of the same cores, measured in one run.
 # Usage: scripts/scaling.sh [label] [relax steps] [timed steps] [k,k,...] [rounds]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -54,9 +54,9 @@ def _interp(x: list[float], y: list[float], x0: float) -> float | None:
 
 def _rotation(turns: list[float], heights: list[float]) -> dict[str, Any]:
     th = _quantile(turns, 0.9)
-    top = [h for t, h in zip(turns, heights) if t >= th]
+    top = [h for t, h in zip(turns, heights, strict=True) if t >= th]
     bins: dict[int, list[float]] = {}
-    for t, h in zip(turns, heights):
+    for t, h in zip(turns, heights, strict=True):
         bins.setdefault(int(h // 2e-3), []).append(t)
     return {
         "rotation_median_turns": statistics.median(turns),
