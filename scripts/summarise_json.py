@@ -6,7 +6,9 @@ A scene's `SCENE.json` (`dem-shapes run`, `scripts/full_run.py`, `scripts/jenike
 every curve at its sampling rate and, for the Jenike scene, one entry per particle. The summary
 keeps every scalar and short list as it is, keeps each long curve at POINTS evenly spaced samples
 (curves of one case sampled alike, first and last sample included, so they still form a table),
-and replaces the per-particle rotation arrays by the statistics `docs/results/README.md` quotes:
+keeps the per-particle rotation arrays at 4 significant digits (so that the summary still reads
+back with `JenikeResult.from_json` and `dem-shapes combine`), and adds the rotation statistics
+`docs/results/README.md` quotes:
 
 - `rotation_median_turns`: the median |θ_i| (turns);
 - `rotation_profile`: mean |θ_i| per 2 mm height bin (`bin_bottom_m`, `mean_turns`, `count`);
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import statistics
 from pathlib import Path
 from typing import Any
@@ -62,7 +65,7 @@ def _rotation(turns: list[float], heights: list[float]) -> dict[str, Any]:
         "rotation_median_turns": statistics.median(turns),
         "rotation_top10_height_iqr_m": [_quantile(top, 0.25), _quantile(top, 0.75)],
         "rotation_profile": {
-            "bin_bottom_m": [k * 2e-3 for k in sorted(bins)],
+            "bin_bottom_m": [round(k * 2e-3, 6) for k in sorted(bins)],
             "mean_turns": [statistics.fmean(bins[k]) for k in sorted(bins)],
             "count": [len(bins[k]) for k in sorted(bins)],
         },
@@ -92,8 +95,8 @@ def summarise(o: Any, points: int) -> Any:
     }
     for k, v in o.items():
         if k in PER_PARTICLE and isinstance(v, list):
-            continue
-        if _is_curve(v, points) and len(v) in index:
+            out[k] = [float(f"{x:.4g}") for x in v]
+        elif _is_curve(v, points) and len(v) in index:
             out[k] = [v[i] for i in index[len(v)]]
         else:
             out[k] = summarise(v, points)
@@ -109,9 +112,12 @@ def main() -> None:
     res = summarise(json.loads(a.full.read_text()), a.points)
     res["summary"] = (
         f"written by scripts/summarise_json.py from the run's full {a.full.name}: curves kept at "
-        f"{a.points} evenly spaced samples, per-particle rotations replaced by their statistics"
+        f"{a.points} evenly spaced samples, per-particle rotations at 4 significant digits"
     )
-    a.out.write_text(json.dumps(res, indent=1) + "\n")
+    text = json.dumps(res, indent=1)
+    # lists of numbers on one line each
+    text = re.sub(r"\[[-+0-9.eE,\snul]*\]", lambda m: re.sub(r"\s+", " ", m.group(0)), text)
+    a.out.write_text(text + "\n")
     print(f"{a.full} ({a.full.stat().st_size} B) -> {a.out} ({a.out.stat().st_size} B)")
 
 
