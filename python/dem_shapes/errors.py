@@ -3,8 +3,25 @@ errors caused by bad input are also ValueError (or IndexError) so that generic h
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any
+
+# How a message names its parameter: "name = value ...", "name: ...", "name has shape ...",
+# "name must ...", "name holds ...", "name contains ...", "name is ...", "name (...)" (the
+# engine's messages are "name = value is out of range: allowed"). A name may carry an index or
+# a key: "radii[0]", "contacts['force']".
+_NAMED = re.compile(
+    r"^([A-Za-z_-][\w./-]*(?:\[[^\]]*\])*)(?: = |: | has | must | holds | contains | is | \()"
+)
+
+
+def parameter_of(message: str) -> str | None:
+    """The parameter a message of the form "name = value ..." (or "name: ...", "name has ...",
+    "name must ...", "name holds ...", "name contains ...", "name is ...", "name (...)") names,
+    else None."""
+    m = _NAMED.match(message)
+    return m.group(1) if m else None
 
 
 class DemShapesError(Exception):
@@ -12,11 +29,30 @@ class DemShapesError(Exception):
 
 
 class InvalidParameterError(DemShapesError, ValueError):
-    """A parameter outside its allowed range; the message names the parameter and the range."""
+    """A parameter outside its allowed range; the message names the parameter and the range.
+
+    ``parameter`` is the offending parameter's name (``"positions"``, ``"radii[0]"``,
+    ``"--out"``): given by the raiser, or read from the message's start ("name = value ...",
+    as the engine's errors begin); None where the message names none."""
+
+    def __init__(self, message: str, parameter: str | None = None) -> None:
+        super().__init__(message)
+        self.parameter = parameter if parameter is not None else parameter_of(message)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (str(self), self.parameter))
 
 
 class UnknownIndexError(DemShapesError, IndexError):
-    """An index (particle, shape, material, wall) that does not exist."""
+    """An index (particle, shape, material, wall) that does not exist. ``parameter`` is the
+    argument that held it where known (the engine's message names the kind of index)."""
+
+    def __init__(self, message: str, parameter: str | None = None) -> None:
+        super().__init__(message)
+        self.parameter = parameter if parameter is not None else parameter_of(message)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (str(self), self.parameter))
 
 
 class NumericalError(DemShapesError, ArithmeticError):
@@ -65,6 +101,7 @@ class TimeStepWarning(UserWarning):
 
 
 __all__ = [
+    "parameter_of",
     "DemShapesError",
     "InvalidParameterError",
     "UnknownIndexError",

@@ -150,7 +150,8 @@ def sweep(
     except Exception as e:
         raise InvalidParameterError(
             f"fn cannot be pickled for worker processes ({e}): use a module-level function, "
-            "or processes=1"
+            "or processes=1",
+            parameter="fn",
         ) from None
     results = []
     # spawn, not fork: a forked child of a process whose rayon thread pool is running inherits

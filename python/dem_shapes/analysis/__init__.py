@@ -1,4 +1,4 @@
-"""Analysis of simulation output on plain numpy arrays (spec/analysis.md): heap angle, porosity,
+"""Analysis of simulation output on plain numpy arrays (docs/scenes.md): heap angle, porosity,
 cumulative rotation, shear strength, discharge and Beverloo fits, coarse-grained fields."""
 
 from .coarse import CoarseFields, Grid, Snapshot, coarse_grain, particle_average

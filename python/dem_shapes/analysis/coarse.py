@@ -1,5 +1,5 @@
 """Coarse-grained continuum fields from particle data (Goldhirsch 2010; Weinhart et al. 2012),
-spec/analysis.md "Coarse-graining". Vectorised numpy; no per-particle Python loops.
+docs/scenes.md "Coarse-graining". Vectorised numpy; no per-particle Python loops.
 
 With a kernel phi of width w, on the nodes r of a regular grid:
 - density       rho(r) = sum_i m_i phi(r - r_i)
@@ -60,7 +60,9 @@ class Grid:
         if len(set(dims_t)) != len(dims_t) or not dims_t or any(d not in (0, 1, 2) for d in dims_t):
             raise InvalidParameterError(f"dims = {dims!r}: must be distinct axes among 0, 1, 2")
         if not (len(lower) == len(upper) == len(shape) == len(dims_t)):
-            raise InvalidParameterError("lower, upper, shape must have one entry per grid axis")
+            raise InvalidParameterError(
+                "lower, upper, shape must have one entry per grid axis", parameter="shape"
+            )
         axes = []
         for k, (lo, hi, n) in enumerate(zip(lower, upper, shape, strict=True)):
             nk = _checks.integer(f"shape[{k}]", n, 2)
@@ -230,7 +232,9 @@ def _branch_sources(
     if i.size == 0:
         return np.zeros((0, 3)), np.zeros((0, 9))
     if np.any((i < 0) | (i >= n)) or np.any(j >= n) or np.any(j < -1):
-        raise InvalidParameterError("contacts i, j must be particle indices (j = -1: wall)")
+        raise InvalidParameterError(
+            "contacts i, j must be particle indices (j = -1: wall)", parameter="contacts"
+        )
     end = np.empty((i.size, 3))
     part = j >= 0
     end[part] = pos[j[part]]

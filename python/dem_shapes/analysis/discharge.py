@@ -1,4 +1,4 @@
-"""Silo discharge (scene 8; spec/analysis.md "Discharge").
+"""Silo discharge (scene 8; docs/scenes.md "Discharge").
 
 - cumulative discharged mass against time,
 - the steady mass flow rate: the least-squares slope of M(t) over the samples where between
@@ -76,13 +76,16 @@ def steady_flow_rate(
         raise InvalidParameterError(f"hi = {hi} must be above lo = {lo}")
     total = float(m[-1] - m[0])
     if total <= 0:
-        raise InvalidParameterError("mass never increases: nothing was discharged")
+        raise InvalidParameterError(
+            "mass never increases: nothing was discharged", parameter="mass"
+        )
     frac = (m - m[0]) / total
     i0 = int(np.argmax(frac >= lo))
     i1 = int(np.flatnonzero(frac <= hi)[-1])
     if i1 - i0 + 1 < 3:
         raise InvalidParameterError(
-            f"only {i1 - i0 + 1} samples between {lo:.0%} and {hi:.0%} discharged: need >= 3"
+            f"only {i1 - i0 + 1} samples between {lo:.0%} and {hi:.0%} discharged: need >= 3",
+            parameter="times",
         )
     tw, mw = t[i0 : i1 + 1], m[i0 : i1 + 1]
     b, a = np.polyfit(tw, mw, 1)
@@ -156,10 +159,14 @@ def beverloo_fit(
     kd_max = float(d0.min()) * (1 - 1e-12)
     if C is None:
         if d0.size < 2 or np.ptp(d0) == 0:
-            raise InvalidParameterError("fitting C and k d needs at least 2 different openings")
+            raise InvalidParameterError(
+                "fitting C and k d needs at least 2 different openings", parameter="openings"
+            )
         s, q = np.polyfit(d0, w ** (1 / p), 1)
         if s <= 0:
-            raise InvalidParameterError("rate does not grow with the opening: no Beverloo fit")
+            raise InvalidParameterError(
+                "rate does not grow with the opening: no Beverloo fit", parameter="rate"
+            )
         x0 = np.array([np.log(s**p / pref), min(-q / s, kd_max - 1e-9 * abs(kd_max))])
 
         def res2(x: NDArray[np.float64]) -> NDArray[np.float64]:

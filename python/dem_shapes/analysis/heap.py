@@ -1,4 +1,4 @@
-"""Heap profile and angle of repose (scene 6; spec/analysis.md "Heap angle").
+"""Heap profile and angle of repose (scene 6; docs/scenes.md "Heap angle").
 
 The heap is cut along z into ``n_discs`` discs of equal height overlapping their neighbours by
 ``overlap`` (50 %); in each disc the convex hull of the particle centres' (x, y) gives an area S_i
@@ -95,7 +95,8 @@ def angle_of_repose(profile: HeapProfile | ArrayLike, **kwargs: float) -> Repose
     if used.sum() < 2:
         raise InvalidParameterError(
             f"profile has {int(used.sum())} usable inner discs: the fit needs at least 2 "
-            "(too few centres per disc)"
+            "(too few centres per disc)",
+            parameter="profile",
         )
     b, a = np.polyfit(prof.r[used], prof.z[used], 1)
     return ReposeFit(

@@ -1,4 +1,4 @@
-"""Coarse-graining kernels (spec/analysis.md "Coarse-graining"): radial, normalised to 1 over
+"""Coarse-graining kernels (docs/scenes.md "Coarse-graining"): radial, normalised to 1 over
 their support in 1, 2 or 3 dimensions.
 
 - Gaussian of width w (the standard deviation of each coordinate), cut off at ``cutoff`` x w

@@ -1,4 +1,4 @@
-"""Porosity of a sample from the lid height (scene 7; spec/analysis.md "Porosity").
+"""Porosity of a sample from the lid height (scene 7; docs/scenes.md "Porosity").
 
 phi = 1 - V_particles / V_sample, with V_sample = area x (lid height - base height) for a prismatic
 cell; the relative change is reported as (phi_end - phi_init) / phi_init in percent."""

@@ -1,4 +1,4 @@
-"""Cumulative particle rotation (scene 7; spec/analysis.md "Cumulative rotation").
+"""Cumulative particle rotation (scene 7; docs/scenes.md "Cumulative rotation").
 
 theta_i(t) = (1 / 2 pi) int_0^t omega_i dtau, a vector per particle (in turns), integrated by the
 trapezoid rule over the output times (``cumulative_rotation``) or summed from the orientation

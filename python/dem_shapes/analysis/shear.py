@@ -1,4 +1,4 @@
-"""Shear strength of the Jenike cell (scene 7; spec/analysis.md "Shear strength").
+"""Shear strength of the Jenike cell (scene 7; docs/scenes.md "Shear strength").
 
 tau(D) = horizontal force on the ring / cross-section area, Phi_p = arctan(tau_max / sigma_n),
 residual strength = tau at the end of shearing (mean over a final fraction of the record)."""
