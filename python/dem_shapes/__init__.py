@@ -4,7 +4,7 @@ The engine (Rust, in ``dem_shapes._core``) owns the particle arrays, contact det
 parallel step; this package builds the scenes of Soltanbeigi et al. (2018) and analyses output.
 """
 
-from . import analysis, errors, materials
+from . import analysis, errors, materials, quaternions
 from ._core import MultiSphere, Region, Sphere, Superquadric, __version__
 from .errors import (
     CasesFailedError,
@@ -37,6 +37,7 @@ __all__ = [
     "errors",
     "materials",
     "parse_label",
+    "quaternions",
     "study_shape",
     "sweep",
 ]

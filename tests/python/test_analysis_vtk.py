@@ -54,7 +54,7 @@ def random_state(rng, n=7):
 
 def test_rotation_matrices_are_rotations(rng):
     _, q, _, _ = random_state(rng, 20)
-    r = dvtk.rotation_matrices(q)
+    r = ds.quaternions.matrices(q)
     np.testing.assert_allclose(
         r @ np.swapaxes(r, 1, 2), np.broadcast_to(np.eye(3), r.shape), atol=1e-14
     )
@@ -62,8 +62,31 @@ def test_rotation_matrices_are_rotations(rng):
     # 90 degrees about z maps x to y
     c = np.cos(np.pi / 4)
     np.testing.assert_allclose(
-        dvtk.rotation_matrices([[c, 0, 0, c]])[0] @ [1, 0, 0], [0, 1, 0], atol=1e-15
+        ds.quaternions.matrices([[c, 0, 0, c]])[0] @ [1, 0, 0], [0, 1, 0], atol=1e-15
     )
+
+
+def test_quaternion_product_rotation_and_angle_agree_with_scipy(rng):
+    """The package's one quaternion helper against scipy's rotations (x, y, z, w order)."""
+    from scipy.spatial.transform import Rotation
+
+    quat = ds.quaternions
+    _, a, _, _ = random_state(rng, 30)
+    _, b, _, _ = random_state(rng, 30)
+    v = rng.normal(size=(30, 3))
+
+    def sp(q):
+        return Rotation.from_quat(np.asarray(q)[..., [1, 2, 3, 0]])
+
+    ab = quat.multiply(a, b)
+    np.testing.assert_allclose(sp(ab).as_matrix(), (sp(a) * sp(b)).as_matrix(), atol=1e-12)
+    np.testing.assert_allclose(quat.rotate(a, v), sp(a).apply(v), atol=1e-12)
+    np.testing.assert_allclose(quat.rotate(quat.conjugate(a), quat.rotate(a, v)), v, atol=1e-12)
+    np.testing.assert_allclose(quat.angle(ab), sp(ab).magnitude(), atol=1e-7)
+    assert quat.angle([1.0, 0, 0, 0]) == 0.0
+    with pytest.raises(InvalidParameterError) as e:
+        quat.multiply(a[:, :3], b)
+    assert e.value.parameter == "a"
 
 
 @pytest.mark.parametrize("binary", [True, False])
@@ -151,6 +174,36 @@ def test_contacts_and_walls_round_trip(tmp_path):
     np.testing.assert_array_equal(read_arrays(fw)["connectivity"], t.ravel())
 
 
+def test_empty_contacts_frame_reads_back_with_meshio_and_vtk(tmp_path):
+    """A frame without contacts (a bed before anything touches) is readable by both readers: one
+    zero-length placeholder line (placeholder 1, zero force), the frame's arrays all there."""
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    none = {"i": [], "j": [], "force": np.zeros((0, 3)), "normal": np.zeros((0, 3))}
+    none["overlap"] = np.zeros(0)
+    full = {"i": [0], "j": [1], "force": [[1.0, 0, 0]], "normal": [[1.0, 0, 0]], "overlap": [1e-6]}
+    pos = np.array([[0.0, 0, 0], [1, 0, 0]])
+    empty = dvtk.write(tmp_path / "c0.vtu", dvtk.contacts_mesh(pos, none))
+    one = dvtk.write(tmp_path / "c1.vtu", dvtk.contacts_mesh(pos, full))
+    back = meshio.read(empty)
+    np.testing.assert_array_equal(back.points, pos)
+    np.testing.assert_array_equal(back.cells_dict["line"], [[0, 0]])
+    assert back.cell_data["placeholder"][0].tolist() == [1]
+    assert back.cell_data["force_magnitude"][0].tolist() == [0.0]
+    assert set(back.cell_data) == set(meshio.read(one).cell_data)  # the same arrays as a frame
+    assert meshio.read(one).cell_data["placeholder"][0].tolist() == [0]
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(str(empty))
+    r.Update()
+    out = r.GetOutput()
+    assert out.GetNumberOfPoints() == 2 and out.GetNumberOfCells() == 1
+    assert vtk_to_numpy(out.GetCellData().GetArray("placeholder")).tolist() == [1]
+    # no particles at all: still a point to hang the placeholder on
+    nobody = dvtk.write(tmp_path / "c2.vtu", dvtk.contacts_mesh(np.zeros((0, 3)), none))
+    assert meshio.read(nobody).points.shape == (1, 3)
+
+
 def test_series_writer_pvd(tmp_path, rng):
     sw = dvtk.SeriesWriter(tmp_path / "out", "silo")
     for k in range(3):
@@ -180,7 +233,7 @@ def test_second_reader_vtk_package(tmp_path, rng):
     np.testing.assert_allclose(vtk_to_numpy(out.GetPointData().GetArray("velocity")), v)
     rot = out.GetPointData().GetArray("rotation")
     assert rot.GetNumberOfComponents() == 9
-    np.testing.assert_allclose(vtk_to_numpy(rot).reshape(-1, 3, 3), dvtk.rotation_matrices(q))
+    np.testing.assert_allclose(vtk_to_numpy(rot).reshape(-1, 3, 3), ds.quaternions.matrices(q))
 
 
 def test_bad_input(tmp_path):

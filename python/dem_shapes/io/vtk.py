@@ -25,25 +25,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..analysis import _checks
 from ..errors import InvalidParameterError
+from ..quaternions import matrices as rotation_matrices
 
 KIND_SPHERE, KIND_SUPERQUADRIC, KIND_MULTISPHERE = 0, 1, 2
-
-
-def rotation_matrices(quaternions: ArrayLike) -> NDArray[np.float64]:
-    """Body-to-world rotation matrices (n, 3, 3) of unit quaternions [w, x, y, z] (n, 4)."""
-    q = _checks.array("quaternions", quaternions, ndim=2, width=4)
-    norm = np.linalg.norm(q, axis=1)
-    if np.any(norm == 0):
-        raise InvalidParameterError("quaternions must be non-zero")
-    w, x, y, z = (q / norm[:, None]).T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
 
 
 def _primitives(shape: Any) -> list[tuple[NDArray[np.float64], NDArray[np.float64], float, float]]:
@@ -210,13 +194,20 @@ def surfaces_mesh(
 def contacts_mesh(positions: ArrayLike, contacts: Mapping[str, Any]) -> meshio.Mesh:
     """Contact network as line cells: particle centre to centre, or centre to contact point for
     a wall (j = -1). Cell data: force (on i), force_magnitude, normal_force (|f . n|, when
-    normals are given), overlap (when given), wall (-1 for particle pairs)."""
+    normals are given), overlap (when given), wall (-1 for particle pairs) and placeholder (0).
+
+    A frame without contacts holds one placeholder cell instead, a zero-length line at the
+    first point (placeholder 1, zero force; a point at the origin if there are no particles):
+    meshio cannot read a grid without cells (VTK can), and every frame of a series keeps the
+    same arrays. Count a frame's contacts as the cells with placeholder 0."""
     pos = _checks.array("positions", positions, ndim=2, width=3)
     n = pos.shape[0]
     i = np.asarray(contacts["i"], dtype=np.int64)
     j = np.asarray(contacts["j"], dtype=np.int64)
     if i.shape != j.shape or np.any((i < 0) | (i >= n)) or np.any((j < -1) | (j >= n)):
-        raise InvalidParameterError("contacts i, j must be particle indices (j = -1: wall)")
+        raise InvalidParameterError(
+            "contacts i, j must be particle indices (j = -1: wall)", parameter="contacts"
+        )
     f = _checks.array("contacts['force']", contacts["force"], ndim=2, width=3, length=i.size)
     wall = j < 0
     extra = np.zeros((0, 3))
@@ -225,19 +216,29 @@ def contacts_mesh(positions: ArrayLike, contacts: Mapping[str, Any]) -> meshio.M
         pt = _checks.array("contacts['point']", contacts["point"], ndim=2, width=3, length=i.size)
         extra = pt[wall]
         end[wall] = n + np.arange(int(wall.sum()))
-    cd: dict[str, list[NDArray[Any]]] = {
-        "force": [f],
-        "force_magnitude": [np.linalg.norm(f, axis=1)],
-        "wall": [np.asarray(contacts.get("wall", np.where(wall, 0, -1)), dtype=np.int64)],
+    cd: dict[str, NDArray[Any]] = {
+        "force": f,
+        "force_magnitude": np.linalg.norm(f, axis=1),
+        "wall": np.asarray(contacts.get("wall", np.where(wall, 0, -1)), dtype=np.int64),
     }
     if "normal" in contacts:
         nrm = _checks.array(
             "contacts['normal']", contacts["normal"], ndim=2, width=3, length=i.size
         )
-        cd["normal_force"] = [np.abs(np.einsum("ck,ck->c", f, nrm))]
+        cd["normal_force"] = np.abs(np.einsum("ck,ck->c", f, nrm))
     if "overlap" in contacts:
-        cd["overlap"] = [_checks.array("contacts['overlap']", contacts["overlap"], length=i.size)]
-    return meshio.Mesh(np.vstack([pos, extra]), [("line", np.stack([i, end], -1))], cell_data=cd)
+        cd["overlap"] = _checks.array("contacts['overlap']", contacts["overlap"], length=i.size)
+    points = np.vstack([pos, extra])
+    lines = np.stack([i, end], -1)
+    cd["placeholder"] = np.zeros(i.size, dtype=np.int64)
+    if i.size == 0:
+        if points.shape[0] == 0:
+            points = np.zeros((1, 3))
+        lines = np.zeros((1, 2), dtype=np.int64)
+        cd = {k: np.zeros((1, *v.shape[1:]), dtype=v.dtype) for k, v in cd.items()}
+        cd["wall"][:] = -1
+        cd["placeholder"][:] = 1
+    return meshio.Mesh(points, [("line", lines)], cell_data={k: [v] for k, v in cd.items()})
 
 
 def walls_mesh(
@@ -259,7 +260,7 @@ def write(path: str | Path, mesh: meshio.Mesh, binary: bool = True) -> Path:
     """Write ``mesh`` as a VTK XML unstructured grid (.vtu); binary is zlib-compressed base64."""
     p = Path(path)
     if p.suffix != ".vtu":
-        raise InvalidParameterError(f"path {str(p)!r} must end in .vtu")
+        raise InvalidParameterError(f"path = {str(p)!r}: must end in .vtu")
     p.parent.mkdir(parents=True, exist_ok=True)
     meshio.write(p, mesh, file_format="vtu", binary=binary)
     return p
