@@ -2,24 +2,67 @@
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from ._core import MultiSphere, Sphere, Superquadric
 from .errors import InvalidParameterError, TimeStepWarning
+
+Tangential = Literal["history", "no_history", "none"]
+RollingModel = Literal["none", "cdt", "epsd"]
 
 
 def _rows(name: str, a: ArrayLike, n: int | None, width: int = 3) -> NDArray[np.float64]:
-    arr = np.asarray(a, dtype=np.float64)
+    """``a`` as a contiguous (n, width) float array; a wrong shape or a non-finite entry raises
+    ``InvalidParameterError`` saying which row."""
+    try:
+        arr = np.asarray(a, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise InvalidParameterError(f"{name}: not an array of numbers ({e})", name) from None
     if arr.ndim == 1 and arr.shape[0] == width:
         arr = arr[None, :]
     if arr.ndim != 2 or arr.shape[1] != width or (n is not None and arr.shape[0] != n):
         want = f"({n if n is not None else 'n'}, {width})"
         raise InvalidParameterError(f"{name} has shape {arr.shape}: must have shape {want}")
+    bad = np.flatnonzero(~np.isfinite(arr).all(axis=1))
+    if bad.size:
+        k = int(bad[0])
+        more = f" (and {bad.size - 1} more rows)" if bad.size > 1 else ""
+        raise InvalidParameterError(
+            f"{name}[{k}] = {arr[k].tolist()}: every entry must be finite, row {k} of "
+            f"{arr.shape[0]} is not{more}",
+            name,
+        )
     return np.ascontiguousarray(arr)
+
+
+_RANGE = re.compile(r"must be an existing (\w+) id in \[0, (\d+)\)")
+
+
+def _clearer_id_error(e: InvalidParameterError, value: int) -> InvalidParameterError:
+    """The engine's "shape = 3 is out of range: must be an existing shape id in [0, 0)" said
+    plainly: how many there are, and how to add one."""
+    m = _RANGE.search(str(e))
+    if m is None or e.parameter is None:
+        return e
+    kind, count = m.group(1), int(m.group(2))
+    how = {"shape": "add_shape", "material": "add_material"}.get(kind, f"add_{kind}")
+    have = (
+        f"this world has no {kind} yet"
+        if count == 0
+        else f"this world has {count} {kind}{'s' if count > 1 else ''} (ids 0 to {count - 1})"
+    )
+    return InvalidParameterError(
+        f"{e.parameter} = {value}: no such {kind} id; {have}: World.{how} adds one and "
+        "returns its id",
+        e.parameter,
+    )
 
 
 def _opt_rows(name: str, a: ArrayLike | None, n: int, width: int = 3) -> NDArray[np.float64] | None:
@@ -42,6 +85,11 @@ class World(_core.World):
     ``LIMIT_CHECK_EVERY`` steps dt is also compared with the stability limit of the contacts as
     they are (``dt_limit``), with the same warning or refusal.
     """
+
+    def __init__(self, dt: float, gravity: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+        """A world stepping by ``dt`` (s) under ``gravity`` (m/s², default none); the
+        engine's constructor checks both (``InvalidParameterError`` naming them)."""
+        # The engine's __new__ has built the world from the same arguments.
 
     STABLE_FRACTION = 0.2
     refuse_unstable_dt: bool = False
@@ -114,16 +162,40 @@ class World(_core.World):
         velocities: ArrayLike | None = None,
         angular_velocities: ArrayLike | None = None,
     ) -> NDArray[np.int64]:
+        """Add particles of shape id ``shape`` (``add_shape``) and material id ``material``
+        (``add_material``) at ``positions`` (n, 3), optionally with ``quaternions`` (n, 4)
+        [w, x, y, z], ``velocities`` and ``angular_velocities`` (n, 3). Returns their
+        indices."""
         pos = _rows("positions", positions, None)
         n = pos.shape[0]
-        return super().add_particles(
-            shape,
-            material,
-            pos,
-            _opt_rows("quaternions", quaternions, n, 4),
-            _opt_rows("velocities", velocities, n),
-            _opt_rows("angular_velocities", angular_velocities, n),
-        )
+        quats = _opt_rows("quaternions", quaternions, n, 4)
+        vel = _opt_rows("velocities", velocities, n)
+        omega = _opt_rows("angular_velocities", angular_velocities, n)
+        try:
+            return super().add_particles(shape, material, pos, quats, vel, omega)
+        except InvalidParameterError as e:
+            value = {"shape": shape, "material": material}.get(e.parameter or "")
+            if value is None:
+                raise
+            raise _clearer_id_error(e, value) from None
+
+    def add_shape(self, shape: Sphere | Superquadric | MultiSphere) -> int:  # type: ignore[override]
+        """Register ``shape`` for particles to use; returns its shape id (0, 1, … in the order
+        added), the ``shape`` argument of ``add_particles``."""
+        return super().add_shape(shape)
+
+    def kinetic_energy(self) -> float:
+        """Total kinetic energy of the particles, translational + rotational (J)."""
+        return super().kinetic_energy()
+
+    def clear_periodic(self, axis: int) -> None:
+        """Make ``axis`` (0, 1, 2) non-periodic again (undo ``set_periodic``)."""
+        super().clear_periodic(axis)
+
+    def remove_wall_servo(self, id: int) -> None:
+        """Stop the servo of wall ``id`` (``set_wall_servo``): the wall no longer moves to hold
+        a load."""
+        super().remove_wall_servo(id)
 
     def set_locks(  # type: ignore[override]
         self,
@@ -134,18 +206,23 @@ class World(_core.World):
         super().set_locks(_ids(ids), list(translation), rotation)
 
     def set_positions(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        """Set the centres ``values`` (k, 3), m, of the particles ``ids`` (k,); the contact
+        history is kept."""
         i = _ids(ids)
         super().set_positions(i, _rows("positions", values, i.size))
 
     def set_velocities(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        """Set the translational velocities ``values`` (k, 3), m/s, of the particles ``ids``."""
         i = _ids(ids)
         super().set_velocities(i, _rows("velocities", values, i.size))
 
     def set_angular_velocities(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        """Set the angular velocities ``values`` (k, 3), rad/s (world frame), of ``ids``."""
         i = _ids(ids)
         super().set_angular_velocities(i, _rows("angular_velocities", values, i.size))
 
     def set_quaternions(self, ids: ArrayLike, values: ArrayLike) -> None:  # type: ignore[override]
+        """Set the orientations ``values`` (k, 4) [w, x, y, z] of ``ids`` (normalised)."""
         i = _ids(ids)
         super().set_quaternions(i, _rows("quaternions", values, i.size, 4))
 
@@ -173,12 +250,15 @@ class World(_core.World):
 
     def set_effects(  # type: ignore[override]
         self,
-        tangential: str = "history",
-        rolling: str = "none",
+        tangential: Tangential = "history",
+        rolling: RollingModel = "none",
         rolling_damping: float = 0.3,
         rotation: bool = True,
     ) -> None:
-        """Choose the physics the scene needs; the engine runs a kernel specialised to it."""
+        """Choose the physics the scene needs; the engine runs a kernel specialised to it.
+        ``tangential``: "history" (spring and slider), "no_history" or "none"; ``rolling``:
+        "none", "cdt" or "epsd" (with ``rolling_damping`` η_r); ``rotation`` False locks
+        every particle's rotation."""
         super().set_effects(tangential, rolling, rolling_damping, rotation)
         mu, mu_r = self.max_pair_friction()
         if rolling == "none" and mu_r > 0:

@@ -34,11 +34,12 @@ pub(crate) fn rows3(
         .into_iter()
         .map(|r| Vec3::new(r[0], r[1], r[2]))
         .collect();
-    if out.iter().any(|x| !x.iter().all(|c| c.is_finite())) {
+    if let Some(k) = out.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
+        let r = out[k];
         return Err(to_py_err(DemError::invalid(
             name,
-            "an array with NaN or Inf",
-            "every entry must be finite",
+            format!("an array whose row {k} is [{}, {}, {}]", r.x, r.y, r.z),
+            "every entry must be finite (no NaN or Inf)",
         )));
     }
     Ok(out)

@@ -82,6 +82,7 @@ impl PyWorld {
     fn set_periodic(&mut self, axis: usize, lo: f64, hi: f64) -> PyResult<()> {
         self.w.set_periodic(axis, lo, hi).map_err(to_py_err)
     }
+    /// Make `axis` (0, 1, 2) non-periodic again (undo `set_periodic`).
     fn clear_periodic(&mut self, axis: usize) -> PyResult<()> {
         self.w.clear_periodic(axis).map_err(to_py_err)
     }

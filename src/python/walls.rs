@@ -233,6 +233,7 @@ impl PyWorld {
         self.w.set_wall_servo(id, Some(s)).map_err(to_py_err)
     }
 
+    /// Stop the servo of wall `id` (`set_wall_servo`): the wall no longer moves to hold a load.
     fn remove_wall_servo(&mut self, id: usize) -> PyResult<()> {
         self.w.set_wall_servo(id, None).map_err(to_py_err)
     }

@@ -207,6 +207,8 @@ impl PyWorld {
         )
     }
 
+    /// Register a shape (`Sphere`, `Superquadric` or `MultiSphere`) for particles to use;
+    /// returns its shape id (0, 1, … in the order added), the `shape` of `add_particles`.
     fn add_shape(&mut self, shape: &Bound<'_, PyAny>) -> PyResult<usize> {
         Ok(self.w.add_shape(extract_shape(shape)?))
     }
@@ -333,6 +335,7 @@ impl PyWorld {
         self.w.particles.shape.to_pyarray(py)
     }
 
+    /// Set the centres (k, 3) of the particles `ids` (k,), in m; contact history is kept.
     fn set_positions(
         &mut self,
         ids: PyReadonlyArray1<'_, i64>,
@@ -346,6 +349,7 @@ impl PyWorld {
         self.w.invalidate();
         Ok(())
     }
+    /// Set the translational velocities (k, 3) of the particles `ids` (k,), in m/s.
     fn set_velocities(
         &mut self,
         ids: PyReadonlyArray1<'_, i64>,
@@ -553,6 +557,7 @@ impl PyWorld {
     fn rayleigh_time(&self) -> f64 {
         self.w.rayleigh_time()
     }
+    /// Total kinetic energy of the particles, translational + rotational (J).
     fn kinetic_energy(&self) -> f64 {
         self.w.kinetic_energy()
     }

@@ -1,4 +1,7 @@
-"""Bad input raises a ValueError (an InvalidParameterError) that names the parameter."""
+"""Bad input raises a ValueError (an InvalidParameterError) that names the parameter, in its
+message and as its ``parameter`` attribute (also where the engine raised it)."""
+
+import pickle
 
 import numpy as np
 import pytest
@@ -13,15 +16,16 @@ def check(fn, name):
     assert isinstance(e.value, InvalidParameterError)
     assert isinstance(e.value, DemShapesError)
     assert name in str(e.value), str(e.value)
+    assert e.value.parameter == name, (e.value.parameter, str(e.value))
 
 
 def test_shape_parameters():
     check(lambda: ds.Sphere(-1.0), "radius")
     check(lambda: ds.Sphere(float("nan")), "radius")
     check(lambda: ds.Superquadric((1, 0, 1), (4, 4)), "half_lengths[1]")
-    check(lambda: ds.Superquadric((1, 1, 1), (1.5, 4)), "n1")
-    check(lambda: ds.Superquadric((1, 1, 1), (4, 80)), "n2")
-    check(lambda: ds.Superquadric.cube(1, 1.0), "n1")
+    check(lambda: ds.Superquadric((1, 1, 1), (1.5, 4)), "blockiness[0]")
+    check(lambda: ds.Superquadric((1, 1, 1), (4, 80)), "blockiness[1]")
+    check(lambda: ds.Superquadric.cube(1, 1.0), "blockiness[0]")
     check(lambda: ds.MultiSphere(np.zeros((2, 3)), np.ones(3)), "radii")
     check(lambda: ds.MultiSphere(np.zeros((1, 3)), np.array([-1.0])), "radii[0]")
     check(lambda: ds.MultiSphere.cube(0, 2e-3), "k")
@@ -72,3 +76,29 @@ def test_non_finite_state_raises_instead_of_propagating():
     # not "use dt <= 0"
     with pytest.raises(ds.NumericalError), pytest.warns(ds.TimeStepWarning, match="no step"):
         w.step(50)
+
+
+def test_messages_say_what_is_wrong_and_where(study_world):
+    w, mp, _ = study_world()
+    with pytest.raises(InvalidParameterError, match="no shape yet: World.add_shape adds one"):
+        w.add_particles(0, mp, [[0, 0, 0]])  # the engine's "shape id in [0, 0)", said plainly
+    sid = w.add_shape(ds.Sphere(1e-3))
+    with pytest.raises(InvalidParameterError, match="has 1 shape \\(ids 0 to 0\\)"):
+        w.add_particles(sid + 1, mp, [[0, 0, 0]])
+    rows = [[0, 0, 0], [0, 0, 1e-2], [0, float("nan"), 2e-2], [float("inf"), 0, 0]]
+    with pytest.raises(InvalidParameterError, match=r"positions\[2\] = \[0.0, nan, 0.02\]") as e:
+        w.add_particles(sid, mp, rows)
+    assert "row 2 of 4" in str(e.value) and "1 more rows" in str(e.value)
+    w.add_particles(sid, mp, rows[:2])
+    with pytest.raises(InvalidParameterError, match=r"velocities\[1\]") as e:
+        w.set_velocities([0, 1], [[0, 0, 0], [0, 0, float("nan")]])
+    assert e.value.parameter == "velocities"
+    assert w.n_particles == 2
+
+
+def test_the_parameter_survives_pickling():
+    """Errors of cases run on worker processes come back pickled: the name comes with them."""
+    e = pickle.loads(pickle.dumps(InvalidParameterError("a message", parameter="speed")))
+    assert e.parameter == "speed" and str(e) == "a message"
+    assert InvalidParameterError("dt = -1 is out of range: must be > 0").parameter == "dt"
+    assert InvalidParameterError("nothing named here").parameter is None

@@ -74,3 +74,28 @@ def test_step_releases_the_gil(study_world):
     during = [x for x in ticks if t0 < x < t1]
     # A held GIL would freeze the ticker for the whole call.
     assert t1 - t0 < 0.05 or len(during) >= 3
+
+
+def test_world_signature_and_docstrings_are_readable():
+    """help(World) shows a real gravity default, and every method a user calls says what it
+    does (these had neither)."""
+    import inspect
+
+    sig = inspect.signature(ds.World)
+    assert list(sig.parameters) == ["dt", "gravity"]
+    assert sig.parameters["gravity"].default == (0.0, 0.0, 0.0)
+    assert "Ellipsis" not in str(sig) and "..." not in str(sig)
+    w = ds.World(dt=1e-5, gravity=[0.0, 0.0, -9.81])
+    assert w.gravity == [0.0, 0.0, -9.81] and w.dt == 1e-5
+    assert ds.World(1e-5).gravity == [0.0, 0.0, 0.0]
+    for name in (
+        "add_shape",
+        "add_particles",
+        "set_positions",
+        "set_velocities",
+        "kinetic_energy",
+        "clear_periodic",
+        "remove_wall_servo",
+    ):
+        doc = getattr(ds.World, name).__doc__
+        assert doc and len(doc.split()) >= 6, name
