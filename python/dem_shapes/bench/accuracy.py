@@ -4,9 +4,9 @@
 
 Knobs and their measures (times are medians of repeated runs, measured in this run):
 
-- Newton tolerance (1e-4 … 1e-12): overlap error of SQ–SQ contacts against the independent
-  reference (``tests/python/reference_contact.py``, when the repository's tests are present;
-  otherwise against the engine at tolerance 1e-14, and the JSON says so) vs the time of one
+- Newton tolerance (1e-4 … 1e-12): overlap error of SQ–SQ contacts against a reference overlap
+  (``reference``: a callable given by the caller, e.g. the tests' independent high-precision
+  solver; by default the engine at tolerance 1e-14, and the JSON says which) vs the time of one
   cold contact query.
 - time step: the impact rebound ratio (SQ(N6), face first) against a converged small-dt answer
   vs the wall time per simulated second.
@@ -28,7 +28,6 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
 from __future__ import annotations
 
 import statistics
-import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -38,6 +37,7 @@ import numpy as np
 
 from .. import _core
 from ..output import write_json
+from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
 from ..shapes import EDGE, study_shape
 
@@ -99,24 +99,13 @@ def _median_time(f: Callable[[], Any], repeats: int) -> float:
     return statistics.median(ts)
 
 
-def _load_reference() -> Any | None:
-    """The independent reference from the repository's tests, if this is a checkout."""
-    for base in (Path.cwd(), Path(__file__).resolve().parents[3]):
-        p = base / "tests" / "python"
-        if (p / "reference_contact.py").exists():
-            sys.path.insert(0, str(p))
-            try:
-                import reference_contact  # type: ignore[import-not-found]
-
-                return reference_contact
-            finally:
-                sys.path.remove(str(p))
-    return None
+Reference = Callable[[float, list[float], list[float], list[float]], float]
+"""An independent SQ–SQ overlap: (blockiness n, quaternion of A, quaternion of B, centre of B)
+for two cubes of half-edge ``R``, A at the origin → the overlap (m)."""
 
 
 def _random_quat(rng: np.random.Generator) -> list[float]:
-    q = rng.normal(size=4)
-    return list(q / np.linalg.norm(q))
+    return [float(x) for x in random_quaternions(rng, 1)[0]]
 
 
 def _contact_cases(n_cases: int, seed: int = 7) -> list[dict[str, Any]]:
@@ -142,15 +131,19 @@ def _contact_cases(n_cases: int, seed: int = 7) -> list[dict[str, Any]]:
     return out
 
 
-def newton_tolerance(quick: bool = False, repeats: int = 5) -> dict[str, Any]:
-    ref_mod = _load_reference()
+def newton_tolerance(
+    quick: bool = False,
+    repeats: int = 5,
+    reference: Reference | None = None,
+    reference_name: str = "independent reference",
+) -> dict[str, Any]:
+    """The overlap error and the cost of SQ–SQ contacts at each Newton tolerance, against
+    ``reference`` (default: the engine at tolerance 1e-14)."""
     cases = _contact_cases(4 if quick else 12)
     refs = []
     for c in cases:
-        if ref_mod is not None:
-            a = ref_mod.Body((R, R, R), c["n"], c["n"], (0.0, 0.0, 0.0), tuple(c["qa"]))
-            b = ref_mod.Body((R, R, R), c["n"], c["n"], tuple(c["pos_b"]), tuple(c["qb"]))
-            refs.append(ref_mod.contact(a, b).overlap)
+        if reference is not None:
+            refs.append(reference(c["n"], c["qa"], c["qb"], c["pos_b"]))
         else:
             sq = _core.Superquadric.cube(R, c["n"])
             e = _core.sq_contact(sq, [0, 0, 0], c["qa"], sq, c["pos_b"], c["qb"], tolerance=1e-14)
@@ -181,9 +174,7 @@ def newton_tolerance(quick: bool = False, repeats: int = 5) -> dict[str, Any]:
             }
         )
     return {
-        "reference": "independent (reference_contact.py)"
-        if ref_mod is not None
-        else "engine at tolerance 1e-14 (tests/python not found)",
+        "reference": reference_name if reference is not None else "engine at tolerance 1e-14",
         "cases": len(cases),
         "rows": rows,
     }
@@ -430,12 +421,19 @@ def plot(result: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
-def accuracy(out: str | Path = "results", quick: bool = False) -> dict[str, Any]:
-    """Run every knob, write OUT/accuracy.json and OUT/accuracy.png; returns the results."""
+def accuracy(
+    out: str | Path = "results",
+    quick: bool = False,
+    reference: Reference | None = None,
+    reference_name: str = "independent reference",
+) -> dict[str, Any]:
+    """Run every knob, write OUT/accuracy.json and OUT/accuracy.png; returns the results.
+    ``reference``: the SQ–SQ overlap the Newton tolerances are measured against (default: the
+    engine at tolerance 1e-14), named ``reference_name`` in the JSON."""
     t0 = time.perf_counter()
     reps = 2 if quick else 5
     result: dict[str, Any] = {
-        "newton": newton_tolerance(quick, reps),
+        "newton": newton_tolerance(quick, reps, reference, reference_name),
         "time_step": time_step(quick, 1 if quick else 3),
         "bulk_time_step": bulk_time_step(quick),
         "representations": representations(quick, 1 if quick else 3),
