@@ -18,17 +18,32 @@ def test_cost_bed_is_overlap_free_and_seeded():
     assert w.n_particles == 48
 
 
+def test_the_two_spheres_have_distinct_names():
+    """The cost baseline is the sphere of the cube's volume; the study label "sphere" is the
+    sphere of diameter = edge (SQ(N2)), smaller by π/6 in volume."""
+    from dem_shapes.bench.cost import BASELINE, _shape
+    from dem_shapes.shapes import EDGE
+
+    assert BASELINE == "sphere_volume_equivalent"
+    assert _shape(BASELINE).volume == pytest.approx(EDGE**3, rel=1e-12)
+    assert _shape("sphere").radius == EDGE / 2
+    assert _shape("sphere").volume == pytest.approx(np.pi / 6 * EDGE**3, rel=1e-12)
+
+
 def test_quick_cost_run_writes_its_table_and_figure(tmp_path):
-    res = cost(quick=True, progress=False, labels=["sphere", "SQ(N4)", "MS(8)"])
+    from dem_shapes.bench.cost import BASELINE
+
+    res = cost(quick=True, progress=False)
+    assert list(res.cases) == [BASELINE, "SQ(N4)", "MS(8)"]
     j, p = res.save(tmp_path)
     doc = json.loads(j.read_text())
     r = doc["results"]
-    assert r["sphere"]["relative_to_sphere"] == 1.0
+    assert r[BASELINE]["relative_to_sphere"] == 1.0
     for k in ("SQ(N4)", "MS(8)"):
         assert r[k]["us_per_particle_step"] > 0
         assert r[k]["relative_to_sphere"] > 0
     assert r["SQ(N4)"]["newton_iterations_mean"] > 0  # SQ contacts did need Newton solves
-    assert r["sphere"]["contacts_per_particle"] > 0  # the bed has settled into contact
+    assert r[BASELINE]["contacts_per_particle"] > 0  # the bed has settled into contact
     assert p.stat().st_size > 10_000
 
 

@@ -4,7 +4,9 @@
 radius, each displaced at random by up to ±0.035 bounding radii and randomly oriented (seeded), in
 an open-topped box of five plane walls of side 15 lattice spacings; particle Y = 2.5e7 Pa, wall
 Y = 2.5e10 Pa, Poisson 0.25, density 4100, e = 0.5 and friction 0.5 for every pair, gravity 9.81,
-dt = 2e-6 s; settle, then time. The sphere baseline has the volume of the cube (edge 2 mm).
+dt = 2e-6 s; settle, then time. The baseline, ``sphere_volume_equivalent``, is the sphere of the
+cube's volume (edge 2 mm; diameter 2.48 mm): not the study label ``sphere``, the sphere of
+diameter = edge (SQ(N2)), which the bench runs too when asked for it.
 """
 
 from __future__ import annotations
@@ -22,11 +24,15 @@ import numpy as np
 from .._core import Sphere
 from ..errors import InvalidParameterError
 from ..output import finish, subplots, write_json
+from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, parse_label, study_shape
 from ..world import World
 
+BASELINE = "sphere_volume_equivalent"
+"""The label of the cost baseline: the sphere of the cube's volume."""
+
 COST_LABELS = [
-    "sphere",
+    BASELINE,
     "SQ(N2)",
     "SQ(N3)",
     "SQ(N4)",
@@ -47,14 +53,10 @@ SIZES = {"small": (15, 15, 9), "large": (32, 32, 20)}
 
 
 def _shape(label: str) -> Any:
-    if label == "sphere":
+    """The particle a cost label names: the baseline sphere, else a study label's shape."""
+    if label == BASELINE:
         return Sphere(EDGE * (3 / (4 * math.pi)) ** (1 / 3))
     return study_shape(label)
-
-
-def _random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
-    q = rng.normal(size=(n, 4))
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
 def cost_bed(label: str, dims: tuple[int, int, int] = SIZES["small"], seed: int = 1) -> World:
@@ -74,7 +76,7 @@ def cost_bed(label: str, dims: tuple[int, int, int] = SIZES["small"], seed: int 
     pos = (np.stack([ii, jj, kk], -1).reshape(-1, 3) + 0.5) * s
     pos += rng.uniform(-0.035 * rb, 0.035 * rb, size=pos.shape)
     sid = w.add_shape(shape)
-    w.add_particles(sid, mp, pos, quaternions=_random_quaternions(rng, pos.shape[0]))
+    w.add_particles(sid, mp, pos, quaternions=random_quaternions(rng, pos.shape[0]))
     side = 15 * s if dims == SIZES["small"] else max(nx, ny) * s
     w.add_plane((0, 0, 0), (0, 0, 1), mw)
     w.add_plane((0, 0, 0), (1, 0, 0), mw)
@@ -106,7 +108,7 @@ class CostResult:
     wall_seconds: float = 0.0
 
     def relative(self) -> dict[str, float]:
-        base = self.cases.get("sphere")
+        base = self.cases.get(BASELINE)
         if base is None:
             return {}
         return {
@@ -116,7 +118,7 @@ class CostResult:
     def table(self) -> str:
         rel = self.relative()
         lines = [
-            f"{'shape':<16}{'us/particle-step':>17}{'x sphere':>10}{'contacts/p':>12}"
+            f"{'shape':<16}{'us/particle-step':>17}{'x sph_V':>10}{'contacts/p':>12}"
             f"{'newton it':>11}"
         ]
         for k, c in self.cases.items():
@@ -212,8 +214,8 @@ def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
             ax.set_title("superquadric")
         ax.grid(alpha=0.3)
         ax.set_ylim(bottom=0)
-    axes[0][0].set_ylabel("cost / sphere cost")
-    fig.suptitle(f"Cost per particle-step relative to spheres ({what})")
+    axes[0][0].set_ylabel("cost / volume-equivalent sphere's cost")
+    fig.suptitle(f"Cost per particle-step relative to the volume-equivalent sphere ({what})")
     return finish(fig, path, dpi=130)
 
 
@@ -383,7 +385,7 @@ def _window(w: World, steps: int) -> _Window:
 
 
 def _case(label: str, n: int, wins: list[_Window], settle_s: float) -> CostCase:
-    kind, par, _ = parse_label(label)
+    kind, par, _ = ("sphere", 0.0, False) if label == BASELINE else parse_label(label)
     runs = [x.us for x in wins]
     solves = sum(x.solves for x in wins)
     shape = _shape(label)
@@ -427,10 +429,11 @@ def cost(
     dims = SIZES[size]
     if quick:
         dims, settle_steps, timed_steps = (4, 4, 3), 8000, 300
-        labels = labels or ["sphere", "SQ(N4)", "MS(8)"]
+        labels = labels or [BASELINE, "SQ(N4)", "MS(8)"]
     labels = labels or COST_LABELS
     for lb in labels:
-        parse_label(lb)
+        if lb != BASELINE:
+            parse_label(lb)
     config = {
         "size": "quick" if quick else size,
         "dims": list(dims),
