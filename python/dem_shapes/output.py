@@ -1,5 +1,5 @@
 """The output convention of every scene: ``DIR/SCENE.json`` (``results`` keyed by shape label,
-``config``, ``timing``) and ``DIR/SCENE.png``."""
+``config``, ``timing``; the layout in ``scenes/_scene.py``) and ``DIR/SCENE.png``."""
 
 from __future__ import annotations
 
@@ -87,14 +87,6 @@ def load_npz(path: Path) -> dict[str, Any]:
         return dict(z)
 
 
-def read_saved(path: Path, scene: str) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
-    """A saved run of ``scene``: its document (``read_scene``), its ``timing.steps`` and the
-    arrays of ``STEM_fields.npz`` beside it (none if that file is not there)."""
-    doc = read_scene(path, scene)
-    fields = load_npz(path.with_name(f"{path.stem}_fields.npz"))
-    return doc, doc["timing"].get("steps", {}), fields
-
-
 def num(x: Any) -> float:
     """A saved float: JSON null (a non-finite value, see ``_clean``) is NaN again."""
     return float("nan") if x is None else float(x)
@@ -125,11 +117,20 @@ def figure(**kwargs: Any) -> Any:
     return _pyplot().figure(**kwargs)
 
 
-def finish(fig: Any, path: str | Path | None, dpi: int = 130) -> Any:
-    """Lay out the figure; with a path, save it there and release it."""
+def finish(
+    fig: Any, path: str | Path | None, dpi: int = 130, notes: list[str] | None = None
+) -> Any:
+    """Lay out the figure, with ``notes`` (lines: which variant it shows, why a quantity is
+    undefined) written under it; with a path, save it there and release it."""
     import matplotlib.pyplot as plt
 
-    fig.tight_layout()
+    if notes:
+        height = fig.get_figheight()
+        bottom = min(0.4, (0.1 + 0.14 * len(notes)) / height)  # inches of text, as a fraction
+        fig.tight_layout(rect=(0, bottom, 1, 1))
+        fig.text(0.005, 0.005, "\n".join(notes), fontsize=7, va="bottom", ha="left", color="0.2")
+    else:
+        fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=dpi)
         plt.close(fig)

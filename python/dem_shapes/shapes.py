@@ -1,4 +1,8 @@
-"""The study's shapes by label: ``sphere``, ``SQ(N4)``, ``MS(27)``, ``MS(64) hollow``."""
+"""The study's shapes by label: ``sphere``, ``SQ(N4)``, ``MS(27)``, ``MS(64) hollow``.
+
+``sphere`` is the sphere of diameter = edge (SQ(N2)), the sphere of every scene. The cost
+bench's baseline is another particle, the sphere of the cube's volume, and has its own label
+(``bench.cost.BASELINE``, ``sphere_volume_equivalent``)."""
 
 from __future__ import annotations
 
@@ -42,7 +46,7 @@ def equivalent_sphere(shape: Sphere | Superquadric | MultiSphere) -> Sphere:
 
 def study_shape(label: str, edge: float = EDGE) -> Sphere | Superquadric | MultiSphere:
     """The shape a study label names, for cube edge ``edge``. ``sphere`` is the sphere of
-    diameter ``edge`` (SQ(N2))."""
+    diameter ``edge`` (SQ(N2)), not the volume-equivalent one (``equivalent_sphere``)."""
     kind, p, hollow = parse_label(label)
     if kind == "sphere":
         return Sphere(edge / 2)

@@ -12,11 +12,13 @@ from rayleigh_reference import loaded_cluster, rayleigh_time
 
 import dem_shapes as ds
 from dem_shapes import materials
-from dem_shapes.scenes import _bulk
-from dem_shapes.scenes.jenike import QUICK as JQ
+from dem_shapes.scenes import JenikeConfig, ReposeConfig, SiloConfig, _bulk
 from dem_shapes.scenes.jenike import JenikeResult, consolidated_rest, jenike_case
 from dem_shapes.scenes.repose import repose
-from dem_shapes.scenes.silo import QUICK, silo
+from dem_shapes.scenes.silo import silo
+
+JQ = JenikeConfig.quick()
+QUICK = SiloConfig.quick()
 
 
 def test_lattice_fill_is_overlap_free_and_inside():
@@ -81,9 +83,8 @@ def test_stage_runner_lowers_an_unstable_step_in_a_step_count_stage(tmp_path):
     assert float(state["limit_ratio_max"]) == r.limit_ratio_max
     assert _bulk.StageRunner(w, state=state).limit_ratio_since == 0  # the whole run
     older = {k: v for k, v in state.items() if not k.startswith(("limit_ratio", "stage_time"))}
-    old_runner = _bulk.StageRunner(w, state=older)  # a checkpoint from before the record
-    assert old_runner.limit_ratio_since == w.steps and np.isnan(old_runner.limit_ratio_max)
-    assert old_runner.seconds("hold") == 6000 * w.dt  # no stage times: its steps at this dt
+    with pytest.raises(ds.errors.CheckpointError, match="another layout"):
+        _bulk.StageRunner(w, state=older)  # records of another layout are refused
     n = r.run_for("rest", 0.05, 100, until=lambda: w.steps >= 26_500)
     assert n == 500 and "rest:ran" in r.done and r.time_done["rest"] < 0.05
     assert r.run_for("rest", 0.05, 100) == 500 and w.steps == 26_500  # finished: not run again
@@ -173,7 +174,7 @@ def test_consolidated_cluster_packing_comes_to_rest_at_the_default_dt():
 
 
 def test_jenike_ms64_keeps_its_lid_with_the_automatic_step():
-    # Session 17: at the Rayleigh-based automatic step (6.2e-6 s) this loaded MS(64) packing
+    # At the Rayleigh-based automatic step (6.2e-6 s) this loaded MS(64) packing
     # stood at 1.9 x its stability limit (the damping of a face's 16 sub-sphere contacts in
     # parallel), a cluster spun up to 1000 rad/s, the lid lost every contact at D = 0.7 mm and
     # sank through the sample: 162 of 184 clusters above it. The runner now lowers the step
@@ -295,7 +296,7 @@ def _assert_same_case(got, ref, strict=False):
 
 
 def test_jenike_result_writes_json(shear, tmp_path):
-    res = JenikeResult({("sphere", k): c for k, c in shear.items()}, {"quick": True}, 1.0)
+    res = JenikeResult({("sphere", k): c for k, c in shear.items()}, JQ, 1.0)
     j, p = res.save(tmp_path)
     doc = json.loads(j.read_text())
     assert set(doc["results"]["sphere"]) == {"dense", "loose"} and p.exists()
@@ -303,7 +304,7 @@ def test_jenike_result_writes_json(shear, tmp_path):
     # The porosity panel shows every bar's top, for a dense SQ-like packing (~0.28) too.
     tight = dataclasses.replace(shear["dense"], porosity_initial=0.2856, porosity_final=0.2726)
     for cases in ({("sphere", k): c for k, c in shear.items()}, {("SQ(N4)", "dense"): tight}):
-        fig = JenikeResult(cases, {"quick": True}, 1.0).plot()
+        fig = JenikeResult(cases, JQ, 1.0).plot()
         lo, hi = fig.axes[0].get_ylim()
         tops = [v for c in cases.values() for v in (c.porosity_initial, c.porosity_final)]
         assert lo < min(tops) and max(tops) < hi, (lo, hi, tops)
@@ -380,31 +381,25 @@ def test_silo_fields_at_30_percent(discharge):
     assert np.all(phi < 0.7) and phi[-1] < 1e-9  # nothing at the top of the box at 30 %
 
 
-def test_old_format_checkpoint_resumes_particles_only(tmp_path):
-    """A session-2 checkpoint (particle arrays, no engine file) restores the particle state with
-    a warning where the scene allows it, and is refused elsewhere."""
-    from dem_shapes.scenes.repose import QUICK, build
+def test_checkpoint_of_another_layout_is_refused(tmp_path):
+    """Records without an engine file (particle arrays only, an earlier layout) are refused
+    with a message naming the file, not restored in part."""
+    from dem_shapes.scenes.repose import build
 
-    w, _, _ = build("sphere", QUICK)
+    w, _, _ = build("sphere", ReposeConfig.quick())
     w.step(200)
     path = tmp_path / "old"
     np.savez(
         tmp_path / "old.npz",
         positions=w.positions,
-        quaternions=w.quaternions,
         velocities=w.velocities,
-        angular_velocities=w.angular_velocities,
         stage_names=np.array(["settle"]),
         stage_done=np.array([200]),
     )
-    w2, _, _ = build("sphere", QUICK)
-    state = _bulk.load_state(path)
-    with pytest.warns(UserWarning, match="springs restart"):
-        _bulk.restore_world(w2, path, state, legacy_ok=True)
-    np.testing.assert_array_equal(w2.positions, w.positions)
-    np.testing.assert_array_equal(w2.velocities, w.velocities)
-    with pytest.raises(ds.errors.CheckpointError, match="old-format"):
-        _bulk.restore_world(w2, path, state)
+    w2, _, _ = build("sphere", ReposeConfig.quick())
+    with pytest.raises(ds.errors.CheckpointError, match="old.npz: not a checkpoint of this layout"):
+        _bulk.restore_world(w2, path, _bulk.load_state(path))
+    assert w2.steps == 0
 
 
 def test_full_run_script_writes_the_scene_output(tmp_path):
@@ -425,11 +420,10 @@ def test_saved_bulk_results_read_back_bit_for_bit(heap, shear, discharge, tmp_pa
     """Each bulk scene's SCENE.json (and fields file) read back (``from_json``, what
     ``dem-shapes combine`` draws from) gives the cases that were saved, field by field, dtypes
     and shapes included."""
-    from dem_shapes.output import _clean
     from dem_shapes.scenes import JenikeResult as JR
     from dem_shapes.scenes import ReposeResult, SiloResult
 
-    jen = JR({("sphere", k): c for k, c in shear.items()}, {"quick": True}, 1.0)
+    jen = JR({("sphere", k): c for k, c in shear.items()}, JQ, 1.0)
     for res, cls, name in (
         (heap, ReposeResult, "repose"),
         (jen, JR, "jenike"),
@@ -438,7 +432,7 @@ def test_saved_bulk_results_read_back_bit_for_bit(heap, shear, discharge, tmp_pa
         j, _ = res.save(tmp_path / name)
         back = cls.from_json(j)
         assert back.cases.keys() == res.cases.keys()
-        assert back.config == json.loads(json.dumps(_clean(res.config)))
+        assert back.config == res.config and back.wall_seconds == res.wall_seconds
         for k, c in res.cases.items():
             for got, ref in zip(
                 *(x if isinstance(x, list) else [x] for x in (back.cases[k], c)), strict=True
@@ -448,32 +442,22 @@ def test_saved_bulk_results_read_back_bit_for_bit(heap, shear, discharge, tmp_pa
     assert back.cases["sphere"][0].fields and back.cases["sphere"][0].snapshots
 
 
-def test_older_saved_full_runs_read_back():
-    """The full runs kept in docs/results, some from before a field existed, read back: every
-    case, the profiles' masks as booleans, an old repose's discharge time from its config, the
-    copies saved without snapshots or fields with none."""
-    from pathlib import Path
+def test_saved_results_of_another_layout_are_refused(heap, tmp_path):
+    """A SCENE.json of an earlier layout (no ``layout``, or another config) is refused with a
+    message naming the file, not read back with guessed defaults."""
+    from dem_shapes.scenes import ReposeResult
 
-    from dem_shapes.scenes._combine import RESULTS
-
-    docs = Path(__file__).resolve().parents[2] / "docs" / "results"
-    seen = set()
-    for scene in RESULTS:
-        for j in sorted(docs.glob(f"{scene}_full/*.json")):
-            doc = json.loads(j.read_text())
-            res = RESULTS[scene].from_json(j)
-            seen.add(scene)
-            assert {k if isinstance(k, str) else k[0] for k in res.cases} == set(doc["results"])
-            for c in res.cases.values():
-                c = c[0] if isinstance(c, list) else c
-                if scene == "repose":
-                    assert c.profile_used.dtype == np.bool_ and c.profile_used.sum() >= 4
-                    want = doc["results"][c.label].get("discharge_seconds")
-                    assert c.discharge_seconds == (want or doc["config"]["discharge_time"])
-                if scene == "silo":
-                    assert c.snapshots == {} and c.fields == {}
-                    assert c.times.size == c.discharged_mass.size > 10
-    assert seen == set(RESULTS)
+    j, _ = heap.save(tmp_path)
+    doc = json.loads(j.read_text())
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps({k: v for k, v in doc.items() if k != "layout"}))
+    with pytest.raises(ds.InvalidParameterError, match="old.json.*layout None") as e:
+        ReposeResult.from_json(old)
+    assert e.value.parameter == "path"
+    doc["config"]["processes"] = 1  # a key the config does not have
+    old.write_text(json.dumps(doc))
+    with pytest.raises(ds.InvalidParameterError, match=r"unknown \['processes'\]"):
+        ReposeResult.from_json(old)
 
 
 def test_combine_draws_runs_of_separate_shapes_together(heap, tmp_path, capsys):
@@ -488,7 +472,7 @@ def test_combine_draws_runs_of_separate_shapes_together(heap, tmp_path, capsys):
     c = heap.cases["sphere"]
     other = dataclasses.replace(c, label="sphere B", angle_deg=c.angle_deg + 1.0)
     a, _ = heap.save(tmp_path / "a")
-    b, _ = ReposeResult({"sphere B": other}, {"quick": True}, 1.0).save(tmp_path / "b")
+    b, _ = ReposeResult({"sphere B": other}, heap.config, 1.0).save(tmp_path / "b")
     doc = json.loads(b.read_text())
     b.write_text(json.dumps(doc | {"note": "B's angle is shifted"}))
     out = tmp_path / "both"
@@ -497,7 +481,11 @@ def test_combine_draws_runs_of_separate_shapes_together(heap, tmp_path, capsys):
     assert list(merged.cases) == ["sphere", "sphere B"] and (out / "repose.png").exists()
     _assert_same_case(merged.cases["sphere"], c, strict=True)
     _assert_same_case(merged.cases["sphere B"], other, strict=True)
-    src = json.loads((out / "repose.json").read_text())["config"]["combined_from"]
+    src = json.loads((out / "repose.json").read_text())["combined_from"]
+    assert [s.file for s in merged.sources] == [str(a), str(b)]
+    assert (
+        merged.sources[1].note == "B's angle is shifted" and merged.sources[0].config == heap.config
+    )
     assert [f["file"] for f in src] == [str(a), str(b)]
     assert "note" not in src[0] and src[1]["note"] == "B's angle is shifted"
     capsys.readouterr()

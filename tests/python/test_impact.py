@@ -87,4 +87,4 @@ def test_cli_writes_the_output_convention(tmp_path):
     assert doc["results"]["SQ(N6)"]["rebound_ratio"] == pytest.approx(0.5, rel=0.01)
     assert "MS(27) adv" in doc["results"]
     assert doc["timing"]["wall_seconds"] > 0 and doc["timing"]["particles"] == 1
-    assert doc["config"]["speed_m_s"] == 0.01
+    assert doc["config"]["speed"] == 0.01 and doc["config"]["variant"] == "quick"

@@ -70,8 +70,8 @@ def test_sliding_force_on_flat_faces_is_coulomb(quick_sliding):
 
 
 def test_sliding_work_tends_to_the_ideal_cube(quick_sliding, tmp_path):
-    w4 = quick_sliding.work_ratio("SQ(N4)", 0.3)
-    w10 = quick_sliding.work_ratio("SQ(N10)", 0.3)
+    w4 = quick_sliding.work_ratios[("SQ(N4)", 0.3)]
+    w10 = quick_sliding.work_ratios[("SQ(N10)", 0.3)]
     assert abs(w10 - 1) < abs(w4 - 1)
     assert abs(w10 - 1) < 0.01
     j, p = quick_sliding.save(tmp_path)

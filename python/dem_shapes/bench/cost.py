@@ -107,7 +107,10 @@ class CostResult:
     config: dict[str, Any] = field(default_factory=dict)
     wall_seconds: float = 0.0
 
-    def relative(self) -> dict[str, float]:
+    @property
+    def relative_costs(self) -> dict[str, float]:
+        """Cost per particle-step over the baseline's (``BASELINE``) by label (none without
+        it)."""
         base = self.cases.get(BASELINE)
         if base is None:
             return {}
@@ -116,7 +119,7 @@ class CostResult:
         }
 
     def table(self) -> str:
-        rel = self.relative()
+        rel = self.relative_costs
         lines = [
             f"{'shape':<16}{'us/particle-step':>17}{'x sph_V':>10}{'contacts/p':>12}"
             f"{'newton it':>11}"
@@ -130,7 +133,7 @@ class CostResult:
         return "\n".join(lines) + ("\n" + t if t else "")
 
     def rows(self) -> list[_Row]:
-        rel = self.relative()
+        rel = self.relative_costs
         return [
             _Row(k, c.sub_spheres, c.blockiness, rel[k], c.us_per_particle_step)
             for k, c in self.cases.items()
@@ -147,7 +150,7 @@ class CostResult:
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
         out = Path(out_dir)
-        rel = self.relative()
+        rel = self.relative_costs
         results = {
             k: {
                 "us_per_particle_step": c.us_per_particle_step,

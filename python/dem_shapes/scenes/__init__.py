@@ -1,13 +1,30 @@
-"""The study's scenes. Each builds its world, runs it with progress, returns its measurements
-(numpy arrays and a per-shape table) and can draw the study's figure."""
+"""The study's eight scenes, all in one pattern (``_scene``): a frozen config with the presets
+``quick()`` and ``study()``, a run function, and a result with ``table()``, ``plot()``,
+``save()`` and ``from_json()``.
 
-from .impact import IMPACT_LABELS, ImpactResult, impact
-from .interlocking import InterlockingResult, interlocking
-from .jenike import JenikeResult, jenike
-from .plates import PlateResult, plate1, plate2
-from .repose import ReposeResult, repose
-from .silo import SiloResult, silo
-from .sliding import SlidingResult, sliding
+>>> from dem_shapes.scenes import ImpactConfig, impact
+>>> res = impact(ImpactConfig.quick())            # or impact(quick=True, labels=["SQ(N4)"])
+>>> res.save("results")                            # results/impact.json, results/impact.png
+"""
+
+from ._scene import LAYOUT, SceneConfig, SceneResult, Source, Variant
+from .impact import IMPACT_LABELS, ImpactCase, ImpactConfig, ImpactResult, impact
+from .interlocking import InterlockingConfig, InterlockingResult, interlocking
+from .jenike import JenikeCase, JenikeConfig, JenikeResult, jenike
+from .plates import (
+    Plate1Config,
+    Plate1Result,
+    Plate2Config,
+    Plate2Result,
+    PlateConfig,
+    PlateResult,
+    TiltOutcome,
+    plate1,
+    plate2,
+)
+from .repose import ReposeCase, ReposeConfig, ReposeResult, repose
+from .silo import SiloCase, SiloConfig, SiloResult, silo
+from .sliding import SlidingCase, SlidingConfig, SlidingResult, sliding
 
 SCENES = {
     "impact": impact,
@@ -19,17 +36,57 @@ SCENES = {
     "jenike": jenike,
     "silo": silo,
 }
+"""Each scene's run function, by scene name."""
+
+CONFIGS: dict[str, type[SceneConfig]] = {
+    "impact": ImpactConfig,
+    "interlocking": InterlockingConfig,
+    "sliding": SlidingConfig,
+    "plate1": Plate1Config,
+    "plate2": Plate2Config,
+    "repose": ReposeConfig,
+    "jenike": JenikeConfig,
+    "silo": SiloConfig,
+}
+"""Each scene's config type, by scene name."""
+
+BULK = ("repose", "jenike", "silo")
+"""The scenes that checkpoint and resume."""
 
 __all__ = [
+    "BULK",
+    "CONFIGS",
     "IMPACT_LABELS",
+    "LAYOUT",
     "SCENES",
+    "ImpactCase",
+    "ImpactConfig",
     "ImpactResult",
+    "InterlockingConfig",
     "InterlockingResult",
+    "JenikeCase",
+    "JenikeConfig",
     "JenikeResult",
+    "Plate1Config",
+    "Plate1Result",
+    "Plate2Config",
+    "Plate2Result",
+    "PlateConfig",
     "PlateResult",
+    "ReposeCase",
+    "ReposeConfig",
     "ReposeResult",
+    "SceneConfig",
+    "SceneResult",
+    "SiloCase",
+    "SiloConfig",
     "SiloResult",
+    "SlidingCase",
+    "SlidingConfig",
     "SlidingResult",
+    "Source",
+    "TiltOutcome",
+    "Variant",
     "impact",
     "interlocking",
     "jenike",

@@ -31,15 +31,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import CheckpointError, InvalidParameterError
+from ..quaternions import random as random_quaternions
 from ..world import World
 
 F64 = NDArray[np.float64]
-
-
-def random_quaternions(rng: np.random.Generator, n: int) -> F64:
-    """``n`` uniformly distributed unit quaternions [w, x, y, z]."""
-    q = rng.normal(size=(n, 4))
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
 def lattice_fill(
@@ -66,7 +61,8 @@ def lattice_fill(
     counts = np.floor((hi_a - lo_a) / s + 1e-9).astype(int) + 1
     if np.any(hi_a < lo_a):
         raise InvalidParameterError(
-            f"region {tuple(lo)}..{tuple(hi)} is narrower than one particle (2 r_b = {2 * rb:g})"
+            f"region {tuple(lo)}..{tuple(hi)} is narrower than one particle (2 r_b = {2 * rb:g})",
+            parameter="hi",
         )
     axes = [lo_a[k] + s * np.arange(counts[k]) for k in range(3)]
     zz, yy, xx = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
@@ -144,16 +140,15 @@ def checkpoint(
     return path, load_state(path)
 
 
-def restore_world(w: World, path: Path, state: dict[str, Any], legacy_ok: bool = False) -> None:
+def restore_world(w: World, path: Path, state: dict[str, Any]) -> None:
     """Load the engine checkpoint the records ``state`` name into ``w`` (the scene's rebuilt
-    world): particles, contact history, walls with their motion and servo state, removal log."""
-    if "engine_file" not in state:  # a session-2 checkpoint: particle arrays only
-        if not legacy_ok:
-            raise CheckpointError(
-                f"{_records_file(path)}: an old-format checkpoint this scene cannot resume"
-            )
-        _restore_legacy(w, state)
-        return
+    world): particles, contact history, walls with their motion and servo state, removal log.
+    Records of another layout (without the engine file's name) are refused."""
+    if "engine_file" not in state:
+        raise CheckpointError(
+            f"{_records_file(path)}: not a checkpoint of this layout (no engine file named); "
+            "start the case again without resume"
+        )
     engine = path.parent / str(state["engine_file"])
     if not engine.exists():
         raise CheckpointError(
@@ -171,26 +166,6 @@ def default_dt(w: World, dt: float) -> None:
     """A config ``dt`` of 0 means: 0.9 × the stable time step, at most 1e-5 s."""
     if not dt:
         w.dt = min(1e-5, 0.9 * w.suggested_dt())
-
-
-def _restore_legacy(w: World, state: dict[str, Any]) -> None:
-    """Resume from a checkpoint of the session-2 format (positions, orientations and velocities
-    only): the contact history restarts from zero, a small perturbation of a quasi-static
-    packing. Only the repose scene (whose walls do not change between stages) accepts it."""
-    import warnings
-
-    n = w.n_particles
-    if "positions" not in state or state["positions"].shape[0] != n:
-        raise CheckpointError("not a checkpoint of this scene's world (particle count differs)")
-    ids = np.arange(n)
-    w.set_positions(ids, state["positions"])
-    w.set_quaternions(ids, state["quaternions"])
-    w.set_velocities(ids, state["velocities"])
-    w.set_angular_velocities(ids, state["angular_velocities"])
-    warnings.warn(
-        "resumed from a particle-arrays-only checkpoint: tangential springs restart at zero",
-        stacklevel=3,
-    )
 
 
 def residual_speeds(w: World, ids: NDArray[np.int64] | None = None) -> tuple[float, float]:
@@ -222,7 +197,7 @@ class StageRunner:
     checkpoint every ``every`` steps (and at the end of each stage) to ``path`` with the arrays
     ``extra()`` returns. Built from a checkpoint (``state``), it skips the steps already done;
     the scene restores its records from ``state``. ``wall_seconds`` counts the wall-clock time
-    of this and every earlier (resumed) session.
+    of this run and of every earlier one it resumes.
 
     With ``adapt_dt`` (a scene's automatic time step), after each chunk that passes a multiple
     of ``ADAPT_EVERY`` world steps, the time step is compared with the stability limit of the
@@ -230,14 +205,13 @@ class StageRunner:
     it is lowered to ``ADAPT_TO`` × the limit, never raised (``dt_changes`` lists (time, dt)).
     A ``run_for`` stage keeps its simulated duration (it takes more steps), a ``run`` stage its
     step count. The Rayleigh time the automatic step starts from does not see damping; a loaded
-    cluster packing's limit fell to a seventh of it (ARCHITECTURE.md, session 17).
+    cluster packing's limit fell to a seventh of it (ARCHITECTURE.md).
 
     ``limit_ratio_max`` is the largest dt / limit of every check during the run (the runner's,
     and with a fixed step ``World.step``'s own, every ``LIMIT_CHECK_EVERY`` steps), before any
     lowering; NaN if none ran. Below 1 at every check, no mode of the packing grew when checked;
     an adapted run shows how far above the limit it got between two checks. It covers the
-    checks from world step ``limit_ratio_since`` on: 0 for a run from the start, the resume's
-    step for a run resumed from a checkpoint that predates the record."""
+    checks from world step ``limit_ratio_since`` on: 0 for a run from the start."""
 
     ADAPT_ABOVE = 0.9
     ADAPT_TO = 0.7
@@ -271,19 +245,22 @@ class StageRunner:
         self._prior_seconds = 0.0
         self.steps_run = 0
         if state is not None:
-            names = [str(s) for s in state.get("stage_names", [])]
-            counts = [int(c) for c in state.get("stage_done", [])]
+            keys = ("stage_names", "stage_done", "stage_time", "dt_changes", "limit_ratio_max")
+            missing = [k for k in (*keys, "limit_ratio_since", "wall_seconds") if k not in state]
+            if missing:
+                raise CheckpointError(
+                    f"{path}: the checkpoint records lack {missing} (another layout); start the "
+                    "case again without resume"
+                )
+            names = [str(s) for s in state["stage_names"]]
+            counts = [int(c) for c in state["stage_done"]]
             self.done = dict(zip(names, counts, strict=True))
-            if "stage_time" in state:  # older checkpoints: from the steps, at the restored dt
-                times = [float(t) for t in state["stage_time"]]
-                self.time_done = {k: t for k, t in zip(names, times, strict=True) if t >= 0}
-            if "dt_changes" in state:
-                self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
-            self.limit_ratio_max = float(state.get("limit_ratio_max", np.nan))
-            self.limit_ratio_since = int(
-                state.get("limit_ratio_since", 0 if "limit_ratio_max" in state else w.steps)
-            )
-            self._prior_seconds = float(state.get("wall_seconds", 0.0))
+            times = [float(t) for t in state["stage_time"]]
+            self.time_done = {k: t for k, t in zip(names, times, strict=True) if t >= 0}
+            self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
+            self.limit_ratio_max = float(state["limit_ratio_max"])
+            self.limit_ratio_since = int(state["limit_ratio_since"])
+            self._prior_seconds = float(state["wall_seconds"])
         self._t0 = self._clock()
         self._since_save = 0
 
@@ -292,8 +269,7 @@ class StageRunner:
         return self._prior_seconds + self._clock() - self._t0
 
     def seconds(self, stage: str) -> float:
-        """Simulated seconds ``stage`` ran (from a checkpoint without stage times: its steps at
-        the current dt, as ``run_for`` resumes it)."""
+        """Simulated seconds ``stage`` ran (a ``run`` stage: its steps at the current dt)."""
         if stage in self.time_done:
             return self.time_done[stage]
         return self.done.get(f"{stage}:ran", self.done.get(stage, 0)) * self.w.dt
@@ -328,7 +304,7 @@ class StageRunner:
     ) -> int:
         """Run ``stage`` to ``n`` steps, or, with ``until``, until it returns True after a
         chunk (the stage then counts as finished: a resume skips it). Returns the steps the
-        stage ran, in this session and the ones it resumes."""
+        stage ran, in this run and the ones it resumes."""
         if f"{stage}:ran" in self.done:  # stopped on its condition earlier: finished
             return self.done[f"{stage}:ran"]
         start = self.done.get(stage, 0)
@@ -410,8 +386,8 @@ class StageRunner:
         """Run ``stage`` for ``duration`` simulated seconds in chunks of ``chunk`` steps (the
         last one shortened), adapting the time step after each chunk with ``adapt_dt``; with
         ``until``, stop early where it returns True after a chunk (as in ``run``: the stage
-        then counts as finished). Returns the steps the stage ran, in this session and the ones
-        it resumes."""
+        then counts as finished). Returns the steps the stage ran, in this run and the ones it
+        resumes."""
         if f"{stage}:ran" in self.done:  # stopped on its condition earlier: finished
             return self.done[f"{stage}:ran"]
         w = self.w

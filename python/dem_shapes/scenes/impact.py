@@ -7,18 +7,20 @@ without spin. Records v_n/v_pre through the contact and the rebound ratio v_post
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .. import materials
 from ..errors import InvalidParameterError
-from ..output import finish, subplots, write_json
+from ..output import arr, finish, num, subplots
 from ..shapes import EDGE, lowest_extent, study_shape
 from ..world import World
+from ._common import run_cases
+from ._scene import SceneConfig, SceneResult, Source, resolve
 
 IMPACT_LABELS = [
     "sphere",
@@ -48,8 +50,43 @@ QUICK_LABELS = [
 ]
 
 
+@dataclass(frozen=True)
+class ImpactConfig(SceneConfig):
+    """Scene 1's parameters: ``speed`` (m/s, towards the wall), ``dt`` (s), ``gap`` (m, from
+    the particle's lowest point to the wall at the start), ``edge`` (m, the cube edge)."""
+
+    labels: tuple[str, ...] = tuple(IMPACT_LABELS)
+    speed: float = 0.01
+    dt: float = 2e-6
+    gap: float = 1e-6
+    edge: float = EDGE
+
+    SCENE: ClassVar[str] = "impact"
+
+    @classmethod
+    def quick(cls) -> ImpactConfig:
+        """Eight of the shapes (sphere, SQ(N2, N6, N10), MS(8, 27) standard and advanced)."""
+        return cls(variant="quick", labels=tuple(QUICK_LABELS))
+
+    @classmethod
+    def study(cls) -> ImpactConfig:
+        """Every shape of the study's Fig. 4 (``IMPACT_LABELS``)."""
+        return cls(variant="study")
+
+    def validate(self) -> None:
+        super().validate()
+        for name in ("speed", "dt", "edge"):
+            if not getattr(self, name) > 0:
+                raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
+        if not self.gap >= 0:
+            raise InvalidParameterError(f"gap = {self.gap}: must be >= 0")
+
+
 @dataclass
 class ImpactCase:
+    """One shape's impact. ``contact_duration_s`` is NaN where the contact never ended
+    (``contact_ended`` False: an overdamped contact creeping back to zero overlap)."""
+
     label: str
     rebound_ratio: float
     contact_duration_s: float
@@ -61,33 +98,29 @@ class ImpactCase:
     steps: int
     wall_seconds: float
 
-    def summary(self) -> dict[str, float]:
-        return {
-            "rebound_ratio": self.rebound_ratio,
-            "contact_duration_s": self.contact_duration_s,
-            "peak_overlap_m": self.peak_overlap_m,
-            "peak_velocity_ratio": self.peak_velocity_ratio,
-            "contact_ended": self.contact_ended,
-        }
-
 
 @dataclass
-class ImpactResult:
+class ImpactResult(SceneResult):
+    """The impacts by shape label."""
+
     cases: dict[str, ImpactCase]
-    config: dict[str, Any] = field(default_factory=dict)
+    config: ImpactConfig
     wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "impact"
+    CONFIG: ClassVar[type[SceneConfig]] = ImpactConfig
 
     @property
     def rebound_ratios(self) -> dict[str, float]:
+        """v_post / v_pre by shape label."""
         return {k: c.rebound_ratio for k, c in self.cases.items()}
 
     def table(self) -> str:
         lines = [f"{'shape':<13}{'rebound':>9}{'t_contact [s]':>15}{'max overlap [m]':>17}"]
         for k, c in self.cases.items():
-            lines.append(
-                f"{k:<13}{c.rebound_ratio:>9.4f}{c.contact_duration_s:>15.3e}"
-                f"{c.peak_overlap_m:>17.3e}"
-            )
+            t = f"{c.contact_duration_s:>15.3e}" if c.contact_ended else f"{'not ended':>15}"
+            lines.append(f"{k:<13}{c.rebound_ratio:>9.4f}{t}{c.peak_overlap_m:>17.3e}")
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
@@ -101,33 +134,69 @@ class ImpactResult:
             ax.set_xlabel("time since first contact [ms]")
             ax.set_xlim(0, 2.0)
             ax.set_title(title)
-            ax.legend(fontsize=7, ncol=2)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=7, ncol=2)
             ax.grid(alpha=0.3)
         axes[0].set_ylabel("v_z / |v_pre| (positive: away from the wall)")
-        fig.suptitle("Particle–wall impact at 0.01 m/s, face first (e_pw = 0.5)")
-        return finish(fig, path, dpi=130)
+        fig.suptitle(
+            f"Particle–wall impact at {self.config.speed:g} m/s, face first (e_pw = "
+            f"{materials.TABLE1.restitution_pw:g})"
+        )
+        undefined = [
+            f"{k}: the contact did not end within 10 ms (overdamped; it creeps back to zero "
+            "overlap), so its rebound ratio is the velocity at 10 ms and its duration undefined"
+            for k, c in self.cases.items()
+            if not c.contact_ended
+        ]
+        return finish(fig, path, dpi=130, notes=self.figure_notes(undefined))
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        results = {k: c.summary() for k, c in self.cases.items()}
-        steps = sum(c.steps for c in self.cases.values())
-        timing = {
-            "wall_seconds": self.wall_seconds,
-            "steps": steps,
-            "particles": 1,
-            "per_shape_wall_seconds": {k: c.wall_seconds for k, c in self.cases.items()},
+    def _method(self) -> dict[str, str]:
+        return {
+            "set_up": "one particle, no gravity, frictionless, face first, no spin",
+            "restitution_pw": f"{materials.TABLE1.restitution_pw:g}",
+            "tracking": "stopped 10 ms after first contact if the contact has not ended",
         }
-        series = {
-            k: {"time_s": c.time_s, "velocity_ratio": c.velocity_ratio}
+
+    def _results_json(self) -> dict[str, Any]:
+        return {
+            k: {
+                "rebound_ratio": c.rebound_ratio,
+                "contact_duration_s": c.contact_duration_s,
+                "peak_overlap_m": c.peak_overlap_m,
+                "peak_velocity_ratio": c.peak_velocity_ratio,
+                "contact_ended": c.contact_ended,
+                "time_s": c.time_s,
+                "velocity_ratio": c.velocity_ratio,
+                "steps": c.steps,
+                "wall_seconds": c.wall_seconds,
+            }
             for k, c in self.cases.items()
         }
-        j = write_json(
-            out / "impact.json", "impact", results, self.config, timing, {"series": series}
-        )
-        p = out / "impact.png"
-        self.plot(p)
-        return j, p
+
+    def _timing_json(self) -> dict[str, Any]:
+        return {
+            "wall_seconds": self.wall_seconds,
+            "steps": sum(c.steps for c in self.cases.values()),
+            "particles": 1,
+        }
+
+    @classmethod
+    def _cases_from(cls, doc: dict[str, Any], fields_: dict[str, Any]) -> dict[str, ImpactCase]:
+        return {
+            k: ImpactCase(
+                label=k,
+                rebound_ratio=num(r["rebound_ratio"]),
+                contact_duration_s=num(r["contact_duration_s"]),
+                peak_overlap_m=num(r["peak_overlap_m"]),
+                peak_velocity_ratio=num(r["peak_velocity_ratio"]),
+                contact_ended=bool(r["contact_ended"]),
+                time_s=arr(r["time_s"]),
+                velocity_ratio=arr(r["velocity_ratio"]),
+                steps=int(r["steps"]),
+                wall_seconds=num(r["wall_seconds"]),
+            )
+            for k, r in doc["results"].items()
+        }
 
 
 def impact_case(
@@ -202,35 +271,23 @@ def impact_case(
     )
 
 
-def impact(
-    labels: list[str] | None = None,
-    quick: bool = False,
-    speed: float = 0.01,
-    dt: float = 2e-6,
-    progress: bool = True,
-) -> ImpactResult:
-    """Run the impact test for each shape label (default: all of IMPACT_LABELS; quick: a subset)."""
-    if labels is None:
-        labels = QUICK_LABELS if quick else IMPACT_LABELS
-    t0 = time.perf_counter()
-    cases: dict[str, ImpactCase] = {}
-    it: Any = labels
-    if progress:
-        from tqdm.auto import tqdm
+def _case(args: tuple[str, ImpactConfig]) -> ImpactCase:
+    label, cfg = args
+    return impact_case(label, speed=cfg.speed, dt=cfg.dt, gap=cfg.gap, edge=cfg.edge)
 
-        it = tqdm(labels, desc="impact", unit="shape")
-    for label in it:
-        cases[label] = impact_case(label, speed=speed, dt=dt)
-    config = {
-        "speed_m_s": speed,
-        "dt": dt,
-        "gravity": [0.0, 0.0, 0.0],
-        "friction": 0.0,
-        "restitution_pw": materials.TABLE1.restitution_pw,
-        "edge_m": EDGE,
-        "materials": materials.TABLE1.as_dict(),
-        "orientation": "face first",
-        "labels": labels,
-        "quick": quick,
-    }
-    return ImpactResult(cases=cases, config=config, wall_seconds=time.perf_counter() - t0)
+
+def impact(
+    config: ImpactConfig | None = None,
+    *,
+    quick: bool = False,
+    processes: int | None = 1,
+    progress: bool = True,
+    **overrides: Any,
+) -> ImpactResult:
+    """Run the impact test for each shape of ``config`` (default ``ImpactConfig.study()``, with
+    ``quick`` ``ImpactConfig.quick()``; ``overrides`` replace its fields by name)."""
+    cfg = resolve(ImpactConfig, config, quick, overrides)
+    t0 = time.perf_counter()
+    res = run_cases(_case, [(lb, cfg) for lb in cfg.labels], processes, progress and "impact")
+    cases = {c.label: c for c in res}
+    return ImpactResult(cases=cases, config=cfg, wall_seconds=time.perf_counter() - t0)

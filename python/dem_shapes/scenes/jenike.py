@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,7 +40,8 @@ from ..analysis import (
     shear_strength,
 )
 from ..errors import CheckpointError, InvalidParameterError
-from ..output import arr, finish, num, read_saved, reading, subplots, write_json
+from ..output import arr, finish, num, subplots
+from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -49,21 +50,27 @@ from ._bulk import (
     default_dt,
     lattice_fill,
     particle_volumes,
-    random_quaternions,
     restore_world,
     slug,
     solid_density,
 )
 from ._common import run_cases, runs_in_process
 from ._fields import FieldSpec, draw_field, draw_network, mid_section
+from ._scene import SceneConfig, SceneResult, Source, mark_undefined, resolve
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
-PACKINGS = ["dense", "loose"]
+Packing = Literal["dense", "loose"]
+PACKINGS: list[Packing] = ["dense", "loose"]
 
 
 @dataclass(frozen=True)
-class JenikeConfig:
+class JenikeConfig(SceneConfig):
+    """Scene 7's parameters (lengths in m, stress in Pa, speeds in m/s, times in s);
+    ``packings``: "dense" (μ_pp = 0 while filling) and/or "loose" (μ_pp throughout)."""
+
+    labels: tuple[str, ...] = tuple(LABELS)
+    packings: tuple[Packing, ...] = ("dense", "loose")
     diameter: float = 60e-3
     base_height: float = 15e-3
     ring_height: float = 15e-3
@@ -106,7 +113,59 @@ class JenikeConfig:
         """servo_gain / (A / d²): the lid's contacts act in parallel (ARCHITECTURE.md)."""
         return self.servo_gain / (self.area / self.edge**2)
 
+    SCENE: ClassVar[str] = "jenike"
+    NOT_VARIANT: ClassVar[tuple[str, ...]] = SceneConfig.NOT_VARIANT + ("packings",)
+
+    @classmethod
+    def quick(cls) -> JenikeConfig:
+        """Spheres in a 16 mm cell, base and ring 5 mm, the ring at 20 mm/s for D = 2 mm (the
+        study's σ_v = 10 kPa), the automatic dt (min(1e-5 s, 0.9 x the stable limit))."""
+        return cls(
+            variant="quick",
+            labels=tuple(QUICK_LABELS),
+            diameter=16e-3,
+            base_height=5e-3,
+            ring_height=5e-3,
+            ring_speed=20e-3,
+            shear_displacement=2e-3,
+            settle_time=0.12,
+            consolidation_time=0.08,
+            dt=0.0,
+            sample_every=200,
+            checkpoint_every=0,
+        )
+
+    @classmethod
+    def half(cls) -> JenikeConfig:
+        """A cell of half the study's size (30 mm, 7.5 + 7.5 mm: an eighth of the particles)
+        with the ring at 20 mm/s, still quasi-static (inertial number about 5e-3 with the shear
+        band ~5 mm thick), to the study's D = 6 mm, at the automatic dt: the study's trends
+        across shapes and packings in minutes per case instead of hours."""
+        return cls(
+            variant="half",
+            diameter=30e-3,
+            base_height=7.5e-3,
+            ring_height=7.5e-3,
+            ring_speed=20e-3,
+            shear_displacement=6e-3,
+            settle_time=0.2,
+            consolidation_time=0.1,
+            dt=0.0,
+            sample_every=250,
+            checkpoint_every=0,
+        )
+
+    @classmethod
+    def study(cls) -> JenikeConfig:
+        """The study's cell: 60 mm, 15 + 15 mm, the ring at 2 mm/s to D = 6 mm."""
+        return cls(variant="study")
+
     def validate(self) -> None:
+        super().validate()
+        if not self.packings or any(p not in PACKINGS for p in self.packings):
+            raise InvalidParameterError(
+                f"packings = {self.packings}: each must be one of {PACKINGS}"
+            )
         for name in (
             "diameter",
             "base_height",
@@ -122,20 +181,6 @@ class JenikeConfig:
                 raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
         if self.sample_every < 1:
             raise InvalidParameterError(f"sample_every = {self.sample_every}: must be >= 1")
-
-
-QUICK = JenikeConfig(
-    diameter=16e-3,
-    base_height=5e-3,
-    ring_height=5e-3,
-    ring_speed=20e-3,
-    shear_displacement=2e-3,
-    settle_time=0.12,
-    consolidation_time=0.08,
-    dt=0.0,
-    sample_every=200,
-    checkpoint_every=0,
-)
 
 
 @dataclass
@@ -285,7 +330,7 @@ class RestCheck:
 
 def consolidated_rest(
     label: str,
-    cfg: JenikeConfig = QUICK,
+    cfg: JenikeConfig | None = None,
     dt: float = 0.0,
     hold: float = 0.1,
     window: float = 0.1,
@@ -295,7 +340,9 @@ def consolidated_rest(
     hold σ_v for ``hold`` seconds, then measure over ``window`` seconds how much the packing
     still moves. A packing under a constant load with e < 1 must come to rest: a lid that keeps
     creeping or particles that keep moving are energy from nowhere (a time step too large for
-    the contacts). ``dt`` 0: the scene's automatic step."""
+    the contacts). ``cfg``: the cell, default ``JenikeConfig.quick()``; ``dt`` 0: the
+    scene's automatic step."""
+    cfg = cfg if cfg is not None else JenikeConfig.quick()
     w, ids, shapes = build(label, replace(cfg, dt=dt))
     mp, mw = ids["particle_material"], ids["wall_material"]
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
@@ -348,21 +395,14 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
     }
     if path is not None and state is not None:
         restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
-        # (dt_initial: from session 17; an older record keeps NaN)
-        missing = [k for k in rec if k not in state and k != "dt_initial"]
-        # A record from before the rotation came from the orientations (session 10) lacks
-        # q_prev; it is needed only once shearing has started (theta holds its sum).
-        if missing == ["q_prev"] and np.asarray(state["theta"]).shape[0] == 0:
-            missing = []
+        missing = [k for k in rec if k not in state]
         if missing:
             raise CheckpointError(
-                f"{path}: the scene record lacks {missing} (written by an older dem_shapes "
-                "during shear); start the case again without resume"
+                f"{path}: the scene record lacks {missing} (another layout); start the case "
+                "again without resume"
             )
-        rec["dt_initial"] = np.array(np.nan)
         for k in rec:
-            if k in state:
-                rec[k] = state[k]
+            rec[k] = state[k]
     runner = StageRunner(
         w,
         path,
@@ -469,21 +509,21 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
 
 
 @dataclass
-class JenikeResult:
+class JenikeResult(SceneResult):
+    """The shear tests by (shape label, packing)."""
+
     cases: dict[tuple[str, str], JenikeCase]
-    config: dict[str, Any] = field(default_factory=dict)
+    config: JenikeConfig
     wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "jenike"
+    CONFIG: ClassVar[type[SceneConfig]] = JenikeConfig
 
     @classmethod
-    def from_json(cls, path: str | Path) -> JenikeResult:
-        """A saved ``jenike.json`` (``save``) read back, with its mid-section fields from
-        ``STEM_fields.npz`` beside it where that file is there (empty sections otherwise)."""
-        with reading(path):
-            return cls._read(Path(path))
-
-    @classmethod
-    def _read(cls, path: Path) -> JenikeResult:
-        doc, steps, fields = read_saved(path, "jenike")
+    def _cases_from(
+        cls, doc: dict[str, Any], fields_: dict[str, Any]
+    ) -> dict[tuple[str, str], JenikeCase]:
         cases: dict[tuple[str, str], JenikeCase] = {}
         for lb, per in doc["results"].items():
             for pk, r in per.items():
@@ -509,15 +549,15 @@ class JenikeResult:
                     rotation=arr(r["rotation_turns"]),
                     rotation_heights=arr(r["rotation_heights_m"]),
                     escaped=int(r["escaped_particles"]),
-                    section={k[len(pre) :]: v for k, v in fields.items() if k.startswith(pre)},
+                    section={k[len(pre) :]: v for k, v in fields_.items() if k.startswith(pre)},
                     wall_seconds=num(r["wall_seconds"]),
-                    steps=int(steps.get(f"{lb} {pk}", 0)),
+                    steps=int(r["steps"]),
                     dt=num(r["dt_s"]),
-                    dt_initial=num(r.get("dt_initial_s", r["dt_s"])),
-                    limit_ratio_max=num(r.get("dt_over_limit_max", math.nan)),
-                    limit_ratio_since=int(r.get("dt_over_limit_max_since_step", 0)),
+                    dt_initial=num(r["dt_initial_s"]),
+                    limit_ratio_max=num(r["dt_over_limit_max"]),
+                    limit_ratio_since=int(r["dt_over_limit_max_since_step"]),
                 )
-        return cls(cases, doc["config"], num(doc["timing"].get("wall_seconds")))
+        return cases
 
     def table(self) -> str:
         lines = [
@@ -537,7 +577,7 @@ class JenikeResult:
         fig, ax = subplots(2, 3, figsize=(15, 8))
         (a_phi, a_lid, a_tau), (a_phip, a_rot, a_cons) = ax
         labels = list(dict.fromkeys(lb for lb, _ in self.cases))
-        for j, pk in enumerate(PACKINGS):
+        for j, pk in enumerate(map(str, PACKINGS)):
             xs = [i + 0.2 * (j - 0.5) for i, lb in enumerate(labels) if (lb, pk) in self.cases]
             cs = [self.cases[(lb, pk)] for lb in labels if (lb, pk) in self.cases]
             if not cs:
@@ -579,9 +619,20 @@ class JenikeResult:
         a_cons.set_ylim(0.9, 1.1)
         for a in ax.ravel():
             a.grid(alpha=0.3)
+        undefined = []
+        for j, pkg in enumerate(PACKINGS):
+            for i, lb in enumerate(labels):
+                case = self.cases.get((lb, pkg))
+                if case is not None and not math.isfinite(case.peak_friction_angle_deg):
+                    mark_undefined(a_phip, i + 0.2 * (j - 0.5), f"{pkg}: undefined")
+                    undefined.append(
+                        f"{lb} {pkg}: Φ_p undefined, τ has no finite peak over the "
+                        f"{case.displacement.size} samples of D (too short a shear?)"
+                    )
         for a in (a_phi, a_lid, a_tau, a_rot, a_phip):
-            a.legend(fontsize=7)
-        return finish(fig, path, dpi=120)
+            if a.get_legend_handles_labels()[0]:
+                a.legend(fontsize=7)
+        return finish(fig, path, dpi=120, notes=self.figure_notes(undefined))
 
     def plot_fields(self, path: str | Path | None = None) -> Any:
         """Figs. 19 and 25: in the vertical mid-section at the end of shear, the coarse-grained
@@ -594,10 +645,18 @@ class JenikeResult:
             draw_field(row[0], c.section, "porosity", f"{lb} {pk}: porosity")
             draw_field(row[1], c.section, "sigma_xx", f"{lb} {pk}: −σ_xx (kPa)", -1e-3)
             draw_network(row[2], c.section, f"{lb} {pk}: contact forces")
-        return finish(fig, path, dpi=110)
+        return finish(fig, path, dpi=110, notes=self.figure_notes())
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
+    def _method(self) -> dict[str, str]:
+        return {
+            "fill": "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top "
+            "(removed)",
+            "tau": "-(F_x ring + ring flange + lid) / area; the lid and the ring flange move "
+            "with the ring",
+            "servo_kp": f"{self.config.servo_kp:.6g}",
+        }
+
+    def _results_json(self) -> dict[str, Any]:
         results: dict[str, Any] = {}
         for (lb, pk), c in self.cases.items():
             dist = distribution(c.rotation, 30)
@@ -627,14 +686,19 @@ class JenikeResult:
                 "dt_over_limit_max": c.limit_ratio_max,
                 "dt_over_limit_max_since_step": c.limit_ratio_since,
                 "wall_seconds": c.wall_seconds,
+                "steps": c.steps,
             }
-        timing = {
+        return results
+
+    def _timing_json(self) -> dict[str, Any]:
+        return {
             "wall_seconds": self.wall_seconds,
             "cases": {f"{lb} {pk}": c.wall_seconds for (lb, pk), c in self.cases.items()},
             "steps": {f"{lb} {pk}": c.steps for (lb, pk), c in self.cases.items()},
             "particles": {f"{lb} {pk}": c.particles for (lb, pk), c in self.cases.items()},
         }
-        j = write_json(out / "jenike.json", "jenike", results, self.config, timing)
+
+    def _save_fields(self, out: Path) -> None:
         arrays: dict[str, Any] = {
             f"{slug(lb)}_{pk}_{k}": v
             for (lb, pk), c in self.cases.items()
@@ -646,42 +710,25 @@ class JenikeResult:
         else:  # no sections (cases read back without them): no other run's fields beside it
             for f in ("jenike_fields.npz", "jenike_fields.png"):
                 (out / f).unlink(missing_ok=True)
-        p = out / "jenike.png"
-        self.plot(p)
-        return j, p
 
 
 def jenike(
-    labels: list[str] | None = None,
-    packings: list[str] | None = None,
-    quick: bool = False,
     config: JenikeConfig | None = None,
+    *,
+    quick: bool = False,
     processes: int | None = None,
     progress: bool = True,
     checkpoint_dir: str | Path | None = None,
     resume: bool = False,
     **overrides: Any,
 ) -> JenikeResult:
-    """Shear tests for each shape and packing (independent cases on ``processes`` spawned
-    processes). Quick: spheres in a 16 mm cell, base and ring 5 mm, the ring at 20 mm/s for
-    D = 2 mm (the study's σ_v = 10 kPa), dt = min(1e-5 s, 0.9 x the stable limit)."""
-    labels = labels or (QUICK_LABELS if quick else LABELS)
-    packings = packings or PACKINGS
-    cfg = config or (QUICK if quick else JenikeConfig())
-    if overrides:
-        cfg = replace(cfg, **overrides)
+    """Shear tests for each shape and packing of ``config`` (default ``JenikeConfig.study()``,
+    with ``quick`` ``JenikeConfig.quick()``; ``overrides`` replace its fields by name), as
+    independent cases on ``processes`` spawned processes."""
+    cfg = resolve(JenikeConfig, config, quick, overrides)
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
-    cases = [(lb, pk, cfg, False, ck, resume) for lb in labels for pk in packings]
-    if progress and runs_in_process(processes, len(cases)):  # the stages' own bars
-        cases = [(lb, pk, cfg, True, ck, resume) for lb, pk, *_ in cases]
+    one = bool(progress) and runs_in_process(processes, len(cfg.labels) * len(cfg.packings))
+    cases = [(lb, pk, cfg, one, ck, resume) for lb in cfg.labels for pk in cfg.packings]
     res = run_cases(jenike_case, cases, processes, "jenike" if progress else False)
-    conf = asdict(cfg) | {"labels": labels, "packings": packings, "quick": quick}
-    conf["fill"] = (
-        "jittered lattice (scenes/_bulk.py), settled, struck off at the ring top (removed)"
-    )
-    conf["tau"] = (
-        "-(F_x ring + ring flange + lid) / area; the lid and the ring flange move with the ring"
-    )
-    conf["servo_kp"] = cfg.servo_kp
-    return JenikeResult({(c.label, c.packing): c for c in res}, conf, time.perf_counter() - t0)
+    return JenikeResult({(c.label, c.packing): c for c in res}, cfg, time.perf_counter() - t0)

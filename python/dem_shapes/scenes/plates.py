@@ -18,50 +18,26 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 
 from .. import materials
+from .. import quaternions as quat
 from ..errors import InvalidParameterError
-from ..output import finish, subplots, write_json
+from ..output import finish, num, subplots
 from ..shapes import EDGE, lowest_extent, study_shape
 from ..world import World
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle
+from ._scene import SceneConfig, SceneResult, Source, mark_undefined, resolve
 
 OMEGA = math.pi / 50
 L_DEFAULT = 24e-3
 PLATE1_LABELS = SQ_LABELS + MS_LABELS
 PLATE2_LABELS = SQ_LABELS + MS_LABELS + ["MS(216)", "MS(343)", "MS(729)"]
 PLATE2_FRICTIONS = [0.1, 0.2, 0.3, 0.4, 0.56]
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
-
-
-def _quat_conj(q: np.ndarray) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
-
-
-def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    p = np.concatenate([[0.0], v])
-    return _quat_mul(_quat_mul(q, p), _quat_conj(q))[1:]
-
-
-def _angle(q: np.ndarray) -> float:
-    return 2.0 * math.acos(min(1.0, abs(float(q[0]))))
 
 
 def motion_table(
@@ -87,10 +63,17 @@ def motion_table(
     )
 
 
+Mode = Literal["slide", "tilt", "none"]
+"""How a particle moved off: slid (orientation kept), tilted (rolled), or not at all."""
+
+
 @dataclass
 class TiltOutcome:
+    """One case's outcome: the critical plate angle (NaN where it did not move up to the
+    largest angle, mode "none"), the mode and the plate angle the monitoring started at."""
+
     critical_angle_deg: float
-    mode: str
+    mode: Mode
     moved: bool
     steps: int
     start_angle_deg: float = 0.0
@@ -120,10 +103,10 @@ def tilt_until_motion(
 
     def rel_state() -> tuple[np.ndarray, np.ndarray, float]:
         qp = w.wall_quaternions[plate]
-        qc = _quat_mul(qp, _quat_conj(q_plate0))  # plate rotation since the start
-        x = _rotate(_quat_conj(qc), w.positions[index] - axis_point)
-        qrel = _quat_mul(_quat_conj(qc), w.quaternions[index])
-        return x, qrel, _angle(qc)
+        qc = quat.multiply(qp, quat.conjugate(q_plate0))  # plate rotation since the start
+        x = quat.rotate(quat.conjugate(qc), w.positions[index] - axis_point)
+        qrel = quat.multiply(quat.conjugate(qc), w.quaternions[index])
+        return x, qrel, float(quat.angle(qc))
 
     x_prev, q_prev, _ = rel_state()
     x0 = q0 = None
@@ -133,15 +116,15 @@ def tilt_until_motion(
         w.step(sample_steps)
         x, q, ang = rel_state()
         v = float(np.linalg.norm(x - x_prev)) / interval
-        om = _angle(_quat_mul(_quat_conj(q_prev), q)) / interval
+        om = float(quat.angle(quat.multiply(quat.conjugate(q_prev), q))) / interval
         x_prev, q_prev = x, q
         if onset is None and w.time >= monitor_from and (v > v_onset or om > w_onset):
             onset, x0, q0 = ang, x, q
         if onset is not None and x0 is not None and q0 is not None:
             disp = float(np.linalg.norm(x - x0)) / r
-            rot = _angle(_quat_mul(_quat_conj(q0), q))
+            rot = float(quat.angle(quat.multiply(quat.conjugate(q0), q)))
             if disp > 0.1 or rot > 0.1:
-                mode = "slide" if rot < 0.02 else "tilt"
+                mode: Mode = "slide" if rot < 0.02 else "tilt"
                 return TiltOutcome(math.degrees(onset), mode, True, w.steps)
         if ang > max_angle:
             return TiltOutcome(float("nan"), "none", False, w.steps)
@@ -199,15 +182,106 @@ def plate2_case(args: tuple[str, float, float, float, float]) -> TiltOutcome:
     return out
 
 
-@dataclass
-class PlateResult:
-    scene: str
-    cases: dict[tuple[str, float], TiltOutcome]
-    config: dict[str, Any] = field(default_factory=dict)
-    wall_seconds: float = 0.0
+@dataclass(frozen=True)
+class PlateConfig(SceneConfig):
+    """The rotating plates' parameters: ``frictions`` (plate I: particle–wall, plate II:
+    particle–particle), ``length`` L (m) from the axis, ``omega`` (rad/s), and where the slow
+    turn starts: ``start_deg`` (°) for every case, or ``margin_deg`` below arctan μ (None: from
+    a flat plate). The full variant of plate II turns fast (0.3 rad/s) to its start angle."""
 
-    def critical_angle(self, label: str, mu: float) -> float:
-        return self.cases[(label, mu)].critical_angle_deg
+    labels: tuple[str, ...] = tuple(SQ_LABELS + MS_LABELS)
+    frictions: tuple[float, ...] = (0.45, 0.56)
+    length: float = L_DEFAULT
+    omega: float = OMEGA
+    start_deg: float | None = None
+    margin_deg: float | None = None
+
+    SCENE: ClassVar[str] = ""
+    PARTICLES: ClassVar[int] = 1
+
+    def validate(self) -> None:
+        super().validate()
+        if not self.frictions or not all(mu >= 0 for mu in self.frictions):
+            raise InvalidParameterError(f"frictions = {self.frictions}: each must be >= 0")
+        for name in ("length", "omega"):
+            if not getattr(self, name) > 0:
+                raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
+        if self.start_deg is not None and not 0 <= self.start_deg < 60:
+            raise InvalidParameterError(f"start_deg = {self.start_deg}: must be in [0, 60)")
+        if self.margin_deg is not None and not self.margin_deg > 0:
+            raise InvalidParameterError(f"margin_deg = {self.margin_deg}: must be > 0")
+
+    def start_angle(self, mu: float) -> float:
+        """The plate angle (rad) the slow turn starts at for friction ``mu``."""
+        if self.start_deg is not None:
+            return math.radians(self.start_deg)
+        if self.margin_deg is None:
+            return 0.0
+        start = max(0.0, math.atan(mu) - math.radians(self.margin_deg))
+        return start if start >= 0.06 else 0.0  # motion_table's shortest approach
+
+
+@dataclass(frozen=True)
+class Plate1Config(PlateConfig):
+    """Rotating plate I: one particle, particle–wall friction ``frictions``."""
+
+    SCENE: ClassVar[str] = "plate1"
+    PARTICLES: ClassVar[int] = 1
+
+    @classmethod
+    def quick(cls) -> Plate1Config:
+        """Three shapes at μ_pw = 0.45, the slow turn from 3° below arctan μ."""
+        return cls(
+            variant="quick",
+            labels=("SQ(N4)", "SQ(N10)", "MS(27)"),
+            frictions=(0.45,),
+            margin_deg=3.0,
+        )
+
+    @classmethod
+    def study(cls) -> Plate1Config:
+        """Every SQ and MS shape at μ_pw = 0.45 and 0.56, from a flat plate (as the study)."""
+        return cls(variant="study")
+
+
+@dataclass(frozen=True)
+class Plate2Config(PlateConfig):
+    """Rotating plate II: three particles, particle–particle friction ``frictions``,
+    particle–wall friction 1."""
+
+    labels: tuple[str, ...] = tuple(PLATE2_LABELS)
+    frictions: tuple[float, ...] = tuple(PLATE2_FRICTIONS)
+    margin_deg: float | None = 12.0
+
+    SCENE: ClassVar[str] = "plate2"
+    PARTICLES: ClassVar[int] = 3
+
+    @classmethod
+    def quick(cls) -> Plate2Config:
+        """SQ(N10) at μ_pp = 0.3 and 0.56, the slow turn from 4° below arctan μ."""
+        return cls(variant="quick", labels=("SQ(N10)",), frictions=(0.3, 0.56), margin_deg=4.0)
+
+    @classmethod
+    def study(cls) -> Plate2Config:
+        """Every SQ and MS shape (up to MS(729)) at five μ_pp, turned fast to 12° below arctan
+        μ_pp and at the study's ω from there (a case that moves on the approach is rerun from
+        a flat plate): a turn from flat at ω would be 4 million steps of the costliest
+        three-particle set-ups."""
+        return cls(variant="study")
+
+
+class PlateResult(SceneResult):
+    """The outcomes by (shape label, μ) of a rotating plate (``Plate1Result``,
+    ``Plate2Result``)."""
+
+    cases: dict[tuple[str, float], TiltOutcome]
+    config: PlateConfig
+    PARTICLES: ClassVar[int] = 1
+
+    @property
+    def critical_angles(self) -> dict[tuple[str, float], float]:
+        """The critical plate angle (°) by (shape label, μ); NaN where it did not move."""
+        return {k: c.critical_angle_deg for k, c in self.cases.items()}
 
     def table(self) -> str:
         mus = sorted({m for _, m in self.cases})
@@ -228,6 +302,7 @@ class PlateResult:
     def plot(self, path: str | Path | None = None) -> Any:
         mus = sorted({m for _, m in self.cases})
         fig, axes = subplots(1, 2, figsize=(10, 4), sharey=True)
+        undefined = []
         for m in mus:
             for ax, prefix in zip(axes, ["SQ", "MS"], strict=True):
                 pts = []
@@ -236,6 +311,12 @@ class PlateResult:
                         continue
                     x = float(lb[4:-1]) if prefix == "SQ" else float(lb[3:].split(")")[0])
                     pts.append((x, c.critical_angle_deg, c.mode))
+                    if not c.moved:
+                        mark_undefined(ax, x, f"{lb}, μ = {m:g}: no motion")
+                        undefined.append(
+                            f"{lb} at μ = {m:g}: no critical angle, the particle did not move "
+                            "before the plate reached 60°"
+                        )
                 if not pts:
                     continue
                 pts.sort()
@@ -252,118 +333,122 @@ class PlateResult:
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=8)
-        fig.suptitle(f"Rotating plate {'I' if self.scene == 'plate1' else 'II'}")
-        return finish(fig, path, dpi=130)
+        fig.suptitle(f"Rotating plate {'I' if self.SCENE == 'plate1' else 'II'}")
+        return finish(fig, path, dpi=130, notes=self.figure_notes(undefined))
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
+    def _method(self) -> dict[str, str]:
+        return {
+            "critical_angle_rule": "speed relative to the plate > 5e-4 m/s or angular speed "
+            "> 0.5 rad/s; slide if, once it moved 0.1 r or turned 0.1 rad, it turned < 0.02 rad",
+            "axis": "the y axis through (-length, 0, 0)",
+        }
+
+    def _results_json(self) -> dict[str, Any]:
         results: dict[str, Any] = {}
         for (lb, mu), c in self.cases.items():
             results.setdefault(lb, {})[f"mu_{mu:g}"] = {
+                "friction": mu,
                 "critical_angle_deg": c.critical_angle_deg,
                 "mode": c.mode,
+                "moved": c.moved,
                 "sliding_angle_deg": math.degrees(math.atan(mu)),
                 "start_angle_deg": c.start_angle_deg,
+                "steps": c.steps,
             }
+        return results
+
+    def _timing_json(self) -> dict[str, Any]:
         steps = sum(c.steps for c in self.cases.values())
-        particles = 1 if self.scene == "plate1" else 3
-        timing = {"wall_seconds": self.wall_seconds, "steps": steps, "particles": particles}
-        j = write_json(out / f"{self.scene}.json", self.scene, results, self.config, timing)
-        p = out / f"{self.scene}.png"
-        self.plot(p)
-        return j, p
+        return {"wall_seconds": self.wall_seconds, "steps": steps, "particles": self.PARTICLES}
+
+    @classmethod
+    def _cases_from(
+        cls, doc: dict[str, Any], fields_: dict[str, Any]
+    ) -> dict[tuple[str, float], TiltOutcome]:
+        out: dict[tuple[str, float], TiltOutcome] = {}
+        for lb, per in doc["results"].items():
+            for r in per.values():
+                if r["mode"] not in ("slide", "tilt", "none"):
+                    raise ValueError(f"mode = {r['mode']!r}")
+                out[(lb, float(r["friction"]))] = TiltOutcome(
+                    critical_angle_deg=num(r["critical_angle_deg"]),
+                    mode=r["mode"],
+                    moved=bool(r["moved"]),
+                    steps=int(r["steps"]),
+                    start_angle_deg=num(r["start_angle_deg"]),
+                )
+        return out
 
 
-def _run(
-    scene: str,
-    fn: Any,
-    labels: list[str],
-    frictions: list[float],
-    length: float,
-    start_deg: float | None,
-    quick: bool,
-    processes: int | None,
-    progress: bool,
-    quick_margin_deg: float = 3.0,
-    full_margin_deg: float | None = None,
-) -> PlateResult:
-    t0 = time.perf_counter()
-    cases = []
-    for lb in labels:
-        for mu in frictions:
-            if start_deg is not None:
-                start = math.radians(start_deg)
-            elif quick:  # start below the sliding angle (plate I: μ_pw; plate II: μ_pp)
-                start = max(0.0, math.atan(mu) - math.radians(quick_margin_deg))
-            elif full_margin_deg is not None:
-                start = max(0.0, math.atan(mu) - math.radians(full_margin_deg))
-                start = start if start >= 0.06 else 0.0  # motion_table's shortest approach
-            else:
-                start = 0.0
-            cases.append((lb, mu, length, start, OMEGA))
-    res = run_cases(fn, cases, processes, scene if progress else False)
-    config = {
-        "labels": labels,
-        "frictions": frictions,
-        "omega_rad_s": OMEGA,
-        "L_m": length,
-        "start_angles_rad": [c[3] for c in cases],
-        "quick": quick,
-        "edge_m": EDGE,
-        "critical_angle_rule": "speed relative to the plate > 5e-4 m/s or angular speed "
-        "> 0.5 rad/s; slide if, once it moved 0.1 r or turned 0.1 rad, it turned < 0.02 rad",
-    }
-    return PlateResult(
-        scene,
-        {(c[0], c[1]): o for c, o in zip(cases, res, strict=True)},
-        config,
-        time.perf_counter() - t0,
-    )
+@dataclass
+class Plate1Result(PlateResult):
+    """Rotating plate I's outcomes by (shape label, μ_pw)."""
+
+    cases: dict[tuple[str, float], TiltOutcome]
+    config: Plate1Config
+    wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "plate1"
+    CONFIG: ClassVar[type[SceneConfig]] = Plate1Config
+    PARTICLES: ClassVar[int] = 1
+
+
+@dataclass
+class Plate2Result(PlateResult):
+    """Rotating plate II's outcomes by (shape label, μ_pp)."""
+
+    cases: dict[tuple[str, float], TiltOutcome]
+    config: Plate2Config
+    wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "plate2"
+    CONFIG: ClassVar[type[SceneConfig]] = Plate2Config
+    PARTICLES: ClassVar[int] = 3
+
+
+def _cases(cfg: PlateConfig) -> list[tuple[str, float, float, float, float]]:
+    return [
+        (lb, mu, cfg.length, cfg.start_angle(mu), cfg.omega)
+        for lb in cfg.labels
+        for mu in cfg.frictions
+    ]
 
 
 def plate1(
-    labels: list[str] | None = None,
-    frictions: list[float] | None = None,
+    config: Plate1Config | None = None,
+    *,
     quick: bool = False,
-    length: float = L_DEFAULT,
-    start_deg: float | None = None,
     processes: int | None = None,
     progress: bool = True,
-) -> PlateResult:
-    """Rotating plate I for each shape and particle–wall friction (default 0.45 and 0.56). The
-    full variant starts from a flat plate as the study; the quick one 3° below arctan μ."""
-    labels = labels or (["SQ(N4)", "SQ(N10)", "MS(27)"] if quick else PLATE1_LABELS)
-    frictions = frictions or ([0.45] if quick else [0.45, 0.56])
-    return _run(
-        "plate1", plate1_case, labels, frictions, length, start_deg, quick, processes, progress
-    )
+    **overrides: Any,
+) -> Plate1Result:
+    """Rotating plate I for each shape and particle–wall friction of ``config`` (default
+    ``Plate1Config.study()``, with ``quick`` ``Plate1Config.quick()``; ``overrides`` replace its
+    fields by name)."""
+    cfg = resolve(Plate1Config, config, quick, overrides)
+    t0 = time.perf_counter()
+    cases = _cases(cfg)
+    res = run_cases(plate1_case, cases, processes, "plate1" if progress else False)
+    out = {(c[0], c[1]): o for c, o in zip(cases, res, strict=True)}
+    return Plate1Result(out, cfg, time.perf_counter() - t0)
 
 
 def plate2(
-    labels: list[str] | None = None,
-    frictions: list[float] | None = None,
+    config: Plate2Config | None = None,
+    *,
     quick: bool = False,
-    length: float = L_DEFAULT,
-    start_deg: float | None = None,
     processes: int | None = None,
     progress: bool = True,
-) -> PlateResult:
-    """Rotating plate II for each shape and particle–particle friction. The quick variant starts
-    4° below arctan μ_pp; the full one turns fast (0.3 rad/s) to 12° below arctan μ_pp and at the
-    study's ω from there (a case that moves already on the approach is rerun from a flat plate):
-    a turn from flat at ω would be 4 million steps of the costliest three-particle set-ups."""
-    labels = labels or (["SQ(N10)"] if quick else PLATE2_LABELS)
-    frictions = frictions or ([0.3, 0.56] if quick else PLATE2_FRICTIONS)
-    return _run(
-        "plate2",
-        plate2_case,
-        labels,
-        frictions,
-        length,
-        start_deg,
-        quick,
-        processes,
-        progress,
-        quick_margin_deg=4.0,
-        full_margin_deg=12.0,
-    )
+    **overrides: Any,
+) -> Plate2Result:
+    """Rotating plate II for each shape and particle–particle friction of ``config`` (default
+    ``Plate2Config.study()``, with ``quick`` ``Plate2Config.quick()``; ``overrides`` replace its
+    fields by name)."""
+    cfg = resolve(Plate2Config, config, quick, overrides)
+    t0 = time.perf_counter()
+    cases = _cases(cfg)
+    res = run_cases(plate2_case, cases, processes, "plate2" if progress else False)
+    out = {(c[0], c[1]): o for c, o in zip(cases, res, strict=True)}
+    return Plate2Result(out, cfg, time.perf_counter() - t0)

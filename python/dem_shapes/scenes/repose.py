@@ -7,7 +7,7 @@ heap. Measured per shape: the residual mean translational and angular speeds at 
 settling, the heap profile (``analysis.heap``: 20 discs overlapping by 50 %) and its angle, and
 the wall-clock cost of the whole run relative to spheres (same run, same machine).
 
-Geometry defaults (scenes.md §6): funnel top inner radius 30 mm, outlet radius 6 mm, height
+Geometry defaults (``docs/scenes.md`` §6): funnel top inner radius 30 mm, outlet radius 6 mm, height
 60 mm, outlet 60 mm above the floor. The study's 6000 particles do not fit into the funnel as a
 lattice (spacing 2.1 r_b), so the fill column (radius = funnel top radius) extends above the
 funnel as far as needed; its height is reported in the config. The floor is an infinite plane;
@@ -21,17 +21,18 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .. import materials
-from ..analysis import angle_of_repose, heap_profile
+from ..analysis import HeapProfile, angle_of_repose, heap_profile
 from ..errors import InvalidParameterError
-from ..output import arr, finish, num, read_saved, reading, subplots, write_json
+from ..output import arr, finish, num, subplots
+from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -39,12 +40,12 @@ from ._bulk import (
     checkpoint,
     default_dt,
     lattice_fill,
-    random_quaternions,
     residual_speeds,
     restore_world,
     slug,
 )
 from ._common import run_cases, runs_in_process
+from ._scene import SceneConfig, SceneResult, Source, mark_undefined, resolve
 
 LABELS = [
     "sphere",
@@ -59,9 +60,14 @@ LABELS = [
 ]
 QUICK_LABELS = ["sphere", "MS(8)"]
 
+Rolling = Literal["none", "cdt", "epsd"]
+
 
 @dataclass(frozen=True)
-class ReposeConfig:
+class ReposeConfig(SceneConfig):
+    """Scene 6's parameters (lengths in m, times in s, speeds in m/s)."""
+
+    labels: tuple[str, ...] = tuple(LABELS)
     n_particles: int = 6000
     funnel_top_radius: float = 30e-3
     outlet_radius: float = 6e-3
@@ -81,7 +87,7 @@ class ReposeConfig:
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
-    rolling: str = "none"  # "none", "cdt" or "epsd" (the study's SQ variant used rolling friction)
+    rolling: Rolling = "none"  # the study's SQ variant used rolling friction
     rolling_friction: float = 0.0
     n_discs: int = 20
     heap_rest_speed: float = 0.1  # m/s: faster particles below the outlet are the stream
@@ -90,7 +96,39 @@ class ReposeConfig:
     checkpoint_every: int = 50_000
     chunk: int = 1000
 
+    SCENE: ClassVar[str] = "repose"
+
+    @classmethod
+    def quick(cls) -> ReposeConfig:
+        """Sphere and MS(8), 300 particles in a funnel of top radius 16 mm, outlet radius 7 mm,
+        height 12 mm, outlet 16 mm above the floor, 8 discs, the automatic dt (min(1e-5 s,
+        0.9 x the stable limit of the shape)), 0.12 s settling and 0.4 s discharge. A heap of
+        300 particles is only ~4 d high, and discs thinner than about half a particle fall
+        between its particle layers (their hulls shrink and the profile zig-zags), so it uses
+        8 discs instead of 20 (disc height ~H / 4.5)."""
+        return cls(
+            variant="quick",
+            labels=tuple(QUICK_LABELS),
+            n_particles=300,
+            funnel_top_radius=16e-3,
+            outlet_radius=7e-3,
+            funnel_height=12e-3,
+            outlet_height=16e-3,
+            floor_radius=60e-3,
+            settle_time=0.12,
+            discharge_time=0.4,
+            dt=0.0,
+            n_discs=8,
+            checkpoint_every=0,
+        )
+
+    @classmethod
+    def study(cls) -> ReposeConfig:
+        """The study's 6000 particles, funnel and times (``docs/scenes.md`` §6)."""
+        return cls(variant="study")
+
     def validate(self) -> None:
+        super().validate()
         for name in ("funnel_top_radius", "outlet_radius", "funnel_height", "outlet_height"):
             if getattr(self, name) <= 0:
                 raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
@@ -102,8 +140,14 @@ class ReposeConfig:
             raise InvalidParameterError(f"n_particles = {self.n_particles}: must be >= 10")
         if not self.heap_rest_speed > 0:
             raise InvalidParameterError(f"heap_rest_speed = {self.heap_rest_speed}: must be > 0")
-        if self.settle_time < 0 or self.discharge_time <= 0:
-            raise InvalidParameterError("settle_time must be >= 0 and discharge_time > 0")
+        if self.settle_time < 0:
+            raise InvalidParameterError(f"settle_time = {self.settle_time}: must be >= 0")
+        if not self.discharge_time > 0:
+            raise InvalidParameterError(f"discharge_time = {self.discharge_time}: must be > 0")
+        if self.rolling not in ("none", "cdt", "epsd"):
+            raise InvalidParameterError(
+                f"rolling = {self.rolling!r}: must be 'none', 'cdt' or 'epsd'"
+            )
         if self.drain_time < 0:
             raise InvalidParameterError(f"drain_time = {self.drain_time}: must be >= 0")
         if not self.drain_rest_speed > 0:
@@ -112,24 +156,6 @@ class ReposeConfig:
             raise InvalidParameterError(
                 f"drain_fraction = {self.drain_fraction}: must be in [0, 1)"
             )
-
-
-QUICK = ReposeConfig(
-    n_particles=300,
-    funnel_top_radius=16e-3,
-    outlet_radius=7e-3,
-    funnel_height=12e-3,
-    outlet_height=16e-3,
-    floor_radius=60e-3,
-    settle_time=0.12,
-    discharge_time=0.4,
-    dt=0.0,
-    n_discs=8,
-    checkpoint_every=0,
-)
-"""The quick variant: a heap of 300 particles is only ~4 d high, and discs thinner than about half
-a particle fall between its particle layers (their hulls shrink and the profile zig-zags), so it
-uses 8 discs instead of 20 (disc height ~H / 4.5)."""
 
 
 @dataclass
@@ -154,6 +180,7 @@ class ReposeCase:
     dt: float = math.nan  # at the end (the automatic step may have been lowered)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
+    angle_undefined: str = ""  # why angle_deg is NaN (empty where it is defined)
 
     @property
     def us_per_particle_step(self) -> float:
@@ -244,7 +271,7 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     path, state = checkpoint(ckpt_dir, f"repose_{slug(label)}", resume)
     speeds = np.array([np.nan, np.nan])
     if path is not None and state is not None:
-        restore_world(w, path, state, legacy_ok=True)
+        restore_world(w, path, state)
         speeds = state["settle_speeds"]
     build_seconds = time.perf_counter() - t0
     runner = StageRunner(
@@ -292,12 +319,18 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     moving = speed >= cfg.heap_rest_speed
     stream = (~in_funnel) & (~beyond) & moving
     heap = (~in_funnel) & (~beyond) & (~moving)
-    prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
-    try:
-        fit = angle_of_repose(prof)
-        angle, used = fit.angle_deg, fit.used
-    except InvalidParameterError:  # too few particles reached the floor (a jammed outlet)
-        angle, used = float("nan"), np.zeros(cfg.n_discs, dtype=bool)
+    angle, used, why = float("nan"), np.zeros(cfg.n_discs, dtype=bool), ""
+    if heap.sum() < 3:  # a jammed outlet
+        zero = np.zeros(cfg.n_discs)
+        prof = HeapProfile(zero, zero, zero, zero.astype(np.int64), zero, zero)
+        why = f"only {int(heap.sum())} particles reached the floor and came to rest: no heap"
+    else:
+        prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
+        try:
+            fit = angle_of_repose(prof)
+            angle, used = fit.angle_deg, fit.used
+        except InvalidParameterError as e:
+            why = _why_no_angle(pos[heap], study_shape(label, cfg.edge), str(e))
     wall = runner.wall_seconds + build_seconds
     return ReposeCase(
         label=label,
@@ -320,29 +353,39 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         dt=w.dt,
         limit_ratio_max=runner.limit_ratio_max,
         limit_ratio_since=runner.limit_ratio_since,
+        angle_undefined=why,
     )
 
 
+def _why_no_angle(heap: NDArray[np.float64], shape: Any, error: str) -> str:
+    """Why no angle could be fitted to the heap's centres ``heap``: a monolayer (the particles
+    spread over the floor, no heap stands) or the fit's own reason."""
+    height = float(np.ptp(heap[:, 2])) if heap.shape[0] else 0.0
+    d = 2 * shape.bounding_radius
+    if height < d:
+        return (
+            f"the {heap.shape[0]} particles spread into a monolayer on the floor (centres "
+            f"within {height * 1e3:.2f} mm of height, under one particle size {d * 1e3:.2f} mm): "
+            "no heap stands, so there is no slope (spheres without rolling resistance roll flat)"
+        )
+    return f"no line could be fitted to the heap profile ({error})"
+
+
 @dataclass
-class ReposeResult:
+class ReposeResult(SceneResult):
+    """The heaps by shape label."""
+
     cases: dict[str, ReposeCase]
-    config: dict[str, Any] = field(default_factory=dict)
+    config: ReposeConfig
     wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "repose"
+    CONFIG: ClassVar[type[SceneConfig]] = ReposeConfig
 
     @classmethod
-    def from_json(cls, path: str | Path) -> ReposeResult:
-        """A saved ``repose.json`` (``save``) read back, e.g. to draw several full runs, each run
-        for one shape in its own process, in one figure (``dem-shapes combine``). Files from
-        before the drain stage have no ``discharge_seconds`` / ``drained``: they discharged for
-        their configured ``discharge_time`` (NaN if that is missing too) and did not drain."""
-        with reading(path):
-            return cls._read(Path(path))
-
-    @classmethod
-    def _read(cls, path: Path) -> ReposeResult:
-        doc, steps, _ = read_saved(path, "repose")  # the scene saves no fields file
-        undrained = doc["config"].get("discharge_time")
-        cases = {
+    def _cases_from(cls, doc: dict[str, Any], fields_: dict[str, Any]) -> dict[str, ReposeCase]:
+        return {
             k: ReposeCase(
                 label=k,
                 particles=int(r["particles"]),
@@ -358,25 +401,32 @@ class ReposeResult:
                 in_funnel=int(r["particles_left_in_funnel"]),
                 fill_top=num(r["fill_top_m"]),
                 wall_seconds=num(r["wall_seconds"]),
-                steps=int(steps.get(k, 0)),
-                discharge_seconds=num(r.get("discharge_seconds", undrained)),
-                drained=bool(r.get("drained", False)),
-                dt=num(r.get("dt_s")),
-                limit_ratio_max=num(r.get("dt_over_limit_max")),
-                limit_ratio_since=int(r.get("dt_over_limit_max_since_step", 0)),
+                steps=int(r["steps"]),
+                discharge_seconds=num(r["discharge_seconds"]),
+                drained=bool(r["drained"]),
+                dt=num(r["dt_s"]),
+                limit_ratio_max=num(r["dt_over_limit_max"]),
+                limit_ratio_since=int(r["dt_over_limit_max_since_step"]),
+                angle_undefined=str(r["repose_angle_undefined"]),
             )
             for k, r in doc["results"].items()
         }
-        return cls(cases, doc["config"], num(doc["timing"].get("wall_seconds")))
 
-    def relative_cost(self) -> dict[str, float]:
+    @property
+    def angles(self) -> dict[str, float]:
+        """The angle of repose (°) by shape label (NaN where undefined: ``angle_undefined``)."""
+        return {k: c.angle_deg for k, c in self.cases.items()}
+
+    @property
+    def relative_costs(self) -> dict[str, float]:
+        """Each shape's wall time over the sphere case's (none without a sphere case)."""
         base = self.cases.get("sphere")
         if base is None:
             return {}
         return {k: c.wall_seconds / base.wall_seconds for k, c in self.cases.items()}
 
     def table(self) -> str:
-        rel = self.relative_cost()
+        rel = self.relative_costs
         lines = [
             f"{'shape':<10}{'angle °':>9}{'heap':>7}{'lost':>6}{'<|v|> m/s':>12}"
             f"{'<|w|> rad/s':>13}{'wall s':>9}{'x sphere':>10}{'dt/lim':>8}"
@@ -401,11 +451,17 @@ class ReposeResult:
         a1.legend(fontsize=7)
         labels = list(self.cases)
         a2.plot(range(len(labels)), [self.cases[k].angle_deg for k in labels], "o")
+        undefined = []
+        for i, k in enumerate(labels):
+            c = self.cases[k]
+            if not math.isfinite(c.angle_deg):
+                mark_undefined(a2, i, "undefined")
+                undefined.append(f"{k}: angle of repose undefined: {c.angle_undefined}")
         a2.set_xticks(range(len(labels)), labels, rotation=45, fontsize=8)
         a2.set_xlim(-0.5, len(labels) - 0.5)
         a2.set_ylabel("angle of repose (°)")
         a2.set_title("angle against shape")
-        rel = self.relative_cost()
+        rel = self.relative_costs
         a3.bar(range(len(rel)), list(rel.values()))
         a3.set_xticks(range(len(rel)), list(rel), rotation=45, fontsize=8)
         if not rel:
@@ -415,14 +471,21 @@ class ReposeResult:
         a3.set_title("cost against shape (Fig. 15)")
         for a in (a1, a2, a3):
             a.grid(alpha=0.3)
-        return finish(fig, path, dpi=120)
+        return finish(fig, path, dpi=120, notes=self.figure_notes(undefined))
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
-        rel = self.relative_cost()
-        results = {
+    def _method(self) -> dict[str, str]:
+        return {
+            "fill": "jittered lattice in funnel + fill column (scenes/_bulk.py), random "
+            "orientations",
+            "floor": "infinite plane at z = 0; particles beyond floor_radius left out of the heap",
+        }
+
+    def _results_json(self) -> dict[str, Any]:
+        rel = self.relative_costs
+        return {
             k: {
                 "repose_angle_deg": c.angle_deg,
+                "repose_angle_undefined": c.angle_undefined,
                 "profile_r_m": c.profile_r,
                 "profile_z_m": c.profile_z,
                 "profile_used_in_fit": c.profile_used,
@@ -440,49 +503,40 @@ class ReposeResult:
                 "dt_over_limit_max": c.limit_ratio_max,
                 "dt_over_limit_max_since_step": c.limit_ratio_since,
                 "wall_seconds": c.wall_seconds,
+                "steps": c.steps,
                 "us_per_particle_step": c.us_per_particle_step,
                 "cost_relative_to_sphere": rel.get(k),
             }
             for k, c in self.cases.items()
         }
-        timing = {
+
+    def _timing_json(self) -> dict[str, Any]:
+        return {
             "wall_seconds": self.wall_seconds,
             "steps": {k: c.steps for k, c in self.cases.items()},
             "particles": {k: c.particles for k, c in self.cases.items()},
         }
-        j = write_json(out / "repose.json", "repose", results, self.config, timing)
-        p = out / "repose.png"
-        self.plot(p)
-        return j, p
 
 
 def repose(
-    labels: list[str] | None = None,
-    quick: bool = False,
     config: ReposeConfig | None = None,
+    *,
+    quick: bool = False,
     processes: int | None = 1,
     progress: bool = True,
     checkpoint_dir: str | Path | None = None,
     resume: bool = False,
     **overrides: Any,
 ) -> ReposeResult:
-    """Heap and cost for each shape. ``config`` (or ``overrides`` of its fields) sets the
-    geometry; quick: 300 particles in a funnel of top radius 16 mm, outlet radius 7 mm, height
-    12 mm, outlet 16 mm above the floor, 8 discs, dt = min(1e-5 s, 0.9 x the stable limit of the
-    shape: 20 % of the Rayleigh time, ~1.4e-5 s for the study's 1 mm spheres, 7e-6 s for MS(8)'s
-    sub-spheres), 0.12 s settling and 0.4 s discharge. The cost is each case's wall time
-    over the sphere case's; ``processes = 1`` (default) runs the cases one after another so the
-    timings do not share the cores. Checkpoints go to ``checkpoint_dir`` (full variant default
-    every 50 000 steps); ``resume`` restarts each shape from its last one."""
-    labels = labels or (QUICK_LABELS if quick else LABELS)
-    cfg = config or (QUICK if quick else ReposeConfig())
-    if overrides:
-        cfg = replace(cfg, **overrides)
+    """Heap and cost for each shape of ``config`` (default ``ReposeConfig.study()``, with
+    ``quick`` ``ReposeConfig.quick()``; ``overrides`` replace its fields by name). The cost is
+    each case's wall time over the sphere case's; ``processes = 1`` (default) runs the cases
+    one after another so the timings do not share the cores. Checkpoints go to
+    ``checkpoint_dir`` (the study variant every 50 000 steps); ``resume`` restarts each shape
+    from its last one."""
+    cfg = resolve(ReposeConfig, config, quick, overrides)
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
-    prog: bool | str = bool(progress) and runs_in_process(processes, len(labels))
-    res = run_cases(repose_case, [(lb, cfg, prog, ck, resume) for lb in labels], processes)
-    conf = asdict(cfg) | {"labels": labels, "quick": quick, "processes": processes}
-    conf["fill"] = "jittered lattice in funnel + fill column (scenes/_bulk.py), random orientations"
-    conf["floor"] = "infinite plane at z = 0; particles beyond floor_radius left out of the heap"
-    return ReposeResult({c.label: c for c in res}, conf, time.perf_counter() - t0)
+    prog: bool | str = bool(progress) and runs_in_process(processes, len(cfg.labels))
+    res = run_cases(repose_case, [(lb, cfg, prog, ck, resume) for lb in cfg.labels], processes)
+    return ReposeResult({c.label: c for c in res}, cfg, time.perf_counter() - t0)

@@ -30,10 +30,9 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,8 +40,9 @@ from numpy.typing import NDArray
 from .. import materials
 from .._core import Region
 from ..analysis import beverloo_fit, bulk_density, cumulative_discharge, steady_flow_rate
-from ..errors import InvalidParameterError
-from ..output import arr, figure, finish, num, read_saved, reading, subplots, write_json
+from ..errors import CheckpointError, InvalidParameterError
+from ..output import arr, figure, finish, num, subplots
+from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
 from ..world import World
 from ._bulk import (
@@ -50,13 +50,13 @@ from ._bulk import (
     checkpoint,
     default_dt,
     lattice_fill,
-    random_quaternions,
     restore_world,
     slug,
     solid_density,
 )
 from ._common import run_cases, runs_in_process
 from ._fields import FieldSpec, depth_averaged, draw_field
+from ._scene import SceneConfig, SceneResult, Source, mark_undefined, resolve
 
 LABELS = ["SQ(N4)", "SQ(N6)", "SQ(N8)", "MS(8)", "MS(27)", "MS(64)"]
 QUICK_LABELS = ["sphere"]
@@ -68,7 +68,12 @@ MS8_DENSITY = 6279.0  # the study raised MS(8)'s density so its particle mass ma
 
 
 @dataclass(frozen=True)
-class SiloConfig:
+class SiloConfig(SceneConfig):
+    """Scene 8's parameters (lengths in m, times in s); ``orifice_widths``: the slot widths
+    to run (empty: ``orifice_width`` alone; several: Beverloo's C and k d are both fitted)."""
+
+    labels: tuple[str, ...] = tuple(LABELS)
+    orifice_widths: tuple[float, ...] = ()
     width: float = 100e-3
     depth: float = 10e-3
     orifice_width: float = 20e-3
@@ -97,7 +102,46 @@ class SiloConfig:
     seed: int = 1
     checkpoint_every: int = 50_000
 
+    SCENE: ClassVar[str] = "silo"
+
+    @classmethod
+    def quick(cls) -> SiloConfig:
+        """Spheres, box 20 x 5 mm (periodic in y), slot 8 mm, 520 filled, truncated at 36 mm,
+        the automatic dt."""
+        return cls(
+            variant="quick",
+            labels=tuple(QUICK_LABELS),
+            width=20e-3,
+            depth=5e-3,  # the period must hold 2 (2 r + skin) = 4.6 mm
+            orifice_width=8e-3,
+            n_particles=520,
+            truncate_height=36e-3,
+            settle_time=0.12,
+            after_truncation_time=0.03,
+            max_discharge_time=1.0,
+            stop_fraction=0.9,
+            dt=0.0,
+            sample_every=200,
+            checkpoint_every=0,
+        )
+
+    @classmethod
+    def study(cls) -> SiloConfig:
+        """The study's box (100 x 10 x 200 mm), slot 20 mm, ~21 000 particles."""
+        return cls(variant="study")
+
+    @property
+    def widths(self) -> tuple[float, ...]:
+        """The orifice widths run: ``orifice_widths``, or ``orifice_width`` alone."""
+        return self.orifice_widths or (self.orifice_width,)
+
     def validate(self) -> None:
+        super().validate()
+        for d in self.orifice_widths:
+            if not 0 < d < self.width:
+                raise InvalidParameterError(
+                    f"orifice_widths = {self.orifice_widths}: each must be in (0, width)"
+                )
         for name in ("width", "depth", "orifice_width", "truncate_height", "catch_depth"):
             if not getattr(self, name) > 0:
                 raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
@@ -109,22 +153,6 @@ class SiloConfig:
             raise InvalidParameterError(f"overfill = {self.overfill}: must be >= 1")
         if not 0 < self.stop_fraction <= 1:
             raise InvalidParameterError(f"stop_fraction = {self.stop_fraction}: must be in (0, 1]")
-
-
-QUICK = SiloConfig(
-    width=20e-3,
-    depth=5e-3,  # the period must hold 2 (2 r + skin) = 4.6 mm
-    orifice_width=8e-3,
-    n_particles=520,
-    truncate_height=36e-3,
-    settle_time=0.12,
-    after_truncation_time=0.03,
-    max_discharge_time=1.0,
-    stop_fraction=0.9,
-    dt=0.0,
-    sample_every=200,
-    checkpoint_every=0,
-)
 
 
 @dataclass
@@ -149,6 +177,7 @@ class SiloCase:
     struck_off_mass: float = 0.0  # removed at the strike-off (> 0: the bed stood above it)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
+    flow_rate_undefined: str = ""  # why flow_rate is NaN (empty where it is defined)
 
 
 def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
@@ -233,15 +262,20 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         "events_at_open": np.array(0),
         "times": np.zeros(0),
         "bed_mass": np.zeros(0),
-        "rho_b": np.array(np.nan),  # measured at the opening (NaN: a checkpoint from before)
+        "rho_b": np.array(np.nan),  # measured at the opening
         "leaked_ids": np.zeros(0, dtype=np.uint64),
     }
     rec.update({f"snap{f:.2f}_{k}": np.zeros(0) for f in SNAPSHOT_FRACTIONS for k in SNAP_KEYS})
     rec.update({f"field_{k}": np.zeros(0) for k in FIELD_KEYS})
     if path is not None and state is not None:
         restore_world(w, path, state)
-        # Every key must be there, except rho_b in a checkpoint from before it was measured.
-        rec.update({k: state[k] for k in rec if k in state or k != "rho_b"})
+        missing = [k for k in rec if k not in state]
+        if missing:
+            raise CheckpointError(
+                f"{path}: the scene record lacks {missing} (another layout); start the case "
+                "again without resume"
+            )
+        rec.update({k: state[k] for k in rec})
     # With the automatic step (cfg.dt = 0) the runner lowers dt where the bed's stability limit
     # falls below it; the settling stages are simulated durations (StageRunner).
     runner = StageRunner(
@@ -281,13 +315,6 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     m0 = float(rec["m0"])
     t_open = float(rec["t_open"])
     rho_b = float(rec["rho_b"])
-    if not np.isfinite(rho_b):  # resumed from a checkpoint that predates the measurement
-        warnings.warn(
-            "silo: this run's bulk density was not measured at the opening (older checkpoint); "
-            "using bed mass / (width x depth x truncate_height)",
-            stacklevel=2,
-        )
-        rho_b = m0 / (cfg.width * cfg.depth * cfg.truncate_height)
     rho_s = solid_density(w, [study_shape(label, cfg.edge)])
     a = 0.5 * (cfg.width - cfg.orifice_width) - rb
     b = 0.5 * (cfg.width + cfg.orifice_width) + rb
@@ -329,7 +356,7 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     if rec["times"].size == 0:
         sample()
     # The stop fraction is checked at whole blocks of the discharge, counted from the opening
-    # (not from where this session started), and before each block (a run resumed from the
+    # (not from where this run resumed), and before each block (a run resumed from the
     # checkpoint written where it stopped stops there, without another block): a resumed run
     # stops where the uninterrupted one does. The discharge ends at max_discharge_time after
     # the opening, counted in steps of the step as it is (the runner may lower it).
@@ -344,11 +371,17 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
     log = w.removed_log()
     k0 = int(rec["events_at_open"])  # the strike-off's events come before
     dm = cumulative_discharge(times, log["time"][k0:] - t_open, log["mass"][k0:])
+    why = ""
     try:
         fr = steady_flow_rate(times, dm)
         rate, lin, win = fr.rate, fr.linearity, (fr.t_start, fr.t_end)
-    except InvalidParameterError:  # too little discharged (a jammed orifice)
+    except InvalidParameterError as e:  # too little discharged (a jammed orifice)
         rate, lin, win = float("nan"), float("nan"), (float("nan"), float("nan"))
+        share = float(dm[-1]) / m0 if dm.size and m0 > 0 else 0.0
+        why = (
+            f"{share:.0%} of the bed discharged in {float(times[-1]) if times.size else 0:.2f} s "
+            f"(a jammed orifice?): no steady rate between 20 % and 80 % ({e})"
+        )
     snaps = {
         f: {k: rec[f"snap{f:.2f}_{k}"] for k in SNAP_KEYS}
         for f in SNAPSHOT_FRACTIONS
@@ -373,39 +406,42 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         orifice_width=cfg.orifice_width,
         wall_seconds=runner.wall_seconds + build_seconds,
         struck_off_mass=float(rec["removed_at_open"]),
-        steps=w.steps,  # since the fill, over every session of a resumed run
+        steps=w.steps,  # since the fill, over every piece of a resumed run
         dt=w.dt,
         limit_ratio_max=runner.limit_ratio_max,
         limit_ratio_since=runner.limit_ratio_since,
+        flow_rate_undefined=why,
     )
 
 
 @dataclass
-class SiloResult:
+class SiloResult(SceneResult):
+    """The discharges by shape label, one case per orifice width, and the Beverloo fits."""
+
     cases: dict[str, list[SiloCase]]  # per shape, one case per orifice width
-    config: dict[str, Any] = field(default_factory=dict)
+    config: SiloConfig
     wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
     beverloo: dict[str, dict[str, Any]] = field(default_factory=dict)
 
-    @classmethod
-    def from_json(cls, path: str | Path) -> SiloResult:
-        """A saved ``silo.json`` (``save``) read back, with the fields at 30 % discharged from
-        ``STEM_fields.npz`` beside it where that file is there. A copy saved without its
-        snapshots (they are large) reads back with none."""
-        with reading(path):
-            return cls._read(Path(path))
+    SCENE: ClassVar[str] = "silo"
+    CONFIG: ClassVar[type[SceneConfig]] = SiloConfig
 
     @classmethod
-    def _read(cls, path: Path) -> SiloResult:
-        doc, steps, fields = read_saved(path, "silo")
+    def _extra_from(cls, doc: dict[str, Any]) -> dict[str, Any]:
+        return {
+            "beverloo": {
+                lb: r["beverloo"] for lb, r in doc["results"].items() if r["beverloo"] is not None
+            }
+        }
+
+    @classmethod
+    def _cases_from(cls, doc: dict[str, Any], fields_: dict[str, Any]) -> dict[str, list[SiloCase]]:
         fractions = {f"{f:.0%}": f for f in SNAPSHOT_FRACTIONS}
         cases: dict[str, list[SiloCase]] = {}
-        beverloo: dict[str, dict[str, Any]] = {}
         for lb, r in doc["results"].items():
-            if r.get("beverloo") is not None:
-                beverloo[lb] = r["beverloo"]
             pre = f"{slug(lb)}_"
-            fl = {k: fields[pre + k] for k in FIELD_KEYS if pre + k in fields}
+            fl = {k: fields_[pre + k] for k in FIELD_KEYS if pre + k in fields_}
             cases[lb] = [
                 SiloCase(
                     label=lb,
@@ -421,21 +457,21 @@ class SiloResult:
                     flow_window=(num(o["flow_window_s"][0]), num(o["flow_window_s"][1])),
                     snapshots={
                         fractions[f]: {k: arr(v) for k, v in sn.items()}
-                        for f, sn in o.get("snapshots", {}).items()
+                        for f, sn in o["snapshots"].items()
                     },
                     fields=fl if i == 0 else {},
                     orifice_width=num(o["orifice_width_m"]),
                     wall_seconds=num(o["wall_seconds"]),
-                    steps=int(steps.get(lb, [0] * (i + 1))[i]),
+                    steps=int(o["steps"]),
                     dt=num(o["dt_s"]),
-                    struck_off_mass=num(o.get("struck_off_mass_kg", 0.0)),
-                    limit_ratio_max=num(o.get("dt_over_limit_max")),
-                    limit_ratio_since=int(o.get("dt_over_limit_max_since_step", 0)),
+                    struck_off_mass=num(o["struck_off_mass_kg"]),
+                    limit_ratio_max=num(o["dt_over_limit_max"]),
+                    limit_ratio_since=int(o["dt_over_limit_max_since_step"]),
+                    flow_rate_undefined=str(o["flow_rate_undefined"]),
                 )
                 for i, o in enumerate(r["orifices"])
             ]
-        wall = num(doc["timing"].get("wall_seconds"))
-        return cls(cases, doc["config"], wall, beverloo)
+        return cases
 
     def table(self) -> str:
         lines = [
@@ -470,6 +506,17 @@ class SiloResult:
         a1.grid(alpha=0.3)
         a2 = fig.add_subplot(gs[0, 3:])
         a2.bar(range(len(first)), [c.flow_rate * 1e3 for c in first])
+        undefined = []
+        for i, c in enumerate(first):
+            if not math.isfinite(c.flow_rate):
+                mark_undefined(a2, i, "undefined")
+        for lb, cs in self.cases.items():
+            for c in cs:
+                if not math.isfinite(c.flow_rate):
+                    undefined.append(
+                        f"{lb}, D0 = {c.orifice_width * 1e3:g} mm: flow rate undefined: "
+                        f"{c.flow_rate_undefined}"
+                    )
         a2.set_xticks(range(len(first)), [c.label for c in first], fontsize=8)
         a2.set(ylabel="mass flow rate (g/s)", title="steady flow rate (20–80 %)")
         a2.grid(alpha=0.3)
@@ -483,11 +530,21 @@ class SiloResult:
                     p[:, 0] * 1e3, p[:, 2] * 1e3, s=2, c=np.linalg.norm(sn["velocities"], axis=1)
                 )
                 a.set_title(f"{c0.label}: {f:.0%} discharged, t = {float(sn['time']):.2f} s")
+            else:
+                a.text(0.5, 0.5, f"{f:.0%} not discharged", ha="center", transform=a.transAxes)
             a.set(xlabel="x (mm)", ylabel="z (mm)", aspect="equal")
-        return finish(fig, path, dpi=120)
+        return finish(fig, path, dpi=120, notes=self.figure_notes(undefined))
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
+    def _method(self) -> dict[str, str]:
+        return {
+            "fill": "jittered lattice (scenes/_bulk.py), settled, truncated (removed)",
+            "y_boundaries": "periodic in y"
+            if self.config.periodic_y
+            else "plane walls at y = 0 and y = depth",
+            "discharge": "a removal rule takes particles below the floor by catch_depth",
+        }
+
+    def _results_json(self) -> dict[str, Any]:
         results: dict[str, Any] = {}
         for lb, cs in self.cases.items():
             results[lb] = {
@@ -513,19 +570,23 @@ class SiloResult:
                         "dt_s": c.dt,
                         "dt_over_limit_max": c.limit_ratio_max,
                         "dt_over_limit_max_since_step": c.limit_ratio_since,
+                        "flow_rate_undefined": c.flow_rate_undefined,
                         "wall_seconds": c.wall_seconds,
+                        "steps": c.steps,
                     }
                     for c in cs
                 ],
             }
-        timing = {
+        return results
+
+    def _timing_json(self) -> dict[str, Any]:
+        return {
             "wall_seconds": self.wall_seconds,
             "steps": {lb: [c.steps for c in cs] for lb, cs in self.cases.items()},
             "particles": {lb: [c.particles for c in cs] for lb, cs in self.cases.items()},
         }
-        j = write_json(out / "silo.json", "silo", results, self.config, timing)
-        p = out / "silo.png"
-        self.plot(p)
+
+    def _save_fields(self, out: Path) -> None:
         first = {lb: cs[0] for lb, cs in self.cases.items() if cs[0].fields}
         if first:
             arrays: dict[str, Any] = {
@@ -536,7 +597,6 @@ class SiloResult:
         else:  # no fields (not reached, or read back without them): no other run's beside it
             for f in ("silo_fields.npz", "silo_fields.png"):
                 (out / f).unlink(missing_ok=True)
-        return j, p
 
     def plot_fields(self, path: str | Path | None = None) -> Any:
         """The study's Fig. 28: −σ_zz, −σ_xx (kPa) and the solid fraction, averaged over y, at
@@ -548,29 +608,25 @@ class SiloResult:
             draw_field(row[0], c.fields, "sigma_zz", f"{lb}: −σ_zz (kPa), t = {t:.2f} s", -1e-3)
             draw_field(row[1], c.fields, "sigma_xx", f"{lb}: −σ_xx (kPa)", -1e-3)
             draw_field(row[2], c.fields, "solid_fraction", f"{lb}: solid fraction")
-        return finish(fig, path, dpi=110)
+        return finish(fig, path, dpi=110, notes=self.figure_notes())
 
 
 def silo(
-    labels: list[str] | None = None,
-    quick: bool = False,
-    orifice_widths: list[float] | None = None,
     config: SiloConfig | None = None,
+    *,
+    quick: bool = False,
     processes: int | None = None,
     progress: bool = True,
     checkpoint_dir: str | Path | None = None,
     resume: bool = False,
     **overrides: Any,
 ) -> SiloResult:
-    """Discharge for each shape and orifice width (independent cases on spawned processes).
-    Beverloo (slot form, L = depth): with one width, k d for C = ``beverloo_C``; with several,
-    C and k d. Quick: spheres, box 20 × 5 mm (periodic in y), slot 8 mm, 520 filled,
-    truncated at 36 mm."""
-    labels = labels or (QUICK_LABELS if quick else LABELS)
-    cfg = config or (QUICK if quick else SiloConfig())
-    if overrides:
-        cfg = replace(cfg, **overrides)
-    widths = orifice_widths or [cfg.orifice_width]
+    """Discharge for each shape and orifice width of ``config`` (default
+    ``SiloConfig.study()``, with ``quick`` ``SiloConfig.quick()``; ``overrides`` replace its
+    fields by name), as independent cases on spawned processes. Beverloo (slot form,
+    L = depth): with one width, k d for C = ``beverloo_C``; with several, C and k d."""
+    cfg = resolve(SiloConfig, config, quick, overrides)
+    labels, widths = cfg.labels, cfg.widths
     t0 = time.perf_counter()
     ck = None if checkpoint_dir is None else str(checkpoint_dir)
     one = progress and runs_in_process(processes, len(labels) * len(widths))
@@ -614,10 +670,4 @@ def silo(
             "k": fit.k,
             "rms_relative_residual": fit.rms_relative_residual,
         }
-    conf = asdict(cfg) | {"labels": labels, "orifice_widths": widths, "quick": quick}
-    conf["fill"] = "jittered lattice (scenes/_bulk.py), settled, truncated (removed)"
-    conf["y_boundaries"] = (
-        "periodic in y" if cfg.periodic_y else "plane walls at y = 0 and y = depth"
-    )
-    conf["discharge"] = "a removal rule takes particles below the floor by catch_depth"
-    return SiloResult(by, conf, time.perf_counter() - t0, bev)
+    return SiloResult(by, cfg, time.perf_counter() - t0, beverloo=bev)

@@ -8,20 +8,55 @@ ratio W = ∫F_t dx / (2 μ m g r) is 1 for an ideal cube sliding on a flat.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..output import finish, subplots, write_json
+from ..errors import InvalidParameterError
+from ..output import arr, finish, num, subplots
 from ..shapes import EDGE
 from ._common import MS_LABELS, SQ_LABELS, run_cases, settle, three_particles
+from ._scene import SceneConfig, SceneResult, Source, resolve
 
 LABELS = SQ_LABELS + MS_LABELS
 QUICK_LABELS = ["SQ(N4)", "SQ(N10)", "MS(27)"]
 FRICTIONS = [0.1, 0.3, 0.56]
+
+
+@dataclass(frozen=True)
+class SlidingConfig(SceneConfig):
+    """Scene 3's parameters: particle–particle ``frictions``, drive ``speed`` (m/s) and the
+    force trace's ``samples``."""
+
+    labels: tuple[str, ...] = tuple(LABELS)
+    frictions: tuple[float, ...] = tuple(FRICTIONS)
+    speed: float = 1e-3
+    samples: int = 400
+
+    SCENE: ClassVar[str] = "sliding"
+
+    @classmethod
+    def quick(cls) -> SlidingConfig:
+        """Three shapes at μ_pp = 0.3, driven at 20 mm/s (still quasi-static: the inertial
+        force is negligible)."""
+        return cls(variant="quick", labels=tuple(QUICK_LABELS), frictions=(0.3,), speed=0.02)
+
+    @classmethod
+    def study(cls) -> SlidingConfig:
+        """Every SQ and MS shape at μ_pp = 0.1, 0.3, 0.56, driven at the study's 1 mm/s."""
+        return cls(variant="study")
+
+    def validate(self) -> None:
+        super().validate()
+        if not self.frictions or not all(mu > 0 for mu in self.frictions):
+            raise InvalidParameterError(f"frictions = {self.frictions}: each must be > 0")
+        if not self.speed > 0:
+            raise InvalidParameterError(f"speed = {self.speed}: must be > 0")
+        if self.samples < 2:
+            raise InvalidParameterError(f"samples = {self.samples}: must be >= 2")
 
 
 @dataclass
@@ -65,13 +100,21 @@ def sliding_case(args: tuple[str, float, float, int]) -> SlidingCase:
 
 
 @dataclass
-class SlidingResult:
-    cases: dict[tuple[str, float], SlidingCase]
-    config: dict[str, Any] = field(default_factory=dict)
-    wall_seconds: float = 0.0
+class SlidingResult(SceneResult):
+    """The traces by (shape label, μ_pp)."""
 
-    def work_ratio(self, label: str, mu: float) -> float:
-        return self.cases[(label, mu)].work_ratio
+    cases: dict[tuple[str, float], SlidingCase]
+    config: SlidingConfig
+    wall_seconds: float = 0.0
+    sources: tuple[Source, ...] = ()
+
+    SCENE: ClassVar[str] = "sliding"
+    CONFIG: ClassVar[type[SceneConfig]] = SlidingConfig
+
+    @property
+    def work_ratios(self) -> dict[tuple[str, float], float]:
+        """W by (shape label, μ_pp)."""
+        return {k: c.work_ratio for k, c in self.cases.items()}
 
     def table(self) -> str:
         mus = sorted({m for _, m in self.cases})
@@ -106,50 +149,65 @@ class SlidingResult:
                     ax.set_xlabel("x / r")
                 if col == 0:
                     ax.set_ylabel("F_t / (μ m g)")
-        fig.suptitle("Particle 3 driven over particles 1 and 2 at constant speed")
-        return finish(fig, path, dpi=120)
+        fig.suptitle(
+            f"Particle 3 driven over particles 1 and 2 at {self.config.speed * 1e3:g} mm/s"
+        )
+        return finish(fig, path, dpi=120, notes=self.figure_notes())
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
-        out = Path(out_dir)
+    def _method(self) -> dict[str, str]:
+        return {
+            "locks": "1, 2 fixed; 3: x prescribed, z free, no rotation",
+            "work_ratio": "W = integral of F_t dx over (-r, r] / (2 mu m g r), trapezoid",
+        }
+
+    def _results_json(self) -> dict[str, Any]:
         results: dict[str, Any] = {}
         for (lb, mu), c in self.cases.items():
             results.setdefault(lb, {})[f"mu_{mu:g}"] = {
+                "friction": mu,
                 "work_ratio": c.work_ratio,
                 "x_over_r": c.x_over_r,
                 "ft_over_mu_m_g": c.ft_over_mumg,
+                "steps": c.steps,
             }
+        return results
+
+    def _timing_json(self) -> dict[str, Any]:
         steps = sum(c.steps for c in self.cases.values())
-        timing = {"wall_seconds": self.wall_seconds, "steps": steps, "particles": 3}
-        j = write_json(out / "sliding.json", "sliding", results, self.config, timing)
-        p = out / "sliding.png"
-        self.plot(p)
-        return j, p
+        return {"wall_seconds": self.wall_seconds, "steps": steps, "particles": 3}
+
+    @classmethod
+    def _cases_from(
+        cls, doc: dict[str, Any], fields_: dict[str, Any]
+    ) -> dict[tuple[str, float], SlidingCase]:
+        out: dict[tuple[str, float], SlidingCase] = {}
+        for lb, per in doc["results"].items():
+            for r in per.values():
+                mu = float(r["friction"])
+                out[(lb, mu)] = SlidingCase(
+                    label=lb,
+                    friction=mu,
+                    x_over_r=arr(r["x_over_r"]),
+                    ft_over_mumg=arr(r["ft_over_mu_m_g"]),
+                    work_ratio=num(r["work_ratio"]),
+                    steps=int(r["steps"]),
+                )
+        return out
 
 
 def sliding(
-    labels: list[str] | None = None,
-    frictions: list[float] | None = None,
+    config: SlidingConfig | None = None,
+    *,
     quick: bool = False,
-    speed: float | None = None,
-    samples: int = 400,
     processes: int | None = None,
     progress: bool = True,
+    **overrides: Any,
 ) -> SlidingResult:
-    """Drive particle 3 across for each shape and friction. The study's speed is 1 mm/s; the quick
-    variant drives at 20 mm/s (still quasi-static: the inertial force is negligible)."""
-    labels = labels or (QUICK_LABELS if quick else LABELS)
-    frictions = frictions or ([0.3] if quick else FRICTIONS)
-    speed = speed or (0.02 if quick else 1e-3)
+    """Drive particle 3 across for each shape and friction of ``config`` (default
+    ``SlidingConfig.study()``, with ``quick`` ``SlidingConfig.quick()``; ``overrides`` replace
+    its fields by name)."""
+    cfg = resolve(SlidingConfig, config, quick, overrides)
     t0 = time.perf_counter()
-    cases = [(lb, mu, speed, samples) for lb in labels for mu in frictions]
+    cases = [(lb, mu, cfg.speed, cfg.samples) for lb in cfg.labels for mu in cfg.frictions]
     res = run_cases(sliding_case, cases, processes, "sliding" if progress else False)
-    config = {
-        "labels": labels,
-        "frictions": frictions,
-        "speed_m_s": speed,
-        "samples": samples,
-        "quick": quick,
-        "locks": "1, 2 fixed; 3: x prescribed, z free, no rotation",
-        "edge_m": EDGE,
-    }
-    return SlidingResult({(c.label, c.friction): c for c in res}, config, time.perf_counter() - t0)
+    return SlidingResult({(c.label, c.friction): c for c in res}, cfg, time.perf_counter() - t0)
