@@ -153,12 +153,19 @@ impl PyWorld {
         let ix = ids
             .as_array()
             .iter()
-            .map(|&i| {
+            .enumerate()
+            .map(|(k, &i)| {
                 if i < 0 || i as usize >= n {
                     Err(to_py_err(DemError::invalid(
                         "ids",
                         i,
-                        &format!("particle indices must lie in [0, {n})"),
+                        &format!(
+                            "entry {k} is not a particle id: this world has {}",
+                            match n {
+                                0 => "no particles yet".to_string(),
+                                _ => format!("{n} particle(s), ids 0 to {}", n - 1),
+                            }
+                        ),
                     )))
                 } else {
                     Ok(i as usize)
