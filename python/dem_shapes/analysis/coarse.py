@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,7 +33,7 @@ from scipy import sparse
 
 from ..errors import InvalidParameterError
 from . import _checks
-from .kernels import Kernel, make_kernel
+from .kernels import Kernel, KernelName, make_kernel
 
 _PAIR_CHUNK = 300_000  # candidate (source, node) pairs per chunk (measured fastest of 0.3M-2M)
 
@@ -257,12 +257,12 @@ def _branch_sources(
 def coarse_grain(
     grid: Grid,
     snapshots: Snapshot | Iterable[Snapshot],
-    kernel: str | Kernel = "gaussian",
+    kernel: KernelName | Kernel = "gaussian",
     width: float | None = None,
     cutoff: float = 3.0,
     quadrature: int = 4,
     periodic: Sequence[float | None] | None = None,
-    normalise: str = "discrete",
+    normalise: Literal["discrete", "analytic"] = "discrete",
 ) -> CoarseFields:
     """Coarse-grain one or several (time-averaged) snapshots on ``grid``. ``kernel``:
     "gaussian" or "lucy" with ``width`` (and ``cutoff`` x width for the Gaussian), or a
@@ -353,7 +353,7 @@ def particle_average(
     positions: NDArray[np.float64],
     masses: NDArray[np.float64],
     values: NDArray[np.float64],
-    kernel: str | Kernel = "gaussian",
+    kernel: KernelName | Kernel = "gaussian",
     width: float | None = None,
     cutoff: float = 3.0,
 ) -> NDArray[np.float64]:

@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +22,9 @@ from scipy.optimize import least_squares
 
 from ..errors import InvalidParameterError
 from . import _checks
+
+OrificeForm = Literal["circular", "slot"]
+"""Beverloo's two forms: a circular orifice of diameter D0, a slot of width D0 and length L."""
 
 
 def cumulative_discharge(
@@ -116,7 +120,7 @@ def beverloo_rate(
     C: float,
     kd: float,
     bulk_density: float,
-    form: str = "circular",
+    form: OrificeForm = "circular",
     length: float | None = None,
     g: float = 9.81,
 ) -> NDArray[np.float64]:
@@ -129,7 +133,9 @@ def beverloo_rate(
     return float(C) * pref * gap**p
 
 
-def _prefactor(form: str, rho: float, length: float | None, g: float) -> tuple[float, float]:
+def _prefactor(
+    form: OrificeForm, rho: float, length: float | None, g: float
+) -> tuple[float, float]:
     _checks.choice("form", form, ("circular", "slot"))
     pref = _checks.positive("bulk_density", rho) * np.sqrt(_checks.positive("g", g))
     if form == "slot":
@@ -143,7 +149,7 @@ def beverloo_fit(
     opening: ArrayLike,
     rate: ArrayLike,
     bulk_density: float,
-    form: str = "circular",
+    form: OrificeForm = "circular",
     length: float | None = None,
     C: float | None = None,
     particle_size: float | None = None,

@@ -14,11 +14,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _checks
+
+KernelName = Literal["gaussian", "lucy"]
 
 # Lucy: A and <x_1^2> / c^2 for phi = A (1 + 3x)(1 - x)^3 on the unit ball in d dimensions.
 # 1-D: A = 5/4, <x^2> = 2/21;  2-D: A = 5/pi, <r^2> = 5/28;  3-D: A = 105/(16 pi), <r^2> = 1/4.
@@ -30,7 +33,7 @@ _LUCY_VAR = {1: 2.0 / 21.0, 2: 5.0 / 28.0 / 2.0, 3: 1.0 / 4.0 / 3.0}  # per coor
 class Kernel:
     """A radial kernel phi(|r|) in ``dim`` dimensions; call it on distances."""
 
-    name: str  # "gaussian" or "lucy"
+    name: KernelName
     width: float  # w, the per-coordinate standard deviation
     radius: float  # support (cut-off) radius
     dim: int
@@ -82,7 +85,7 @@ def lucy(width: float, dim: int = 3) -> Kernel:
     return Kernel("lucy", w, c, d, _LUCY_A[d] / c**d)
 
 
-def make_kernel(kind: str, width: float, dim: int = 3, cutoff: float = 3.0) -> Kernel:
+def make_kernel(kind: KernelName, width: float, dim: int = 3, cutoff: float = 3.0) -> Kernel:
     """``kind`` "gaussian" (cut at ``cutoff`` x width) or "lucy"."""
     _checks.choice("kernel", kind, ("gaussian", "lucy"))
     return gaussian(width, dim, cutoff) if kind == "gaussian" else lucy(width, dim)

@@ -17,7 +17,7 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -409,7 +409,7 @@ def _case(label: str, n: int, wins: list[_Window], settle_s: float) -> CostCase:
 
 def cost(
     labels: list[str] | None = None,
-    size: str = "small",
+    size: Literal["small", "large"] = "small",
     settle_steps: int = 30_000,
     timed_steps: int = 20_000,
     repeats: int = 3,
