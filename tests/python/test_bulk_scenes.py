@@ -350,7 +350,8 @@ def test_silo_conserves_mass_and_discharges_steadily(discharge, tmp_path):
     assert c.flow_rate > 0
     assert c.flow_linearity < 0.05
     assert set(c.snapshots) == {0.1, 0.3, 0.6}
-    assert np.isfinite(discharge.beverloo["sphere"]["kd_m"])
+    fit = discharge.beverloo["sphere"]
+    assert np.isfinite(fit.kd_m) and not fit.C_fitted and fit.error == ""
     # Beverloo's ρ_b, measured in the bed at the opening: a packing's solid fraction, between
     # a loose random packing's and the densest possible (π / √18 = 0.74).
     assert 0.45 < c.bulk_density / 4100 < np.pi / np.sqrt(18)
@@ -438,7 +439,7 @@ def test_saved_bulk_results_read_back_bit_for_bit(heap, shear, discharge, tmp_pa
                 *(x if isinstance(x, list) else [x] for x in (back.cases[k], c)), strict=True
             ):
                 _assert_same_case(got, ref, strict=True)
-    assert back.beverloo == json.loads(json.dumps(discharge.beverloo))
+    assert back.beverloo == discharge.beverloo
     assert back.cases["sphere"][0].fields and back.cases["sphere"][0].snapshots
 
 

@@ -23,7 +23,7 @@ from .plates import (
     plate2,
 )
 from .repose import ReposeCase, ReposeConfig, ReposeResult, repose
-from .silo import SiloCase, SiloConfig, SiloResult, silo
+from .silo import SiloBeverloo, SiloCase, SiloConfig, SiloResult, silo
 from .sliding import SlidingCase, SlidingConfig, SlidingResult, sliding
 
 SCENES = {
@@ -78,6 +78,7 @@ __all__ = [
     "ReposeResult",
     "SceneConfig",
     "SceneResult",
+    "SiloBeverloo",
     "SiloCase",
     "SiloConfig",
     "SiloResult",

@@ -28,6 +28,7 @@ particles centred in the lower half of the bed over that volume (``analysis.bulk
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -178,6 +179,34 @@ class SiloCase:
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
     flow_rate_undefined: str = ""  # why flow_rate is NaN (empty where it is defined)
+
+
+@dataclass(frozen=True)
+class SiloBeverloo:
+    """One shape's Beverloo fit (slot form, W = C ρ_b sqrt(g) L (D0 − k d)^(3/2), L = depth):
+    C (fitted with several orifice widths, else ``beverloo_C``), k d (m) and k, the fit's rms
+    relative residual; ``error`` says why there is no fit (then the numbers are NaN)."""
+
+    C: float
+    C_fitted: bool
+    kd_m: float
+    k: float
+    rms_relative_residual: float
+    error: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> SiloBeverloo:
+        return cls(
+            C=num(d["C"]),
+            C_fitted=bool(d["C_fitted"]),
+            kd_m=num(d["kd_m"]),
+            k=num(d["k"]),
+            rms_relative_residual=num(d["rms_relative_residual"]),
+            error=str(d["error"]),
+        )
 
 
 def _rect(x0: float, x1: float, y0: float, y1: float) -> tuple[NDArray[np.float64], list[Any]]:
@@ -422,7 +451,7 @@ class SiloResult(SceneResult):
     config: SiloConfig
     wall_seconds: float = 0.0
     sources: tuple[Source, ...] = ()
-    beverloo: dict[str, dict[str, Any]] = field(default_factory=dict)
+    beverloo: dict[str, SiloBeverloo] = field(default_factory=dict)
 
     SCENE: ClassVar[str] = "silo"
     CONFIG: ClassVar[type[SceneConfig]] = SiloConfig
@@ -431,7 +460,9 @@ class SiloResult(SceneResult):
     def _extra_from(cls, doc: dict[str, Any]) -> dict[str, Any]:
         return {
             "beverloo": {
-                lb: r["beverloo"] for lb, r in doc["results"].items() if r["beverloo"] is not None
+                lb: SiloBeverloo.from_dict(r["beverloo"])
+                for lb, r in doc["results"].items()
+                if r["beverloo"] is not None
             }
         }
 
@@ -479,7 +510,8 @@ class SiloResult(SceneResult):
             f"{'lin %':>7}{'k d mm':>8}{'leaked':>7}{'wall s':>8}{'dt/lim':>8}"
         ]
         for lb, cs in self.cases.items():
-            kd = self.beverloo.get(lb, {}).get("kd_m", float("nan"))
+            fit = self.beverloo.get(lb)
+            kd = fit.kd_m if fit is not None else float("nan")
             for c in cs:
                 lines.append(
                     f"{lb:<10}{c.orifice_width * 1e3:>7.1f}{c.particles:>7d}"
@@ -548,7 +580,7 @@ class SiloResult(SceneResult):
         results: dict[str, Any] = {}
         for lb, cs in self.cases.items():
             results[lb] = {
-                "beverloo": self.beverloo.get(lb),
+                "beverloo": self.beverloo[lb].to_dict() if lb in self.beverloo else None,
                 "orifices": [
                     {
                         "orifice_width_m": c.orifice_width,
@@ -640,7 +672,7 @@ def silo(
     by: dict[str, list[SiloCase]] = {}
     for c in res:
         by.setdefault(c.label, []).append(c)
-    bev: dict[str, dict[str, Any]] = {}
+    bev: dict[str, SiloBeverloo] = {}
     for lb, cs in by.items():
         ok = [c for c in cs if np.isfinite(c.flow_rate) and c.flow_rate > 0]
         if not ok:
@@ -660,14 +692,14 @@ def silo(
                 particle_size=cfg.edge,
             )
         except InvalidParameterError as e:
-            bev[lb] = {"error": str(e)}
+            nan = float("nan")
+            bev[lb] = SiloBeverloo(nan, several, nan, nan, nan, error=str(e))
             continue
-        bev[lb] = {
-            "form": "slot: W = C rho_b sqrt(g) L (D0 - k d)^(3/2), L = depth",
-            "C": fit.C,
-            "C_fitted": fit.fitted_C,
-            "kd_m": fit.kd,
-            "k": fit.k,
-            "rms_relative_residual": fit.rms_relative_residual,
-        }
+        bev[lb] = SiloBeverloo(
+            C=fit.C,
+            C_fitted=fit.fitted_C,
+            kd_m=fit.kd,
+            k=float("nan") if fit.k is None else fit.k,
+            rms_relative_residual=fit.rms_relative_residual,
+        )
     return SiloResult(by, cfg, time.perf_counter() - t0, beverloo=bev)
