@@ -102,3 +102,29 @@ def test_the_parameter_survives_pickling():
     assert e.parameter == "speed" and str(e) == "a message"
     assert InvalidParameterError("dt = -1 is out of range: must be > 0").parameter == "dt"
     assert InvalidParameterError("nothing named here").parameter is None
+
+
+def _engine_names_rows():
+    """Whether the compiled extension has the row- and entry-naming messages of
+    src/python (convert.rs, world.rs); an extension built before them does not."""
+    w = ds.World(dt=1e-5)
+    try:
+        w.set_velocities([0], [[0.0, 0.0, 0.0]])
+    except InvalidParameterError as e:
+        return "entry 0" in str(e)
+    return False
+
+
+@pytest.mark.skipif(not _engine_names_rows(), reason="needs the extension rebuilt from src/python")
+def test_engine_messages_name_the_entry_and_the_count(study_world):
+    w, mp, _ = study_world()
+    with pytest.raises(InvalidParameterError, match="this world has no particles yet") as e:
+        w.set_locks([0], (True, False, False))
+    assert "entry 0 is not a particle id" in str(e.value) and e.value.parameter == "ids"
+    sid = w.add_shape(ds.Sphere(1e-3))
+    w.add_particles(sid, mp, [[0, 0, 0]])
+    with pytest.raises(InvalidParameterError, match=r"entry 1 .*1 particle\(s\), ids 0 to 0"):
+        w.set_locks([0, 5], (True, False, False))
+    with pytest.raises(InvalidParameterError, match="entry 1 is not a particle id"):
+        w.remove_particles([0, 2])
+    assert w.n_particles == 1
