@@ -1,4 +1,4 @@
-"""Silo discharge (scene 8; spec/analysis.md "Discharge").
+"""Silo discharge (scene 8; docs/scenes.md "Discharge").
 
 - cumulative discharged mass against time,
 - the steady mass flow rate: the least-squares slope of M(t) over the samples where between
@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +22,9 @@ from scipy.optimize import least_squares
 
 from ..errors import InvalidParameterError
 from . import _checks
+
+OrificeForm = Literal["circular", "slot"]
+"""Beverloo's two forms: a circular orifice of diameter D0, a slot of width D0 and length L."""
 
 
 def cumulative_discharge(
@@ -76,13 +80,16 @@ def steady_flow_rate(
         raise InvalidParameterError(f"hi = {hi} must be above lo = {lo}")
     total = float(m[-1] - m[0])
     if total <= 0:
-        raise InvalidParameterError("mass never increases: nothing was discharged")
+        raise InvalidParameterError(
+            "mass never increases: nothing was discharged", parameter="mass"
+        )
     frac = (m - m[0]) / total
     i0 = int(np.argmax(frac >= lo))
     i1 = int(np.flatnonzero(frac <= hi)[-1])
     if i1 - i0 + 1 < 3:
         raise InvalidParameterError(
-            f"only {i1 - i0 + 1} samples between {lo:.0%} and {hi:.0%} discharged: need >= 3"
+            f"only {i1 - i0 + 1} samples between {lo:.0%} and {hi:.0%} discharged: need >= 3",
+            parameter="times",
         )
     tw, mw = t[i0 : i1 + 1], m[i0 : i1 + 1]
     b, a = np.polyfit(tw, mw, 1)
@@ -113,7 +120,7 @@ def beverloo_rate(
     C: float,
     kd: float,
     bulk_density: float,
-    form: str = "circular",
+    form: OrificeForm = "circular",
     length: float | None = None,
     g: float = 9.81,
 ) -> NDArray[np.float64]:
@@ -126,7 +133,9 @@ def beverloo_rate(
     return float(C) * pref * gap**p
 
 
-def _prefactor(form: str, rho: float, length: float | None, g: float) -> tuple[float, float]:
+def _prefactor(
+    form: OrificeForm, rho: float, length: float | None, g: float
+) -> tuple[float, float]:
     _checks.choice("form", form, ("circular", "slot"))
     pref = _checks.positive("bulk_density", rho) * np.sqrt(_checks.positive("g", g))
     if form == "slot":
@@ -140,7 +149,7 @@ def beverloo_fit(
     opening: ArrayLike,
     rate: ArrayLike,
     bulk_density: float,
-    form: str = "circular",
+    form: OrificeForm = "circular",
     length: float | None = None,
     C: float | None = None,
     particle_size: float | None = None,
@@ -156,10 +165,14 @@ def beverloo_fit(
     kd_max = float(d0.min()) * (1 - 1e-12)
     if C is None:
         if d0.size < 2 or np.ptp(d0) == 0:
-            raise InvalidParameterError("fitting C and k d needs at least 2 different openings")
+            raise InvalidParameterError(
+                "fitting C and k d needs at least 2 different openings", parameter="openings"
+            )
         s, q = np.polyfit(d0, w ** (1 / p), 1)
         if s <= 0:
-            raise InvalidParameterError("rate does not grow with the opening: no Beverloo fit")
+            raise InvalidParameterError(
+                "rate does not grow with the opening: no Beverloo fit", parameter="rate"
+            )
         x0 = np.array([np.log(s**p / pref), min(-q / s, kd_max - 1e-9 * abs(kd_max))])
 
         def res2(x: NDArray[np.float64]) -> NDArray[np.float64]:
