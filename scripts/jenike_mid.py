@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dem_shapes.scenes.jenike import PACKINGS, jenike
+from dem_shapes.scenes.jenike import PACKINGS, JenikeConfig, jenike
 
 
 def main() -> None:
@@ -27,18 +27,9 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=1, help="the fill's seed (a replicate)")
     a = p.parse_args()
     res = jenike(
-        labels=a.labels,
-        packings=a.packings,
-        diameter=30e-3,
-        base_height=7.5e-3,
-        ring_height=7.5e-3,
-        ring_speed=20e-3,
-        shear_displacement=6e-3,
-        settle_time=0.2,
-        consolidation_time=0.1,
-        sample_every=250,
-        checkpoint_every=0,
-        dt=0.0,
+        JenikeConfig.half(),
+        labels=tuple(a.labels),
+        packings=tuple(a.packings),
         seed=a.seed,
         processes=2,
     )
