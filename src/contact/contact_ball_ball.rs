@@ -1,4 +1,4 @@
-use super::ContactGeometry;
+use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 
 /// Two balls (spheres or MS sub-spheres), closed form.

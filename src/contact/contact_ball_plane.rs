@@ -1,4 +1,4 @@
-use super::ContactGeometry;
+use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 use parry3d_f64::math::Isometry;
 use parry3d_f64::query;

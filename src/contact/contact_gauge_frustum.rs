@@ -3,7 +3,7 @@
 
 use super::curvature::CurvatureRule;
 use super::support_gauge::{feature_point_contact, SupportGauge};
-use super::ContactGeometry;
+use super::geometry::ContactGeometry;
 use crate::math::{tangent_basis, Vec3};
 
 /// The frustum's side in world coordinates: base centre, unit axis, radii at z = 0 and z = h.

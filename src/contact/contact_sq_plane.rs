@@ -1,6 +1,6 @@
 use super::convex::{ConvexGauge, SqPose};
 use super::curvature::CurvatureRule;
-use super::ContactGeometry;
+use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 
 /// A superquadric against a plane through `point` with unit normal `n_wall` pointing into the

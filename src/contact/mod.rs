@@ -11,6 +11,7 @@ mod contact_gauge_polygon;
 mod contact_sq_plane;
 mod convex;
 mod curvature;
+mod geometry;
 mod line_surface;
 mod midway;
 mod midway_dual;
@@ -24,39 +25,9 @@ pub use contact_gauge_polygon::{contact_gauge_polygon, inside_polygon, PolygonFe
 pub use contact_sq_plane::contact_sq_plane;
 pub use convex::{BallPose, ConvexGauge, SqPose};
 pub use curvature::{CurvatureMode, CurvatureRule};
+pub use geometry::ContactGeometry;
 pub use line_surface::line_surface_distance;
 pub use midway::{solve_midway, MidwaySettings, MidwaySolution, LOOSE_AFTER};
 pub use support_gauge::{
     feature_point_contact, segment_gauge_min, support_plane_contact, SupportGauge,
 };
-
-use crate::math::Vec3;
-
-/// Geometry of one contact, world frame.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ContactGeometry {
-    /// Contact point: midway between the two surface points on the normal line.
-    pub point: Vec3,
-    /// Unit normal from A to B.
-    pub normal: Vec3,
-    /// Overlap depth (> 0 in contact).
-    pub overlap: f64,
-    /// Radii of curvature at the contact used by the force law (∞ for a flat wall).
-    pub radius_a: f64,
-    pub radius_b: f64,
-}
-
-impl ContactGeometry {
-    /// R* with 1/R* = 1/R_a + 1/R_b.
-    #[inline]
-    pub fn effective_radius(&self) -> f64 {
-        crate::force::reduced(self.radius_a, self.radius_b)
-    }
-    pub fn is_finite(&self) -> bool {
-        self.point.iter().all(|x| x.is_finite())
-            && self.normal.iter().all(|x| x.is_finite())
-            && self.overlap.is_finite()
-            && !self.radius_a.is_nan()
-            && !self.radius_b.is_nan()
-    }
-}

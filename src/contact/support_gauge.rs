@@ -5,7 +5,7 @@
 
 use super::convex::{BallPose, ConvexGauge, SqPose};
 use super::curvature::CurvatureRule;
-use super::ContactGeometry;
+use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 
 /// A convex gauge body that also has a closed-form support map.

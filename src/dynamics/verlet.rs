@@ -2,7 +2,7 @@
 //! end of one step and the start of the next in one pass over the particle arrays (the same
 //! arithmetic in the same order as two passes: bit-identical).
 
-use super::{free_rotation, DofLocks};
+use super::rotation::{free_rotation, DofLocks};
 use crate::math::{Quat, Vec3};
 
 /// One particle's state and what drives it, borrowed from the particle arrays.

@@ -26,7 +26,7 @@ pub fn hertz_normal(p: &PairParams, delta: f64, r_eff: f64, m_eff: f64, v_n: f64
     let sqrt_rd = (r_eff * delta).sqrt();
     let k_n = 4.0 / 3.0 * p.y_eff * sqrt_rd;
     let s_n = normal_stiffness(p, sqrt_rd);
-    let gamma_n = super::damping(p.beta, s_n, m_eff);
+    let gamma_n = super::damping::damping(p.beta, s_n, m_eff);
     NormalForce {
         magnitude: k_n * delta - gamma_n * v_n,
         sqrt_rd,

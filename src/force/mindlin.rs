@@ -39,7 +39,7 @@ pub fn mindlin_tangential(
     history: &mut Vec3,
 ) -> Vec3 {
     let k_t = tangential_stiffness(p, sqrt_rd);
-    let gamma_t = super::damping(p.beta, k_t, m_eff);
+    let gamma_t = super::damping::damping(p.beta, k_t, m_eff);
     *history += v_t * dt;
     let mut f = -k_t * *history - gamma_t * v_t;
     let cap = p.friction * fn_abs;
@@ -64,7 +64,7 @@ pub fn tangential_no_history(
     fn_abs: f64,
 ) -> Vec3 {
     let k_t = tangential_stiffness(p, sqrt_rd);
-    let gamma_t = super::damping(p.beta, k_t, m_eff);
+    let gamma_t = super::damping::damping(p.beta, k_t, m_eff);
     let mut f = -gamma_t * v_t;
     let cap = p.friction * fn_abs;
     let fm = f.norm();

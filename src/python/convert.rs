@@ -1,6 +1,6 @@
 //! numpy ⇄ nalgebra conversions with shape checks that name the parameter.
 
-use super::to_py_err;
+use super::errors::to_py_err;
 use crate::error::DemError;
 use crate::math::{Quat, Vec3};
 use numpy::ndarray::Array2;

@@ -3,7 +3,7 @@
 
 use super::convert::vec3_arg;
 use super::shapes::PySuperquadric;
-use super::to_py_err;
+use super::errors::to_py_err;
 use crate::contact::{
     contact_convex_convex, contact_sq_plane, CurvatureRule, MidwaySettings, SqPose, WarmStart,
 };

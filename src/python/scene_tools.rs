@@ -2,7 +2,7 @@
 
 use super::convert::{vec3_arg, vec3_array};
 use super::world::PyWorld;
-use super::{detach, to_py_err};
+use super::errors::{detach, to_py_err};
 use crate::error::DemError;
 use crate::world::{Region, RemovalRule};
 use numpy::ndarray::Array2;

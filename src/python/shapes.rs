@@ -1,7 +1,7 @@
 //! Python classes for the shapes. They are immutable values; a world copies what it needs.
 
 use super::convert::{rows3, vec3_arg, vec3_array};
-use super::to_py_err;
+use super::errors::to_py_err;
 use crate::math::Vec3;
 use crate::shape::{MultiSphere, Shape, Sphere, Superquadric};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};

@@ -1,7 +1,7 @@
 //! Wall bindings: boxes, cylinders, cones, meshes; motion, servo, activation, loads.
 
 use super::convert::{rows3, vec3_arg, vec3_array};
-use super::to_py_err;
+use super::errors::to_py_err;
 use super::world::PyWorld;
 use crate::error::DemError;
 use crate::math::Vec3;

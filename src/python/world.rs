@@ -2,7 +2,7 @@
 
 use super::convert::{quat_array, quats, rows3, vec3_arg, vec3_array};
 use super::shapes::extract_shape;
-use super::{detach, to_py_err};
+use super::errors::{detach, to_py_err};
 use crate::contact::CurvatureMode;
 use crate::dynamics::DofLocks;
 use crate::error::DemError;
