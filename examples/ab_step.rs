@@ -17,7 +17,9 @@ fn main() {
     }
     let path = std::path::PathBuf::from(&args[1]);
     let steps: u64 = args[2].parse().expect("STEPS must be a whole number");
-    let rounds: u32 = args.get(3).map_or(1, |s| s.parse().expect("ROUNDS: a whole number"));
+    let rounds: u32 = args
+        .get(3)
+        .map_or(1, |s| s.parse().expect("ROUNDS: a whole number"));
     for _ in 0..rounds {
         let mut w = dem_shapes::world::World::load_checkpoint(&path).unwrap_or_else(|e| {
             eprintln!("ab_step: cannot load {path:?}: {e}");

@@ -3,10 +3,12 @@
 //!
 //!     cargo run --release --example impact
 
+use dem_shapes::apparatus::Wall;
+use dem_shapes::force::MsRule;
 use dem_shapes::material::{Material, PairSpec};
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{MsRule, Wall, World};
+use dem_shapes::world::World;
 
 const EDGE: f64 = 2e-3;
 const V0: f64 = 0.01;

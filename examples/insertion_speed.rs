@@ -1,10 +1,11 @@
 //! Time `World::insert_random` for 20 000 particles (the silo's count) of each shape family in a
 //! box at ~25 % solid fraction: `cargo run --release --example insertion_speed`.
 
+use dem_shapes::apparatus::Region;
 use dem_shapes::material::Material;
 use dem_shapes::math::Vec3;
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Region, World};
+use dem_shapes::world::World;
 use std::time::Instant;
 
 /// (shape, particles inserted, contacts right after insertion, seconds) for `n` of each family.

@@ -3,9 +3,10 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::{Servo, Wall, WallMotion};
 use dem_shapes::error::DemError;
 use dem_shapes::math::Vec3;
-use dem_shapes::world::{Servo, Wall, WallMotion, World};
+use dem_shapes::world::World;
 
 /// A mixed bed (SQ, MS, spheres) in a box, a servo-driven lid and a sliding floor: contacts with
 /// spring histories and warm starts, a moving wall and servo state all matter to the future.

@@ -250,7 +250,7 @@ fn ms8_face_on_face_has_four_sub_contacts() {
         f.x,
         4.0 * one
     );
-    w.settings.ms_rule = dem_shapes::world::MsRule::Advanced;
+    w.settings.ms_rule = dem_shapes::force::MsRule::Advanced;
     w.compute_forces().unwrap();
     assert!((w.particles.force[1].x - one).abs() < 1e-9 * one);
 }

@@ -2,8 +2,9 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::Wall;
 use dem_shapes::math::{Quat, Vec3};
-use dem_shapes::world::{Wall, World};
+use dem_shapes::world::World;
 
 fn bed() -> World {
     let mut w = study_world(2e-6, Vec3::new(0.0, 0.0, -9.81), 0.5, 0.45, 0.15, 0.56);
@@ -73,7 +74,7 @@ fn separation_cache_changes_no_result_and_saves_solves() {
     };
     let (with, without) = (run(true), run(false));
     assert!(with.2 > 20, "{} contacts", with.2);
-    // The budgets (narrow_sep.rs) were used, and skipped no contact (the runs are equal).
+    // The budgets (contact/separation.rs) were used, and skipped no contact (the runs are equal).
     assert!(with.4 > 100, "{} budget skips", with.4);
     assert_eq!(without.4, 0);
     assert_eq!(

@@ -222,7 +222,8 @@ fn re_evaluation_after_a_no_op_set_does_not_advance_the_springs() {
         settled_sphere(&mut w);
         w.set_locks(0, dem_shapes::dynamics::DofLocks(0b1011))
             .unwrap(); // x, y, rotation
-        let motion = dem_shapes::world::WallMotion::constant(Vec3::new(v, 0.0, 0.0), Vec3::zeros());
+        let motion =
+            dem_shapes::apparatus::WallMotion::constant(Vec3::new(v, 0.0, 0.0), Vec3::zeros());
         w.set_wall_motion(0, motion, Vec3::zeros()).unwrap();
         w.step(1).unwrap(); // the spring starts from this evaluation (v_t = 0 before)
         let h0 = w.history.tangential().to_vec()[0].1.x;
@@ -286,7 +287,7 @@ fn springs_are_carried_over_in_every_parallel_task() {
             .unwrap();
     }
     let slide =
-        dem_shapes::world::WallMotion::constant(Vec3::new(2.0 * u, 0.0, 0.0), Vec3::zeros());
+        dem_shapes::apparatus::WallMotion::constant(Vec3::new(2.0 * u, 0.0, 0.0), Vec3::zeros());
     w.set_wall_motion(0, slide, Vec3::zeros()).unwrap();
     w.step(1).unwrap(); // the springs start from this evaluation
     let start = w.history.tangential().to_vec();

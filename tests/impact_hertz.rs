@@ -3,9 +3,9 @@
 
 mod common;
 use common::*;
+use dem_shapes::force::MsRule;
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::MsRule;
 
 /// ∫_0^1 dx / sqrt(1 − x^{5/2}), by x = 1 − s² (removes the endpoint singularity) and Simpson.
 fn hertz_time_integral() -> f64 {

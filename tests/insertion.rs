@@ -3,10 +3,10 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::{Region, Wall};
 use dem_shapes::error::DemError;
 use dem_shapes::math::Vec3;
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Region, Wall};
 
 fn shapes() -> Vec<(&'static str, Shape)> {
     vec![

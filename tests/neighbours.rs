@@ -84,7 +84,8 @@ fn contacts_stay_in_key_order_with_walls_and_sub_contacts() {
         (Vec3::new(side, side, 0.0), -Vec3::x()),
         (Vec3::new(side, side, 0.0), -Vec3::y()),
     ] {
-        w.add_wall(dem_shapes::world::Wall::plane(p, n, 1)).unwrap();
+        w.add_wall(dem_shapes::apparatus::Wall::plane(p, n, 1))
+            .unwrap();
     }
     let (mut walls, mut subs) = (0, 0);
     for _ in 0..40 {

@@ -5,10 +5,11 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::Wall;
 use dem_shapes::error::DemError;
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Wall, World};
+use dem_shapes::world::World;
 
 const L: f64 = 12e-3;
 

@@ -4,9 +4,10 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::{Region, RemovalRule, Wall};
 use dem_shapes::math::Vec3;
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Region, RemovalRule, Wall, World};
+use dem_shapes::world::World;
 
 /// Two separate piles falling onto a floor; pile 1 inserted at random at x < 7 mm, pile 2 the
 /// same particles shifted by 27 mm in x. With `both`, the particles of the two piles alternate

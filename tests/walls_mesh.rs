@@ -3,11 +3,12 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::{MeshWall, Wall};
 use dem_shapes::contact::SqPose;
 use dem_shapes::contact::SupportGauge;
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{MeshWall, Wall, World};
+use dem_shapes::world::World;
 
 fn rot(axis: Vec3, angle: f64) -> Quat {
     Quat::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle)

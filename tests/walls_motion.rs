@@ -3,10 +3,11 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::{MotionKey, Servo, Wall, WallMotion};
 use dem_shapes::material::{Material, PairSpec};
 use dem_shapes::math::{Point3, Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere};
-use dem_shapes::world::{MotionKey, Servo, Wall, WallMotion, World};
+use dem_shapes::world::World;
 
 fn key(t: f64, v: Vec3, om: Vec3) -> MotionKey {
     MotionKey {

@@ -2,10 +2,11 @@
 
 mod common;
 use common::*;
+use dem_shapes::apparatus::Wall;
 use dem_shapes::contact::{contact_gauge_frustum, CurvatureRule, FrustumSide, SqPose};
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{Shape, Sphere, Superquadric};
-use dem_shapes::world::{Wall, World};
+use dem_shapes::world::World;
 use parry3d_f64::math::Isometry;
 use parry3d_f64::shape::{Ball, Cuboid};
 

@@ -1,10 +1,11 @@
 //! The cost bed of `dem-shapes bench cost`, built natively for the criterion benches.
 #![allow(dead_code)]
 
+use dem_shapes::apparatus::Wall;
 use dem_shapes::material::{Material, PairSpec};
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Wall, World};
+use dem_shapes::world::World;
 
 pub fn shape(label: &str) -> Shape {
     let r = 1e-3;

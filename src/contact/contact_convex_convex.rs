@@ -3,10 +3,10 @@
 
 use super::convex::ConvexGauge;
 use super::curvature::CurvatureRule;
+use super::geometry::ContactGeometry;
 use super::line_surface::{line_surface_distance, line_surface_distance_from};
 use super::midway::{lambda_guess, solve_midway, MidwaySettings};
 use super::midway_dual::dual_start;
-use super::geometry::ContactGeometry;
 use crate::math::{Mat3, Vec3};
 
 /// The previous step's midway point in A's body frame, and λ.

@@ -2,8 +2,8 @@
 //! funnel otherwise): the inner wall r(z) = r0 + (r1 − r0) z / h, 0 ≤ z ≤ h about an axis.
 
 use super::curvature::CurvatureRule;
-use super::support_gauge::{feature_point_contact, SupportGauge};
 use super::geometry::ContactGeometry;
+use super::support_gauge::{feature_point_contact, SupportGauge};
 use crate::math::{tangent_basis, Vec3};
 
 /// The frustum's side in world coordinates: base centre, unit axis, radii at z = 0 and z = h.

@@ -2,10 +2,10 @@
 //! box face): face, edge and vertex regions.
 
 use super::curvature::CurvatureRule;
+use super::geometry::ContactGeometry;
 use super::support_gauge::{
     feature_point_contact, segment_gauge_min, support_plane_contact, SupportGauge,
 };
-use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 
 /// Which part of the polygon the contact is with (indices into the polygon's vertex list; edge

@@ -2,8 +2,8 @@
 //! geometry for given poses, as the world's narrow phase computes it (same settings types).
 
 use super::convert::vec3_arg;
-use super::shapes::PySuperquadric;
 use super::errors::to_py_err;
+use super::shapes::PySuperquadric;
 use crate::contact::{
     contact_convex_convex, contact_sq_plane, CurvatureRule, MidwaySettings, SqPose, WarmStart,
 };

@@ -1,10 +1,10 @@
 //! Bindings for periodic boundaries, regions, random insertion and particle removal.
 
 use super::convert::{vec3_arg, vec3_array};
-use super::world::PyWorld;
 use super::errors::{detach, to_py_err};
+use super::world::PyWorld;
+use crate::apparatus::{Region, RemovalRule};
 use crate::error::DemError;
-use crate::world::{Region, RemovalRule};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::prelude::*;

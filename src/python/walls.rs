@@ -3,9 +3,9 @@
 use super::convert::{rows3, vec3_arg, vec3_array};
 use super::errors::to_py_err;
 use super::world::PyWorld;
+use crate::apparatus::{MeshWall, MotionKey, Servo, Wall, WallMotion};
 use crate::error::DemError;
 use crate::math::Vec3;
-use crate::world::{MeshWall, MotionKey, Servo, Wall, WallMotion};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

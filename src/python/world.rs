@@ -1,13 +1,15 @@
 //! The `World` class: owns the engine state; Python reads and sets it in bulk as numpy arrays.
 
 use super::convert::{quat_array, quats, rows3, vec3_arg, vec3_array};
-use super::shapes::extract_shape;
 use super::errors::{detach, to_py_err};
+use super::shapes::extract_shape;
+use crate::apparatus::Wall;
 use crate::contact::CurvatureMode;
 use crate::dynamics::DofLocks;
 use crate::error::DemError;
+use crate::force::MsRule;
 use crate::material::{Material, PairSpec};
-use crate::world::{Effects, MsRule, Rolling, Tangential, Wall, World};
+use crate::world::{Effects, Rolling, Tangential, World};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -501,7 +503,7 @@ impl PyWorld {
         let springs = self.w.history.tangential().to_vec();
         let hist: Vec<_> = c
             .iter()
-            .map(|r| crate::world::find_history(&springs, &r.key).unwrap_or_default())
+            .map(|r| crate::contact::find_history(&springs, &r.key).unwrap_or_default())
             .collect();
         d.set_item("i", i.to_pyarray(py))?;
         d.set_item("j", j.to_pyarray(py))?;

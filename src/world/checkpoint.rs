@@ -8,7 +8,7 @@
 //! or altered file fails the length or CRC check before anything is decoded; saving writes a
 //! temporary file next to the target and renames it, so a failed save leaves an old checkpoint.
 
-use super::World;
+use super::world::World;
 use crate::error::{DemError, DemResult};
 use std::path::Path;
 

@@ -2,9 +2,9 @@
 //! per task, kept as it is instead of copied into one array (at 1e5 contacts, 14 MB). The
 //! records are output, made only by the force evaluations whose contacts can be seen (the last
 //! of a `step(n)` call, or every one when a removal rule re-reduces from them): the forces come
-//! from the pass's tallies (`reduce.rs`).
+//! from the pass's tallies (`pipeline/reduce.rs`).
 
-use super::contacts::ContactRecord;
+use super::contact_record::ContactRecord;
 
 /// Contact records sorted by key, stored as consecutive non-empty runs.
 #[derive(Clone, Debug, Default)]
@@ -93,8 +93,8 @@ impl<'de> serde::Deserialize<'de> for ContactList {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::key::ContactKey;
     use crate::math::Vec3;
-    use crate::world::contacts::ContactKey;
 
     fn rec(a: u32, b: u32) -> ContactRecord {
         ContactRecord {
@@ -104,7 +104,7 @@ mod tests {
                 sub_a: 0,
                 sub_b: 0,
             },
-            geom: crate::contact::ContactGeometry {
+            geom: crate::contact::geometry::ContactGeometry {
                 point: Vec3::zeros(),
                 normal: Vec3::x(),
                 overlap: 0.0,

@@ -1,5 +1,5 @@
 //! The physics a scene calls for. The step is specialised to the chosen set: each combination of
-//! tangential and rolling model is its own monomorphised force kernel (see `kernel.rs`), so a
+//! tangential and rolling model is its own monomorphised force kernel (see `pipeline/pair_forces.rs`), so a
 //! disabled effect costs no branch per contact, stores no history, and (rotation off) does no
 //! torque work.
 

@@ -1,48 +1,25 @@
-//! The simulation world: structure-of-arrays particle state, shapes, materials, walls, contact
-//! history, and the Rayon-parallel step.
+//! The simulation world's state: structure-of-arrays particles, shapes, materials, walls,
+//! contacts and their history, the scene's settings and effects, and checkpoints of it all.
+//! What changes the state lives elsewhere: the step in `pipeline`, the apparatus controls in
+//! `apparatus`.
+//!
+//! - `world.rs`: [`World`] and [`ShapeEntry`]; `particles.rs`: [`Particles`].
+//! - `settings.rs`: [`ContactSettings`] and [`StepStats`]; `effects.rs`: [`Effects`].
+//! - `contact_record.rs`, `contact_list.rs`: the live contacts.
+//! - `checkpoint.rs`: checkpoint and restart.
 
-mod apparatus;
-mod broadphase;
-mod buffers;
-mod checkpoint;
-mod contact_list;
-mod contacts;
-mod effects;
-mod history;
-mod insertion;
-mod kernel;
-mod mesh;
-mod mesh_contacts;
-mod narrow;
-mod narrow_ms;
-mod narrow_sep;
-mod narrow_wall;
-mod neighbours;
-mod particles;
-mod periodic;
-mod reduce;
-mod region;
-mod removal;
-mod settings;
-mod stability;
-mod step;
-mod wall;
-mod wall_motion;
+pub(crate) mod checkpoint;
+pub(crate) mod contact_list;
+pub(crate) mod contact_record;
+pub(crate) mod effects;
+pub(crate) mod particles;
+pub(crate) mod settings;
 #[allow(clippy::module_inception)]
-mod world;
+pub(crate) mod world;
 
 pub use contact_list::ContactList;
-pub use contacts::{find as find_history, ContactKey, ContactRecord, WALL_FLAG};
+pub use contact_record::ContactRecord;
 pub use effects::{Effects, Rolling, Tangential};
-pub use history::{HistoryList, HistoryStore, HistoryView};
-pub use mesh::MeshWall;
-pub use neighbours::NeighbourList;
 pub use particles::Particles;
-pub use periodic::Periodic;
-pub use region::Region;
-pub use removal::{Removal, RemovalLog, RemovalRule};
-pub use settings::{ContactSettings, MsRule, StepStats};
-pub use stability::StabilityLimit;
-pub use wall::{Wall, WallKind};
-pub use wall_motion::{MotionKey, Servo, WallMotion};
+pub use settings::{ContactSettings, StepStats};
 pub use world::{ShapeEntry, World};

@@ -1,3 +1,5 @@
+//! Particle state as a structure of arrays.
+
 use crate::dynamics::DofLocks;
 use crate::math::{Quat, Vec3};
 

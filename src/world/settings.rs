@@ -1,15 +1,9 @@
-use crate::contact::{CurvatureRule, MidwaySettings};
+//! A scene's contact-detection and force-law choices, and the counters of the last force
+//! evaluation.
 
-/// How the sub-contacts of a multi-sphere pair combine.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum MsRule {
-    /// Sum of the sub-contact forces ("standard MS").
-    #[default]
-    Standard,
-    /// The sum divided by the number of simultaneous sub-contacts of the pair
-    /// (Kruggel-Emden et al. 2008, "advanced MS").
-    Advanced,
-}
+use crate::contact::curvature::CurvatureRule;
+use crate::contact::midway::MidwaySettings;
+use crate::force::ms_rule::MsRule;
 
 /// Contact-detection and force-law choices of a scene.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

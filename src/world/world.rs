@@ -1,14 +1,21 @@
+//! The world: its state ([`World`]) and the shapes it holds ([`ShapeEntry`]), with the
+//! methods that add to it and read it.
+
 use super::contact_list::ContactList;
-use super::contacts::ContactKey;
 use super::effects::Effects;
-use super::history::HistoryStore;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
-use super::wall::Wall;
+use crate::apparatus::periodic::Periodic;
+use crate::apparatus::removal::Removal;
+use crate::apparatus::wall::Wall;
+use crate::contact::key::ContactKey;
 use crate::dynamics::DofLocks;
 use crate::error::{check_finite_vec, check_positive, DemError, DemResult};
 use crate::material::{Material, MaterialTable, PairSpec};
 use crate::math::{Quat, Vec3};
+use crate::pipeline::buffers::StepBuffers;
+use crate::pipeline::history::HistoryStore;
+use crate::pipeline::neighbour_list::NeighbourList;
 use crate::shape::Shape;
 
 /// A shape registered in a world, with what the loops need precomputed.
@@ -40,9 +47,9 @@ pub struct World {
     /// Spring histories of the last force evaluation (only for models that have them).
     pub history: HistoryStore,
     /// Separating axes (world frame) of the SQ–SQ pairs the last evaluation proved apart, sorted
-    /// by key: next step the pair is first tested along its axis (see `narrow_sep.rs`).
+    /// by key: next step the pair is first tested along its axis (see `contact/separation.rs`).
     pub separations: Vec<(ContactKey, Vec3)>,
-    /// The budget of each entry of `separations` (see `narrow_sep.rs`). Not checkpointed: a
+    /// The budget of each entry of `separations` (see `contact/separation.rs`). Not checkpointed: a
     /// resumed run tests every cached axis exactly once (the same contacts either way).
     #[serde(skip)]
     pub(crate) separation_budgets: Vec<f64>,
@@ -55,15 +62,15 @@ pub struct World {
     pub(crate) drift: Vec<f64>,
     /// Last evaluation's lists, kept for the next one to fill (see `StepBuffers`).
     #[serde(skip)]
-    pub(crate) spare: super::buffers::StepBuffers,
+    pub(crate) spare: StepBuffers,
     pub stats: StepStats,
-    pub neighbours: super::neighbours::NeighbourList,
-    /// Periodic axes (see `periodic.rs`).
-    pub periodic: super::periodic::Periodic,
+    pub neighbours: NeighbourList,
+    /// Periodic axes (see `apparatus/periodic.rs`).
+    pub periodic: Periodic,
     /// The id the next added particle gets.
     pub next_id: u64,
-    /// Removal rules and the log of removed particles (see `removal.rs`).
-    pub removal: super::removal::Removal,
+    /// Removal rules and the log of removed particles (see `apparatus/removal_control.rs`).
+    pub removal: Removal,
     pub(crate) forces_valid: bool,
     /// For tests and benchmarks: make every multi-sphere's sub-sphere centres on the spot for
     /// each pair and wall, as the narrow phase did before the contact pass cached them once per

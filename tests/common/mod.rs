@@ -1,10 +1,11 @@
 //! Shared builders for the integration tests.
 #![allow(dead_code)]
 
+use dem_shapes::apparatus::Wall;
 use dem_shapes::material::{Material, PairSpec};
 use dem_shapes::math::{Quat, Vec3};
 use dem_shapes::shape::{MultiSphere, Shape, Sphere, Superquadric};
-use dem_shapes::world::{Wall, World};
+use dem_shapes::world::World;
 
 /// A world with the study's particle and wall materials (ids 0 and 1).
 pub fn study_world(dt: f64, gravity: Vec3, e_pw: f64, mu_pw: f64, e_pp: f64, mu_pp: f64) -> World {

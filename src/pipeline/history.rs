@@ -1,8 +1,10 @@
 //! The contact history (springs and SQ warm starts) between force evaluations, kept as the
 //! contact pass's tasks made it: one run per block of particles.
 
-use super::contacts::{block_starts, find, ContactKey};
-use crate::contact::WarmStart;
+use super::block_starts::block_starts;
+use super::capacity::fit;
+use crate::contact::contact_convex_convex::WarmStart;
+use crate::contact::key::{find, ContactKey};
 use crate::math::Vec3;
 
 /// What a contact carries to the next step, sorted by key, stored only where it exists: the
@@ -84,7 +86,7 @@ impl<'a, T: Copy> Cursor<'a, T> {
         self.at = i;
         (l.get(i).is_some_and(|(k, _)| k == key)).then_some(i)
     }
-    /// The value stored for `key`, as `contacts::find` gives it.
+    /// The value stored for `key`, as `key::find` gives it.
     #[inline]
     pub(crate) fn find(&mut self, key: &ContactKey) -> Option<T> {
         self.find_index(key).map(|i| self.list[i].1)
@@ -167,11 +169,11 @@ impl HistoryRun {
         self
     }
 
-    /// Each list's spare room cut back to what the next pass would reserve (`buffers::fit`).
+    /// Each list's spare room cut back to what the next pass would reserve (`capacity::fit`).
     pub(crate) fn fit(&mut self) {
-        super::buffers::fit(&mut self.tangential);
-        super::buffers::fit(&mut self.rolling);
-        super::buffers::fit(&mut self.warm);
+        fit(&mut self.tangential);
+        fit(&mut self.rolling);
+        fit(&mut self.warm);
     }
 
     /// Whether every entry's body A lies in `a0 .. a1` (the lists are sorted: the ends tell).

@@ -8,7 +8,7 @@
 //! face), each damped with the cluster pair's effective mass, so its rate is the sum of all of
 //! them; with the study's e = 0.15 (β = −0.52) a loaded MS(64) packing crossed the limit at
 //! 0.18 of the sub-sphere's Rayleigh time, and a cluster spun up to 1000 rad/s in 100 steps
-//! (ARCHITECTURE.md, session 17).
+//! (ARCHITECTURE.md, on the time step's second limit).
 //!
 //! The estimate: each contact c acts on the relative velocity (or displacement) at its point
 //! with γ_n n nᵀ + γ_t (1 − n nᵀ) (damping) or S_n n nᵀ + k_t (1 − n nᵀ) (stiffness), the
@@ -23,12 +23,15 @@
 //! (each the largest over all modes, so the pair is a bound for any one mode) the limit is
 //! the positive root of λ_K dt² + 2 λ_C dt = 4.
 
-use super::kernel::ms_scale;
 use super::narrow::is_ms;
-use super::World;
-use crate::force::{damping, normal_stiffness, reduced, tangential_stiffness};
+use crate::force::damping::damping;
+use crate::force::hertz::normal_stiffness;
+use crate::force::mindlin::tangential_stiffness;
+use crate::force::ms_rule::ms_scale;
+use crate::force::reduced::reduced;
 use crate::math::Vec3;
 use crate::world::effects::Tangential;
+use crate::world::world::World;
 
 /// The largest rates of the linearised packing at the last force evaluation and the time step
 /// they allow (module docs).
@@ -76,7 +79,7 @@ impl World {
                 .count();
             let ms_pair =
                 is_ms(self, a as usize) || (!recs[k].key.is_wall() && is_ms(self, b as usize));
-            let scale = ms_scale(self, ms_pair, end - k);
+            let scale = ms_scale(self.settings.ms_rule, ms_pair, end - k);
             for r in &recs[k..end] {
                 let i = r.key.a as usize;
                 let g = &r.geom;

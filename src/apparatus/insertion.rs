@@ -9,15 +9,14 @@
 //! contact. The random stream is ChaCha8 seeded with `seed` (a fixed, portable algorithm); the
 //! procedure is sequential, so the result does not depend on the thread count.
 
-use super::history::Cursor;
-use super::narrow::pair_geometry;
-use super::narrow_wall::wall_geometry;
-use super::periodic::{Cell, Grid};
 use super::region::Region;
-use super::settings::StepStats;
-use super::World;
 use crate::error::{DemError, DemResult};
 use crate::math::{Quat, Vec3};
+use crate::pipeline::grid::{Cell, Grid};
+use crate::pipeline::history::Cursor;
+use crate::pipeline::narrow::{pair_geometry, wall_geometry};
+use crate::world::settings::StepStats;
+use crate::world::world::World;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;

@@ -1,182 +1,29 @@
-//! The time step: velocity Verlet with the force evaluation in between, parallel over particles
-//! (integration) and over candidate pairs (contacts). Forces are reduced onto particles in the
-//! fixed order of the sorted contact keys, so results do not depend on the thread count.
+//! The contact pass of a force evaluation: the neighbour list brought up to date, then one
+//! parallel task per block of particles, each running its candidate pairs and wall pairs
+//! through the dispatcher and the force kernel (`narrow.rs`) and summing its particles' forces
+//! as body A; then the history and contacts kept, and the reduction onto bodies B and walls.
 
-use super::buffers::{hist_room, room};
-use super::contact_list::ContactList;
-use super::contacts::{block_starts, ContactKey};
-use super::effects::{Rolling, Tangential};
+use super::block_starts::block_starts;
+use super::capacity::{hist_room, room};
 use super::history::HistoryStore;
-use super::kernel::{
-    CdtRolling, EpsdRolling, NoRolling, NoTangential, Out, RollingModel, SpringTangential,
-    TangentialModel, ViscousTangential,
-};
-use super::narrow::particle_pair;
-use super::narrow_sep::SepOut;
-use super::narrow_wall::particle_wall;
+use super::narrow::{particle_pair, particle_wall};
 use super::reduce::reduce_forces;
-use super::settings::StepStats;
-use super::World;
-use crate::dynamics::VerletBody;
+use super::task_output::Out;
+use super::task_size::PARTICLES_PER_TASK;
+use crate::contact::key::ContactKey;
+use crate::contact::separation::SepOut;
 use crate::error::{DemError, DemResult};
+use crate::force::rolling_model::RollingModel;
+use crate::force::tangential_model::TangentialModel;
 use crate::math::{Mat3, Vec3};
 use crate::shape::Shape;
+use crate::world::contact_list::ContactList;
+use crate::world::settings::StepStats;
+use crate::world::world::World;
 use rayon::prelude::*;
 
 impl World {
-    /// Advance `n` steps.
-    ///
-    /// The whole loop runs on a worker of rayon's pool: a parallel loop started from outside the
-    /// pool (the Python thread) hands its work over and blocks on a latch, a cross-thread
-    /// wake-up per loop that cost ~50 µs a step, more than a few-particle scene's whole work.
-    pub fn step(&mut self, n: u64) -> DemResult<()> {
-        if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.step(n));
-        }
-        if !self.forces_valid {
-            self.compute_forces()?;
-        }
-        if self.effects.rotation {
-            self.steps_with::<true>(n)
-        } else {
-            self.steps_with::<false>(n)
-        }
-    }
-
-    /// `n` velocity-Verlet steps. Between two steps of one call (and no removal rule to apply
-    /// in between) the end of the one and the start of the next are one pass over the particle
-    /// arrays (`end_pass::<ROT, true>`): the same arithmetic in the same order as two
-    /// passes, so the result does not depend on how a run is split into calls (tested:
-    /// `one_call_of_n_steps_is_bit_identical_to_n_single_steps`), and the arrays are read once
-    /// instead of twice a step.
-    fn steps_with<const ROT: bool>(&mut self, n: u64) -> DemResult<()> {
-        let mut started = false;
-        for s in 0..n {
-            if !started {
-                self.start_pass::<ROT>();
-            }
-            self.wrap_positions();
-            self.advance_walls(self.dt);
-            // The contact records are output: only the last evaluation of the call is seen
-            // (and a removal rule re-reduces from them between steps).
-            let last = s + 1 == n || !self.removal.rules.is_empty();
-            self.evaluate_forces(self.dt, last)?;
-            let fuse = s + 1 < n && self.removal.rules.is_empty();
-            let bad = if fuse {
-                self.end_pass::<ROT, true>()
-            } else {
-                self.end_pass::<ROT, false>()
-            };
-            started = fuse;
-            self.time += self.dt;
-            self.steps += 1;
-            if bad {
-                return Err(DemError::Numerical(format!(
-                    "non-finite particle state at t = {:.6e} s (step {}); reduce dt (Rayleigh time {:.3e} s)",
-                    self.time,
-                    self.steps,
-                    self.rayleigh_time()
-                )));
-            }
-            if !self.removal.rules.is_empty() {
-                self.apply_removal_rules();
-            }
-        }
-        Ok(())
-    }
-
-    /// The first half of a step for every particle (half kick, drift, rotation).
-    fn start_pass<const ROT: bool>(&mut self) {
-        let (dt, g) = (self.dt, self.gravity);
-        self.verlet_pass(|b| {
-            b.kick_drift::<ROT>(&g, dt);
-            false
-        });
-    }
-
-    /// The second half of a step for every particle, and with `NEXT` the first half of the next
-    /// step right after it; true if some particle's end-of-step state is not finite.
-    fn end_pass<const ROT: bool, const NEXT: bool>(&mut self) -> bool {
-        let (dt, g) = (self.dt, self.gravity);
-        self.verlet_pass(|b| {
-            let ok = b.kick::<ROT>(&g, dt);
-            if NEXT && ok {
-                b.kick_drift::<ROT>(&g, dt);
-            }
-            !ok
-        })
-    }
-
-    /// `f` on every particle in parallel; true if it returned true for some particle.
-    fn verlet_pass(&mut self, f: impl Fn(&mut VerletBody<'_>) -> bool + Sync) -> bool {
-        let p = &mut self.particles;
-        (
-            &mut p.pos,
-            &mut p.quat,
-            &mut p.vel,
-            &mut p.omega,
-            (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks),
-        )
-            .into_par_iter()
-            .with_min_len(PARTICLES_PER_TASK)
-            .map(|(x, q, v, w, (force, torque, m, inertia, locks))| {
-                f(&mut VerletBody {
-                    x,
-                    q,
-                    v,
-                    w,
-                    force,
-                    torque,
-                    mass: *m,
-                    inertia,
-                    locks: *locks,
-                })
-            })
-            .any(|bad| bad)
-    }
-
-    /// Detect contacts and compute all forces and torques at the current state, with the kernel
-    /// specialised to the scene's effects. A re-evaluation at the same instant (after a set_*
-    /// call, or on demand): the contact history (tangential springs, rolling springs) is carried
-    /// over, re-projected on the current tangent planes, but not advanced — no time has passed.
-    pub fn compute_forces(&mut self) -> DemResult<()> {
-        self.evaluate_forces(0.0, true)
-    }
-
-    /// The force evaluation, with the springs advanced by `spring_dt` (dt after a step's drift,
-    /// 0 for a re-evaluation at an unchanged time); with `keep` the contact records are kept
-    /// (`World::contacts`), else the list is left empty (the forces do not need it).
-    fn evaluate_forces(&mut self, spring_dt: f64, keep: bool) -> DemResult<()> {
-        if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.evaluate_forces(spring_dt, keep));
-        }
-        self.spring_dt = spring_dt;
-        macro_rules! with_rot {
-            ($t:ty, $r:expr) => {
-                if self.effects.rotation {
-                    self.compute_forces_with::<$t, _, true>(&$r, keep)
-                } else {
-                    self.compute_forces_with::<$t, _, false>(&$r, keep)
-                }
-            };
-        }
-        macro_rules! with_rolling {
-            ($t:ty) => {
-                match self.effects.rolling {
-                    Rolling::None => with_rot!($t, NoRolling),
-                    Rolling::Cdt => with_rot!($t, CdtRolling),
-                    Rolling::Epsd { damping } => with_rot!($t, EpsdRolling { damping }),
-                }
-            };
-        }
-        match self.effects.tangential {
-            Tangential::None => with_rolling!(NoTangential),
-            Tangential::NoHistory => with_rolling!(ViscousTangential),
-            Tangential::History => with_rolling!(SpringTangential),
-        }
-    }
-
-    fn compute_forces_with<T: TangentialModel, R: RollingModel, const ROT: bool>(
+    pub(super) fn compute_forces_with<T: TangentialModel, R: RollingModel, const ROT: bool>(
         &mut self,
         rolling: &R,
         keep: bool,
@@ -195,7 +42,7 @@ impl World {
         let has_sq = self
             .shapes
             .iter()
-            .any(|s| matches!(s.shape, crate::shape::Shape::Superquadric(_)));
+            .any(|s| matches!(s.shape, Shape::Superquadric(_)));
         self.drift = if self.settings.separation_cache && has_sq {
             nl.drifts(self)
         } else {
@@ -417,11 +264,6 @@ fn fill_ms_world(world: &mut Vec<Vec3>, at: &mut Vec<u32>, rots: &[Mat3], w: &Wo
 /// particle's candidates are never split, so a block holds from a few to ~2 CHUNK of them):
 /// large enough to amortise the task's buffers.
 const CHUNK: usize = 256;
-
-/// Particles per parallel task in the cheap per-particle loops (integration, reduction, the
-/// displacement check): below this a loop runs on the calling worker without a split, so small
-/// scenes pay no scheduling cost. The split does not change any result (no cross-item state).
-pub(crate) const PARTICLES_PER_TASK: usize = 512;
 
 /// The tasks' history runs and (where kept) records taken as the runs of the history store
 /// and of the contact list, as they are (no copy); the separations laid end to end; the

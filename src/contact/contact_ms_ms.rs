@@ -1,18 +1,19 @@
 //! MS–MS narrow phase: sub-sphere pairs of two clusters, found by a sweep along the line of
 //! centres instead of all k_A × k_B pairs (an MS(729) pair was 531 441 sphere tests). Small
 //! clusters take the direct double loop: for MS(8) the sweep's sort and searches cost more than
-//! the 64 distance tests they save (ARCHITECTURE.md, session 18).
+//! the 64 distance tests they save (ARCHITECTURE.md, on the MS–MS sweep).
 
-use super::contacts::ContactKey;
-use super::kernel::Sub;
-use super::narrow::{ball_sub, ms_centre, within};
-use crate::contact::{contact_ball_ball, ContactGeometry};
+use super::body::{ms_centre, within};
+use super::contact_ball_ball::contact_ball_ball;
+use super::geometry::ContactGeometry;
+use super::key::ContactKey;
+use super::sub_contact::{ball_sub, Sub};
 use crate::math::{Mat3, Vec3};
 use std::cell::RefCell;
 
 /// One cluster in world coordinates: body-frame centres and radii, pose, bounding radius, and
 /// the contact pass's world centres where it has them.
-pub(super) struct Cluster<'a> {
+pub(crate) struct Cluster<'a> {
     pub centres: &'a [Vec3],
     pub radii: &'a [f64],
     pub pos: Vec3,
@@ -30,7 +31,7 @@ thread_local! {
 }
 
 /// Push the sub-contacts of A and B in (sub_a, sub_b) order, as the all-pairs loop would.
-pub(super) fn ms_ms_subs(
+pub(crate) fn ms_ms_subs(
     a: &Cluster,
     b: &Cluster,
     key: impl Fn(usize, usize) -> ContactKey,
@@ -45,7 +46,7 @@ pub(super) fn ms_ms_subs(
     });
 }
 
-/// Pairs of sub-spheres up to which the direct loop is taken (measured: `narrow_ms` bench).
+/// Pairs of sub-spheres up to which the direct loop is taken (measured).
 const DIRECT_MAX: usize = 64;
 
 /// B's sub-spheres that reach into A's bounding sphere, in index order: (index, world centre,

@@ -1,6 +1,9 @@
+//! Walls: their kinds (plane, box, frustum, triangle mesh), pose, motion state, and the force
+//! and torque the particles put on them.
+
 use super::mesh::MeshWall;
 use super::wall_motion::{Servo, WallMotion};
-use crate::contact::FrustumSide;
+use crate::contact::contact_gauge_frustum::FrustumSide;
 use crate::error::{check_finite_vec, check_positive, DemError, DemResult};
 use crate::math::{Point3, Quat, Vec3};
 use parry3d_f64::math::{Isometry, Translation};

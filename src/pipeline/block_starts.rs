@@ -1,49 +1,4 @@
-use crate::contact::ContactGeometry;
-use crate::math::Vec3;
-
-/// Bit set in `ContactKey::b` when body B is a wall (the rest of `b` is the wall index).
-pub const WALL_FLAG: u32 = 1 << 31;
-
-/// Identifies one (sub-)contact across steps: particle a < particle b (or a wall), and the
-/// sub-sphere indices of multi-spheres (0 otherwise). Ordered, so contact lists sort
-/// deterministically.
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
-)]
-pub struct ContactKey {
-    pub a: u32,
-    pub b: u32,
-    pub sub_a: u32,
-    pub sub_b: u32,
-}
-
-impl ContactKey {
-    pub fn is_wall(&self) -> bool {
-        self.b & WALL_FLAG != 0
-    }
-    pub fn wall_index(&self) -> usize {
-        (self.b & !WALL_FLAG) as usize
-    }
-}
-
-/// One live contact: geometry and the force on body B. Only what every contact has: the SQ
-/// warm start lives with the springs in the `HistoryStore` (SQ pairs only), and a periodic pair's
-/// image shift is recomputed where it is needed (`Periodic::shift` of the
-/// contact point to body B), so a sphere bed moves 144 bytes a contact, not 200.
-#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
-pub struct ContactRecord {
-    pub key: ContactKey,
-    pub geom: ContactGeometry,
-    /// Force on body B (body A gets the opposite).
-    pub force: Vec3,
-    /// Rolling-resistance couple on body A (body B gets the opposite); zero without rolling.
-    pub couple: Vec3,
-    /// Newton iterations of the midway solve (0 for closed-form pairs).
-    pub iterations: u32,
-    pub fallback: bool,
-    /// Kind of pair: true when a midway solve was needed.
-    pub newton: bool,
-}
+//! Where each parallel task's run of a sorted list starts.
 
 /// For each of the increasing `bounds`, the first index of `list` (sorted by `first`) whose
 /// `first` is not below it: where each parallel task's run of the list starts. `hint[k]`, where
@@ -83,14 +38,6 @@ pub fn block_starts<T>(
         out.push(lo);
     }
     out
-}
-
-/// Find the value stored for `key` in a sorted list.
-#[inline]
-pub fn find<T: Copy>(list: &[(ContactKey, T)], key: &ContactKey) -> Option<T> {
-    list.binary_search_by(|(k, _)| k.cmp(key))
-        .ok()
-        .map(|i| list[i].1)
 }
 
 #[cfg(test)]

@@ -15,10 +15,11 @@
 //! The key of a kept contact (`sub_b`) is its patch id, so a particle sliding across seams
 //! inside one plane keeps its contact and its tangential history.
 
-use super::mesh::MeshWall;
-use crate::contact::{
-    contact_gauge_polygon, ContactGeometry, CurvatureRule, PolygonFeature, SupportGauge,
-};
+use super::contact_gauge_polygon::{contact_gauge_polygon, PolygonFeature};
+use super::curvature::CurvatureRule;
+use super::geometry::ContactGeometry;
+use super::support_gauge::SupportGauge;
+use crate::apparatus::mesh::MeshWall;
 use crate::math::{Point3, Vec3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::Isometry;
@@ -39,7 +40,7 @@ struct Candidate {
     geom: ContactGeometry,
 }
 
-pub(super) fn mesh_contacts<B: SupportGauge + ?Sized>(
+pub(crate) fn mesh_contacts<B: SupportGauge + ?Sized>(
     m: &MeshWall,
     pose: &Isometry<f64>,
     b: &B,

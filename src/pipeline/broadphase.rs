@@ -3,8 +3,8 @@
 //! neighbour list (`neighbours.rs`) keeps them until a particle has moved more than skin / 2.
 //! Periodic axes: the grid wraps its cell index and distances are minimum-image.
 
-use super::periodic::{Cell, Grid};
-use super::World;
+use super::grid::{Cell, Grid};
+use crate::world::world::World;
 use rayon::prelude::*;
 
 pub(crate) fn candidate_pairs(world: &World, skin: f64) -> Vec<(u32, u32)> {

@@ -2,9 +2,9 @@
 //! and the per-step advance of the walls.
 
 use super::wall_motion::{Servo, WallMotion};
-use super::World;
 use crate::error::{check_finite_vec, DemError, DemResult};
 use crate::math::{Point3, Vec3};
+use crate::world::world::World;
 
 impl World {
     pub fn check_wall(&self, id: usize) -> DemResult<()> {

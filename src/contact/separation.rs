@@ -19,8 +19,9 @@
 //! and the pair stays proven apart while budget − D_A − D_B > 0, without any support evaluation.
 //! A neighbour-list rebuild moves the reference, so budgets from before it are not used.
 
-use super::contacts::ContactKey;
-use crate::contact::{ConvexGauge, SqPose, WarmStart};
+use super::contact_convex_convex::WarmStart;
+use super::convex::{ConvexGauge, SqPose};
+use super::key::ContactKey;
 use crate::math::Vec3;
 
 /// The separations an evaluation proves, for the next one: per SQ–SQ pair apart, its axis and
@@ -45,7 +46,7 @@ impl SepOut {
 /// a sound budget); the exact values only where the bounds do not prove the pair apart (they
 /// take fractional powers for N ≥ 5: the `pow` calls were 16 % of an SQ(N8) bed's step).
 #[inline]
-pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
+pub(crate) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
     let (ua, ub) = (a.rot.tr_mul(u), b.rot.tr_mul(&(-u)));
     let d = (b.pos - a.pos).dot(u);
     let lower = d - (a.shape.support_value_bound(&ua) + b.shape.support_value_bound(&ub));
@@ -61,7 +62,7 @@ pub(super) fn gap_along(a: &SqPose, b: &SqPose, u: &Vec3) -> Option<f64> {
 
 /// After a solve that found the pair apart: A's normal at the midway point and the gap along
 /// it, if it is a separating axis.
-pub(super) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Option<(Vec3, f64)> {
+pub(crate) fn axis_from_solve(a: &SqPose, b: &SqPose, warm: &WarmStart) -> Option<(Vec3, f64)> {
     let x = a.pos + a.rot * warm.x_body_a;
     let (_, g) = a.value_grad(&x);
     let n = g.try_normalize(1e-300)?;

@@ -9,11 +9,13 @@
 //! the list would (A's terms, then B's): the result does not depend on the thread count or on
 //! how the list was split into tasks.
 
-use super::contact_list::ContactList;
-use super::contacts::ContactKey;
-use super::periodic::Periodic;
-use super::wall::Wall;
+use super::capacity::trim;
+use super::task_size::PARTICLES_PER_TASK;
+use crate::apparatus::periodic::Periodic;
+use crate::apparatus::wall::Wall;
+use crate::contact::key::ContactKey;
 use crate::math::Vec3;
+use crate::world::contact_list::ContactList;
 use rayon::prelude::*;
 
 /// What a task of the contact pass hands the reduction: its particles' sums as body A are
@@ -50,11 +52,11 @@ impl Tally {
         self.walls.reserve(walls);
     }
 
-    /// Spare room cut back where it is far above what was used (`buffers::trim`).
+    /// Spare room cut back where it is far above what was used (`capacity::trim`).
     pub(crate) fn trim(&mut self) {
-        super::buffers::trim(&mut self.b_of);
-        super::buffers::trim(&mut self.b_val);
-        super::buffers::trim(&mut self.walls);
+        trim(&mut self.b_of);
+        trim(&mut self.b_val);
+        trim(&mut self.walls);
     }
 
     /// Contacts tallied (particle–particle and wall).
@@ -163,7 +165,7 @@ pub(crate) fn reduce_forces<T: AsRef<Tally> + Sync>(
     let n = force.len();
     let threads = rayon::current_num_threads();
     let entries: usize = tallies.iter().map(|t| t.as_ref().b_of.len()).sum();
-    if threads == 1 || entries < 4 * super::step::PARTICLES_PER_TASK {
+    if threads == 1 || entries < 4 * PARTICLES_PER_TASK {
         scatter(force, torque, 0, tallies, rot);
     } else {
         let width = n.div_ceil(threads).max(1);
@@ -255,10 +257,7 @@ mod tests {
     fn body_b_terms_are_added_in_list_order_for_any_thread_count() {
         let n = 3000;
         let ts = tallies(n as u32, 9, 1000);
-        assert!(
-            ts.iter().map(|t| t.b_of.len()).sum::<usize>()
-                > 4 * super::super::step::PARTICLES_PER_TASK
-        );
+        assert!(ts.iter().map(|t| t.b_of.len()).sum::<usize>() > 4 * PARTICLES_PER_TASK);
         let start: Vec<Vec3> = (0..n)
             .map(|k| Vec3::new(k as f64 * 1e-3, 1.0, -0.5))
             .collect();

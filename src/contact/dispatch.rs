@@ -1,125 +1,42 @@
-//! Narrow phase: turns a candidate pair into its (sub-)contacts with forces, dispatching on the
-//! two shapes. One function per pair family; each contact looks up its history by key in the
-//! previous step's sorted history lists.
+//! The dispatcher: the one place where two shapes meet. A particle pair or a particle–wall
+//! pair becomes its (sub-)contacts by the shapes' kinds (sphere, SQ, multi-sphere; each wall
+//! kind), from the shapes and poses alone ([`Posed`]): sphere pairs in closed form, convex
+//! pairs by the midway solve (`contact_convex_convex`), clusters sub-sphere by sub-sphere
+//! (`contact_ms_ms`), walls by `contact_gauge_wall` and `contact_ball_plane`. What a pair
+//! carries between evaluations (warm starts, separating axes) comes from the caller
+//! ([`PairHistory`]).
 
-use super::contacts::ContactKey;
-use super::history::{Cursor, HistoryCursors};
-use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
-use super::narrow_ms::{ms_ms_subs, Cluster};
-use super::narrow_sep::{axis_from_solve, gap_along, SepOut};
-use super::settings::StepStats;
-use super::World;
-use crate::contact::{
-    contact_ball_ball, contact_convex_convex, BallPose, ContactGeometry, ConvexGauge, SqPose,
-    WarmStart,
-};
+use super::body::{ms_centre, within, Body, Posed};
+use super::contact_ball_ball::contact_ball_ball;
+use super::contact_ball_plane::contact_ball_plane;
+use super::contact_convex_convex::{contact_convex_convex, WarmStart};
+use super::contact_gauge_wall::gauge_wall;
+use super::contact_ms_ms::{ms_ms_subs, Cluster};
+use super::convex::{BallPose, ConvexGauge, SqPose};
+use super::curvature::CurvatureRule;
+use super::geometry::ContactGeometry;
+use super::key::ContactKey;
+use super::separation::{axis_from_solve, gap_along, SepOut};
+use super::sub_contact::{ball_sub, Sub};
+use crate::apparatus::wall::{Wall, WallKind};
 use crate::math::{Mat3, Vec3};
 use crate::shape::{obb_overlap, Obb, Shape};
+use crate::world::settings::{ContactSettings, StepStats};
 
-/// A particle as the narrow phase sees it.
-pub(super) enum Body<'a> {
-    Ball(BallPose),
-    Sq(SqPose<'a>),
-    Ms {
-        centres: &'a [Vec3],
-        radii: &'a [f64],
-        pos: Vec3,
-        rot: Mat3,
-        /// The contact pass's world centres (`StepBuffers::ms_world`), where they apply.
-        world: Option<&'a [Vec3]>,
-    },
-}
-
-/// Whether `x + shift` is bit for bit `x + 0`, as the contact pass's cached centres were made:
-/// a zero shift, whose sign matters only to a coordinate that is −0 itself (a periodic
-/// `shift` is −0 along an axis where the pair lies within half a period in the + direction).
-#[inline(always)]
-fn unshifted(x: &Vec3, shift: &Vec3) -> bool {
-    x.iter()
-        .zip(shift.iter())
-        .all(|(x, s)| *s == 0.0 && (s.to_bits() == 0 || x.to_bits() != (-0.0f64).to_bits()))
-}
-
-/// Sub-sphere `s` of a multi-sphere at `pos`, `rot` in world coordinates: the contact pass's
-/// cached centre where there is one (the same arithmetic, done once a step), else made here.
-#[inline(always)]
-pub(super) fn ms_centre(
-    world: Option<&[Vec3]>,
-    centres: &[Vec3],
-    pos: &Vec3,
-    rot: &Mat3,
-    s: usize,
-) -> Vec3 {
-    match world {
-        Some(w) => w[s],
-        None => pos + rot * centres[s],
-    }
-}
-
-/// `|d| < reach`, exactly as `d.norm() < reach` decides it, with the square root taken only in
-/// a thin shell about the bound (relative width 1e-12, far above rounding) where comparing
-/// squares could decide otherwise.
-#[inline(always)]
-pub(super) fn within(d: &Vec3, reach: f64) -> bool {
-    let (n2, r2) = (d.norm_squared(), reach * reach);
-    n2 < r2 * (1.0 - 1e-12) || (n2 < r2 * (1.0 + 1e-12) && n2.sqrt() < reach)
-}
-
-pub(super) fn body<'a>(w: &'a World, i: usize) -> Body<'a> {
-    body_at(w, i, &Vec3::zeros())
-}
-
-/// Particle i seen at `pos[i] + shift` (a periodic image).
-pub(super) fn body_at<'a>(w: &'a World, i: usize, shift: &Vec3) -> Body<'a> {
-    let p = &w.particles;
-    let pos = p.pos[i] + shift;
-    // The contact pass's rotation matrices, outside it made here.
-    let rot = || match w.spare.rots.get(i) {
-        Some(r) => *r,
-        None => *p.quat[i].to_rotation_matrix().matrix(),
-    };
-    match &w.shapes[p.shape[i] as usize].shape {
-        Shape::Sphere(s) => Body::Ball(BallPose {
-            centre: pos,
-            radius: s.radius,
-        }),
-        Shape::Superquadric(sq) => Body::Sq(SqPose {
-            shape: sq,
-            pos,
-            rot: rot(),
-        }),
-        Shape::MultiSphere(ms) => Body::Ms {
-            centres: &ms.centres,
-            radii: &ms.radii,
-            pos,
-            rot: rot(),
-            // The cache holds the particle itself, not a periodic image of it.
-            world: match w.spare.ms_at.get(i..i + 2) {
-                Some(&[a, b]) if unshifted(&p.pos[i], shift) => {
-                    Some(&w.spare.ms_world[a as usize..b as usize])
-                }
-                _ => None,
-            },
-        },
-    }
-}
-
-pub(super) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
-    if let Some(geom) = g {
-        out.push(Sub {
-            key,
-            geom,
-            warm: WarmStart::default(),
-            iterations: 0,
-            fallback: false,
-            newton: false,
-        });
-    }
+/// What the dispatcher asks of the caller about a pair's last evaluation.
+pub(crate) trait PairHistory {
+    /// The warm start of the midway solve that sub-contact `key` left.
+    fn warm(&mut self, key: &ContactKey) -> Option<WarmStart>;
+    /// The separating axis cached for the SQ–SQ pair `key`, with its budget where the budgets
+    /// hold (see `separation.rs`).
+    fn separation(&mut self, key: &ContactKey) -> Option<(Vec3, Option<f64>)>;
+    /// The sum of the two particles' drifts (see `separation.rs`); ∞ without drifts.
+    fn drift(&self) -> f64;
 }
 
 #[allow(clippy::too_many_arguments)]
 fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
-    w: &World,
+    settings: &ContactSettings,
     warm: Option<WarmStart>,
     key: ContactKey,
     a: &A,
@@ -134,8 +51,8 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
         b,
         frame_a,
         warm.as_ref(),
-        &w.settings.midway,
-        &w.settings.curvature,
+        &settings.midway,
+        &settings.curvature,
         r_eq.0,
         r_eq.1,
     );
@@ -175,42 +92,39 @@ fn sq_obb(sq: &SqPose) -> Obb {
     }
 }
 
-/// Particle–particle geometry for i < j, with j seen at its image `pos[j] + shift`; SQ–SQ pairs
-/// proven apart leave their separating axis in `seps`.
+/// The (sub-)contacts of particle A with particle B seen at its image `b.pos + shift`, keyed
+/// `ids` = (A, B): the dispatch on the two shapes. SQ–SQ pairs proven apart leave their
+/// separating axis in `seps`.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn pair_geometry(
-    w: &World,
-    old: &mut Cursor<'_, WarmStart>,
-    cached: &mut Cursor<'_, Vec3>,
-    i: usize,
-    j: usize,
+pub(crate) fn pair_contacts(
+    a: &Posed,
+    b: &Posed,
     shift: &Vec3,
+    ids: (u32, u32),
+    settings: &ContactSettings,
+    old: &mut impl PairHistory,
     out: &mut Vec<Sub>,
     st: &mut StepStats,
     seps: Option<&mut SepOut>,
 ) {
-    // Sphere–sphere, the baseline's only pair: straight from the arrays (building the two
+    // Sphere–sphere, the baseline's only pair: straight from the poses (building the two
     // `Body` values cost two 136-byte copies a contact).
-    let p = &w.particles;
-    if let (Shape::Sphere(a), Shape::Sphere(b)) = (
-        &w.shapes[p.shape[i] as usize].shape,
-        &w.shapes[p.shape[j] as usize].shape,
-    ) {
+    if let (Shape::Sphere(sa), Shape::Sphere(sb)) = (a.shape, b.shape) {
         let key = ContactKey {
-            a: i as u32,
-            b: j as u32,
+            a: ids.0,
+            b: ids.1,
             sub_a: 0,
             sub_b: 0,
         };
-        let g = contact_ball_ball(&p.pos[i], a.radius, &(p.pos[j] + shift), b.radius);
+        let g = contact_ball_ball(&a.pos, sa.radius, &(b.pos + shift), sb.radius);
         return ball_sub(key, g, out);
     }
-    let (bi, bj) = (body(w, i), body_at(w, j, shift));
-    let req_i = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
-    let req_j = w.shapes[w.particles.shape[j] as usize].equivalent_radius;
+    let (bi, bj) = (a.body(&Vec3::zeros()), b.body(shift));
+    let req_i = a.equivalent_radius;
+    let req_j = b.equivalent_radius;
     let key = |sa: usize, sb: usize| ContactKey {
-        a: i as u32,
-        b: j as u32,
+        a: ids.0,
+        b: ids.1,
         sub_a: sa as u32,
         sub_b: sb as u32,
     };
@@ -225,23 +139,18 @@ pub(super) fn pair_geometry(
             // A contact of the last step goes straight to its warm-started solve: the tests
             // below only prove pairs apart, and a touching pair of the last step almost never
             // is (the solve finds it if so).
-            let warm = old.find(&k);
+            let warm = old.warm(&k);
             if warm.is_none() && !obb_overlap(&sq_obb(a), &sq_obb(b)) {
                 return;
             }
-            let cache = w.settings.separation_cache;
-            // The two drifts (see narrow_sep.rs), when this evaluation has them.
-            let drift = match (w.drift.get(i), w.drift.get(j)) {
-                (Some(di), Some(dj)) => di + dj,
-                _ => f64::INFINITY,
-            };
+            let cache = settings.separation_cache;
+            // The two drifts (see separation.rs), when this evaluation has them.
+            let drift = old.drift();
             let budget = |gap: f64| gap - drift; // −∞ without drifts
             let mut seps = seps;
             if cache && warm.is_none() {
-                if let Some(e) = cached.find_index(&k) {
-                    let u = w.separations[e].1;
-                    if w.budgets_valid {
-                        let bud = w.separation_budgets[e];
+                if let Some((u, budget_kept)) = old.separation(&k) {
+                    if let Some(bud) = budget_kept {
                         if bud - drift
                             > 1e-12 * (a.shape.bounding_radius() + b.shape.bounding_radius())
                         {
@@ -270,7 +179,17 @@ pub(super) fn pair_geometry(
                     return;
                 }
             }
-            let apart = convex_sub(w, warm, k, a, b, (&a.pos, &a.rot), (req_i, req_j), out, st);
+            let apart = convex_sub(
+                settings,
+                warm,
+                k,
+                a,
+                b,
+                (&a.pos, &a.rot),
+                (req_i, req_j),
+                out,
+                st,
+            );
             if let (true, Some(warm), Some(s)) = (cache, apart, seps) {
                 if let Some((u, g)) = axis_from_solve(a, b, &warm) {
                     s.push(k, u, budget(g));
@@ -280,8 +199,8 @@ pub(super) fn pair_geometry(
         (Body::Ball(a), Body::Sq(b)) => {
             let frame = Mat3::identity();
             convex_sub(
-                w,
-                old.find(&key(0, 0)),
+                settings,
+                old.warm(&key(0, 0)),
                 key(0, 0),
                 a,
                 b,
@@ -293,8 +212,8 @@ pub(super) fn pair_geometry(
         }
         (Body::Sq(a), Body::Ball(b)) => {
             convex_sub(
-                w,
-                old.find(&key(0, 0)),
+                settings,
+                old.warm(&key(0, 0)),
                 key(0, 0),
                 a,
                 b,
@@ -320,14 +239,13 @@ pub(super) fn pair_geometry(
                 world: w2,
             },
         ) => {
-            let bounding = |k: usize| w.shapes[w.particles.shape[k] as usize].bounding_radius;
             ms_ms_subs(
                 &Cluster {
                     centres,
                     radii,
                     pos: *pos,
                     rot: *rot,
-                    bounding_radius: bounding(i),
+                    bounding_radius: a.bounding_radius,
                     world: *world,
                 },
                 &Cluster {
@@ -335,7 +253,7 @@ pub(super) fn pair_geometry(
                     radii: r2,
                     pos: *p2,
                     rot: *q2,
-                    bounding_radius: bounding(j),
+                    bounding_radius: b.bounding_radius,
                     world: *w2,
                 },
                 key,
@@ -352,10 +270,7 @@ pub(super) fn pair_geometry(
             },
             other,
         ) => {
-            let (ro, co) = (
-                w.shapes[w.particles.shape[j] as usize].bounding_radius,
-                w.particles.pos[j] + shift,
-            );
+            let (ro, co) = (b.bounding_radius, b.pos + shift);
             for s in 0..centres.len() {
                 let ba = world_ball(*world, centres, radii, pos, rot, s);
                 if !within(&(ba.centre - co), ba.radius + ro) {
@@ -369,8 +284,8 @@ pub(super) fn pair_geometry(
                     ),
                     Body::Sq(b) => {
                         convex_sub(
-                            w,
-                            old.find(&key(s, 0)),
+                            settings,
+                            old.warm(&key(s, 0)),
                             key(s, 0),
                             &ba,
                             b,
@@ -394,10 +309,7 @@ pub(super) fn pair_geometry(
                 world,
             },
         ) => {
-            let (ro, co) = (
-                w.shapes[w.particles.shape[i] as usize].bounding_radius,
-                w.particles.pos[i],
-            );
+            let (ro, co) = (a.bounding_radius, a.pos);
             for t in 0..centres.len() {
                 let bb = world_ball(*world, centres, radii, pos, rot, t);
                 if !within(&(bb.centre - co), bb.radius + ro) {
@@ -411,8 +323,8 @@ pub(super) fn pair_geometry(
                     ),
                     Body::Sq(a) => {
                         convex_sub(
-                            w,
-                            old.find(&key(0, t)),
+                            settings,
+                            old.warm(&key(0, t)),
                             key(0, t),
                             a,
                             &bb,
@@ -429,52 +341,76 @@ pub(super) fn pair_geometry(
     }
 }
 
-pub(super) fn is_ms(w: &World, i: usize) -> bool {
-    matches!(
-        w.shapes[w.particles.shape[i] as usize].shape,
-        Shape::MultiSphere(_)
-    )
-}
-
-/// All (sub-)contacts and forces of the candidate pair i < j, appended to `out`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
-    w: &World,
-    hist: &mut HistoryCursors<'_>,
-    rolling: &R,
-    i: usize,
-    j: usize,
-    subs: &mut Vec<Sub>,
-    out: &mut Out,
+/// The (sub-)contacts of particle A with `wall`, keyed `ids` = (A, wall key): the dispatch on
+/// the particle's shape and the wall's kind.
+pub(crate) fn wall_contacts(
+    a: &Posed,
+    wall: &Wall,
+    ids: (u32, u32),
+    rule: &CurvatureRule,
+    out: &mut Vec<Sub>,
 ) {
-    // The neighbour list carries a skin: check the bounding spheres now.
-    let p = &w.particles;
-    let rr = w.shapes[p.shape[i] as usize].bounding_radius
-        + w.shapes[p.shape[j] as usize].bounding_radius;
-    let mut d = p.pos[j] - p.pos[i];
-    let shift = if w.periodic.any() {
-        w.periodic.shift(&d)
-    } else {
-        Vec3::zeros()
+    let key = |s: usize, sb: u32| ContactKey {
+        a: ids.0,
+        b: ids.1,
+        sub_a: s as u32,
+        sub_b: sb,
     };
-    d += shift;
-    if d.norm_squared() >= rr * rr {
-        return;
+    let req = a.equivalent_radius;
+    let mut found = Vec::new();
+    let emit = |s: usize, found: &mut Vec<(u32, ContactGeometry)>, out: &mut Vec<Sub>| {
+        for (sb, g) in found.drain(..) {
+            ball_sub(key(s, sb), Some(g), out);
+        }
+    };
+    match a.body(&Vec3::zeros()) {
+        Body::Ball(b) => {
+            match &wall.kind {
+                // The analytic plane keeps parry's half-space query for spheres.
+                WallKind::Plane { shape, .. } => {
+                    ball_sub(
+                        key(0, 0),
+                        contact_ball_plane(&b.centre, b.radius, &wall.pose, shape),
+                        out,
+                    );
+                }
+                _ => {
+                    gauge_wall(wall, &b, rule, req, &mut found);
+                    emit(0, &mut found, out);
+                }
+            }
+        }
+        Body::Sq(sq) => {
+            gauge_wall(wall, &sq, rule, req, &mut found);
+            emit(0, &mut found, out);
+        }
+        Body::Ms {
+            centres,
+            radii,
+            pos,
+            rot,
+            world,
+        } => {
+            for (s, &radius) in radii.iter().enumerate() {
+                let ball = BallPose {
+                    centre: ms_centre(world, centres, &pos, &rot, s),
+                    radius,
+                };
+                if !wall.may_touch(&ball.centre, ball.radius) {
+                    continue;
+                }
+                match &wall.kind {
+                    WallKind::Plane { shape, .. } => ball_sub(
+                        key(s, 0),
+                        contact_ball_plane(&ball.centre, ball.radius, &wall.pose, shape),
+                        out,
+                    ),
+                    _ => {
+                        gauge_wall(wall, &ball, rule, req, &mut found);
+                        emit(s, &mut found, out);
+                    }
+                }
+            }
+        }
     }
-    pair_geometry(
-        w,
-        &mut hist.warm,
-        &mut hist.separations,
-        i,
-        j,
-        &shift,
-        subs,
-        &mut out.stats,
-        Some(&mut out.separations),
-    );
-    if subs.is_empty() {
-        return;
-    }
-    let ms = is_ms(w, i) || is_ms(w, j);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, &shift, out);
 }

@@ -1,19 +1,21 @@
 //! Buffers a force evaluation fills and the next one reuses.
 //!
-//! Each evaluation's tasks fill an output (`kernel::Out`): the tally for the reduction and the
+//! Each evaluation's tasks fill an output (`task_output::Out`): the tally for the reduction and the
 //! history run of their block. Allocating them afresh every step hands the old ones back to the
 //! allocator and takes new memory that the first write then faults in page by page; with 2e5
 //! particles that is tens of MB a step, thousands of blocks a step through glibc's sorted
 //! large-chunk bins, and the frees, faults and copies were ~8 % of a sphere bed's step. Kept
 //! here instead, the outputs are emptied and refilled (their capacity stays): the tallies, and
-//! as history runs the last step's inputs (`step.rs`: the history the pass read becomes the
+//! as history runs the last step's inputs (`contact_pass.rs`: the history the pass read becomes the
 //! room the next pass writes). The contact records are not kept here: they are made only where
 //! they are seen.
+
+use super::task_output::Out;
 
 #[derive(Default)]
 pub(crate) struct StepBuffers {
     /// The contact pass's task outputs (one per block), emptied and refilled by the next pass.
-    pub outs: Vec<super::kernel::Out>,
+    pub outs: Vec<Out>,
     /// The last contact pass's particle blocks and each block's contact count: the room a
     /// task reserves when the blocks are the same (between neighbour-list rebuilds).
     pub blocks: Vec<u32>,
@@ -44,39 +46,5 @@ impl std::fmt::Debug for StepBuffers {
 impl Clone for StepBuffers {
     fn clone(&self) -> Self {
         StepBuffers::default()
-    }
-}
-
-/// `v`'s spare room cut back once it is more than twice what was used (after a neighbour-list
-/// rebuild a task reserves one contact per candidate): the kept outputs then hold about one
-/// step's contacts, not the candidates'. A reallocation only then, not every step.
-pub(crate) fn trim<T>(v: &mut Vec<T>) {
-    let l = v.len();
-    if v.capacity() > 2 * l + 64 {
-        v.shrink_to(l + l / 4 + 16);
-    }
-}
-
-/// The room a task reserves for a list of which its block made `len` entries last pass: some
-/// growth without a reallocation.
-pub(crate) fn room(len: usize) -> usize {
-    len + len / 8 + 16
-}
-
-/// The room a task asks of a kept history run for `len` entries last pass: below what `fit`
-/// leaves a run (`room`), so that the run written two passes ago takes a count up to an eighth
-/// higher than its own without a reallocation.
-pub(crate) fn hist_room(len: usize) -> usize {
-    len + 16
-}
-
-/// `v`'s spare room cut back to `room` of its length once it is a quarter above that: for the
-/// history runs, which are kept (two sets, the one read and the one written) and so must hold
-/// no more than the contacts need. Not below what the next pass reserves: no reallocation
-/// back and forth.
-pub(crate) fn fit<T>(v: &mut Vec<T>) {
-    let r = room(v.len());
-    if v.capacity() > r + r / 4 {
-        v.shrink_to(r);
     }
 }

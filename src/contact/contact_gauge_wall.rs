@@ -1,18 +1,15 @@
-//! Narrow phase, particle–wall: every wall kind against spheres, SQs and MS sub-spheres.
-//! Body A = the particle (or sub-sphere `sub_a`), body B = the wall; `sub_b` tells apart the
-//! several contacts a particle can have with one wall (box face, frustum side / cap, mesh patch).
+//! Contacts of one convex body with a wall of each kind: plane, box (inside or outside),
+//! frustum with its caps, triangle mesh. Body A = the convex body, body B = the wall; `sub_b`
+//! tells apart the several contacts a body can have with one wall (box face, frustum side / cap,
+//! mesh patch).
 
-use super::contacts::{ContactKey, WALL_FLAG};
-use super::history::HistoryCursors;
-use super::kernel::{pair_forces, Out, RollingModel, Sub, TangentialModel};
-use super::mesh_contacts::mesh_contacts;
-use super::narrow::{ball_sub, body, is_ms, ms_centre, Body};
-use super::wall::{Wall, WallKind};
-use super::World;
-use crate::contact::{
-    contact_ball_plane, contact_gauge_frustum, contact_gauge_polygon, support_plane_contact,
-    BallPose, ContactGeometry, CurvatureRule, SupportGauge,
-};
+use super::contact_gauge_frustum::contact_gauge_frustum;
+use super::contact_gauge_mesh::mesh_contacts;
+use super::contact_gauge_polygon::contact_gauge_polygon;
+use super::curvature::CurvatureRule;
+use super::geometry::ContactGeometry;
+use super::support_gauge::{support_plane_contact, SupportGauge};
+use crate::apparatus::wall::{Wall, WallKind};
 use crate::math::{Point3, Vec3};
 
 /// The six faces of the box [−h, h] in the world: (a point, the unit outward normal).
@@ -50,7 +47,7 @@ fn box_face_corners(wall: &Wall, half: &Vec3, f: usize) -> [Vec3; 4] {
 }
 
 /// All contacts of one convex body with one wall, as (sub_b, geometry).
-pub(super) fn gauge_wall<B: SupportGauge + ?Sized>(
+pub(crate) fn gauge_wall<B: SupportGauge + ?Sized>(
     wall: &Wall,
     b: &B,
     rule: &CurvatureRule,
@@ -128,91 +125,4 @@ pub(super) fn gauge_wall<B: SupportGauge + ?Sized>(
         }
         WallKind::Mesh(m) => mesh_contacts(m, &wall.pose, b, rule, r_eq, out),
     }
-}
-
-/// Particle–wall geometry.
-pub(super) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
-    let wall = &w.walls[wi];
-    let key = |s: usize, sb: u32| ContactKey {
-        a: i as u32,
-        b: WALL_FLAG | wi as u32,
-        sub_a: s as u32,
-        sub_b: sb,
-    };
-    let req = w.shapes[w.particles.shape[i] as usize].equivalent_radius;
-    let rule = &w.settings.curvature;
-    let mut found = Vec::new();
-    let emit = |s: usize, found: &mut Vec<(u32, ContactGeometry)>, out: &mut Vec<Sub>| {
-        for (sb, g) in found.drain(..) {
-            ball_sub(key(s, sb), Some(g), out);
-        }
-    };
-    match body(w, i) {
-        Body::Ball(b) => {
-            match &wall.kind {
-                // The analytic plane keeps parry's half-space query for spheres.
-                WallKind::Plane { shape, .. } => {
-                    ball_sub(
-                        key(0, 0),
-                        contact_ball_plane(&b.centre, b.radius, &wall.pose, shape),
-                        out,
-                    );
-                }
-                _ => {
-                    gauge_wall(wall, &b, rule, req, &mut found);
-                    emit(0, &mut found, out);
-                }
-            }
-        }
-        Body::Sq(sq) => {
-            gauge_wall(wall, &sq, rule, req, &mut found);
-            emit(0, &mut found, out);
-        }
-        Body::Ms {
-            centres,
-            radii,
-            pos,
-            rot,
-            world,
-        } => {
-            for (s, &radius) in radii.iter().enumerate() {
-                let ball = BallPose {
-                    centre: ms_centre(world, centres, &pos, &rot, s),
-                    radius,
-                };
-                if !wall.may_touch(&ball.centre, ball.radius) {
-                    continue;
-                }
-                match &wall.kind {
-                    WallKind::Plane { shape, .. } => ball_sub(
-                        key(s, 0),
-                        contact_ball_plane(&ball.centre, ball.radius, &wall.pose, shape),
-                        out,
-                    ),
-                    _ => {
-                        gauge_wall(wall, &ball, rule, req, &mut found);
-                        emit(s, &mut found, out);
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// All contacts and forces of particle i with wall `wall`, appended to `out` in key order.
-pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
-    w: &World,
-    hist: &mut HistoryCursors<'_>,
-    rolling: &R,
-    i: usize,
-    wall: usize,
-    subs: &mut Vec<Sub>,
-    out: &mut Out,
-) {
-    wall_geometry(w, i, wall, subs);
-    if subs.is_empty() {
-        return;
-    }
-    subs.sort_by_key(|s| s.key);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &Vec3::zeros(), out);
 }

@@ -1,0 +1,114 @@
+//! The time step: velocity Verlet (`integration.rs`) with the force evaluation in between,
+//! specialised to the scene's effects (the contact pass: `contact_pass.rs`). Forces are reduced
+//! onto particles in the fixed order of the sorted contact keys, so results do not depend on
+//! the thread count.
+
+use crate::error::{DemError, DemResult};
+use crate::force::rolling_model::{CdtRolling, EpsdRolling, NoRolling};
+use crate::force::tangential_model::{NoTangential, SpringTangential, ViscousTangential};
+use crate::world::effects::{Rolling, Tangential};
+use crate::world::world::World;
+
+impl World {
+    /// Advance `n` steps.
+    ///
+    /// The whole loop runs on a worker of rayon's pool: a parallel loop started from outside the
+    /// pool (the Python thread) hands its work over and blocks on a latch, a cross-thread
+    /// wake-up per loop that cost ~50 µs a step, more than a few-particle scene's whole work.
+    pub fn step(&mut self, n: u64) -> DemResult<()> {
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.step(n));
+        }
+        if !self.forces_valid {
+            self.compute_forces()?;
+        }
+        if self.effects.rotation {
+            self.steps_with::<true>(n)
+        } else {
+            self.steps_with::<false>(n)
+        }
+    }
+
+    /// `n` velocity-Verlet steps. Between two steps of one call (and no removal rule to apply
+    /// in between) the end of the one and the start of the next are one pass over the particle
+    /// arrays (`end_pass::<ROT, true>`): the same arithmetic in the same order as two
+    /// passes, so the result does not depend on how a run is split into calls (tested:
+    /// `one_call_of_n_steps_is_bit_identical_to_n_single_steps`), and the arrays are read once
+    /// instead of twice a step.
+    fn steps_with<const ROT: bool>(&mut self, n: u64) -> DemResult<()> {
+        let mut started = false;
+        for s in 0..n {
+            if !started {
+                self.start_pass::<ROT>();
+            }
+            self.wrap_positions();
+            self.advance_walls(self.dt);
+            // The contact records are output: only the last evaluation of the call is seen
+            // (and a removal rule re-reduces from them between steps).
+            let last = s + 1 == n || !self.removal.rules.is_empty();
+            self.evaluate_forces(self.dt, last)?;
+            let fuse = s + 1 < n && self.removal.rules.is_empty();
+            let bad = if fuse {
+                self.end_pass::<ROT, true>()
+            } else {
+                self.end_pass::<ROT, false>()
+            };
+            started = fuse;
+            self.time += self.dt;
+            self.steps += 1;
+            if bad {
+                return Err(DemError::Numerical(format!(
+                    "non-finite particle state at t = {:.6e} s (step {}); reduce dt (Rayleigh time {:.3e} s)",
+                    self.time,
+                    self.steps,
+                    self.rayleigh_time()
+                )));
+            }
+            if !self.removal.rules.is_empty() {
+                self.apply_removal_rules();
+            }
+        }
+        Ok(())
+    }
+
+    /// Detect contacts and compute all forces and torques at the current state, with the kernel
+    /// specialised to the scene's effects. A re-evaluation at the same instant (after a set_*
+    /// call, or on demand): the contact history (tangential springs, rolling springs) is carried
+    /// over, re-projected on the current tangent planes, but not advanced — no time has passed.
+    pub fn compute_forces(&mut self) -> DemResult<()> {
+        self.evaluate_forces(0.0, true)
+    }
+
+    /// The force evaluation, with the springs advanced by `spring_dt` (dt after a step's drift,
+    /// 0 for a re-evaluation at an unchanged time); with `keep` the contact records are kept
+    /// (`World::contacts`), else the list is left empty (the forces do not need it).
+    fn evaluate_forces(&mut self, spring_dt: f64, keep: bool) -> DemResult<()> {
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.evaluate_forces(spring_dt, keep));
+        }
+        self.spring_dt = spring_dt;
+        macro_rules! with_rot {
+            ($t:ty, $r:expr) => {
+                if self.effects.rotation {
+                    self.compute_forces_with::<$t, _, true>(&$r, keep)
+                } else {
+                    self.compute_forces_with::<$t, _, false>(&$r, keep)
+                }
+            };
+        }
+        macro_rules! with_rolling {
+            ($t:ty) => {
+                match self.effects.rolling {
+                    Rolling::None => with_rot!($t, NoRolling),
+                    Rolling::Cdt => with_rot!($t, CdtRolling),
+                    Rolling::Epsd { damping } => with_rot!($t, EpsdRolling { damping }),
+                }
+            };
+        }
+        match self.effects.tangential {
+            Tangential::None => with_rolling!(NoTangential),
+            Tangential::NoHistory => with_rolling!(ViscousTangential),
+            Tangential::History => with_rolling!(SpringTangential),
+        }
+    }
+}
