@@ -244,7 +244,7 @@ fn ten_metres_per_second_into_a_wall_does_not_pass_through() {
 
 /// An SQ(N4) cube dropped tilted onto a plane (e = 0.5, μ = 0.45, no rolling resistance) rocks
 /// on its rounded faces and edges on one contact point for a long time: the slow decay of
-/// resting SQ packings (ARCHITECTURE.md, session 10). Rocking is allowed; gaining energy is
+/// resting SQ packings (ARCHITECTURE.md, on their slow decay). Rocking is allowed; gaining energy is
 /// not: after the drop, kinetic + gravitational + elastic energy must never rise above its
 /// running minimum by more than 1e-4 m g r, sampled every 0.5 ms for 0.4 s.
 #[test]

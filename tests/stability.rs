@@ -1,7 +1,7 @@
 //! The time-step limit of the linearised packing (`World::stability_limit`): its rates against
 //! the closed form of one contact, and the limit against what the integrator does, for a sphere
 //! and for a cluster whose face rests on a floor with its sub-spheres in parallel (the case the
-//! Rayleigh time misses: ARCHITECTURE.md, session 17).
+//! Rayleigh time misses: ARCHITECTURE.md, on the time step's second limit).
 
 mod common;
 use common::*;

@@ -1,3 +1,5 @@
+//! Sphere–sphere contact in closed form.
+
 use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 

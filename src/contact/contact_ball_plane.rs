@@ -1,3 +1,5 @@
+//! Sphere–plane contact (parry's half-space query).
+
 use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 use parry3d_f64::math::Isometry;

@@ -1,3 +1,5 @@
+//! Superquadric–plane contact.
+
 use super::convex::{ConvexGauge, SqPose};
 use super::curvature::CurvatureRule;
 use super::geometry::ContactGeometry;

@@ -1,3 +1,5 @@
+//! The distance along a line to a convex body's surface (a start of the midway solve).
+
 use super::convex::ConvexGauge;
 use crate::math::Vec3;
 

@@ -1,3 +1,6 @@
+//! Rigid-body rotation: the splitting integrator of the free rigid body and degree-of-freedom
+//! locks.
+
 use crate::math::{Quat, Unit, Vec3};
 use nalgebra::Quaternion;
 

@@ -1,3 +1,5 @@
+//! The normal model: Hertz spring with viscous damping.
+
 use crate::material::PairParams;
 
 /// Output of the normal model: the signed normal force on body B along n (positive pushes the

@@ -1,3 +1,6 @@
+//! The tangential model: Mindlin spring with history and Coulomb cap, or a viscous force
+//! without history; the spring's rotation onto the current tangent plane.
+
 use crate::material::PairParams;
 use crate::math::Vec3;
 

@@ -1,3 +1,6 @@
+//! The multi-sphere (cluster) shape: sub-sphere centres and radii, with the mass properties of
+//! their union.
+
 use super::ms_mass::union_mass_properties;
 use crate::error::{check_positive, DemError, DemResult};
 use crate::math::{Mat3, Vec3};

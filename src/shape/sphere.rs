@@ -1,3 +1,5 @@
+//! The sphere shape.
+
 use crate::error::{check_positive, DemResult};
 use crate::math::Vec3;
 use std::f64::consts::PI;

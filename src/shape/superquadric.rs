@@ -1,3 +1,6 @@
+//! The superquadric shape: half-lengths and exponent, its gauge function, support map,
+//! curvatures and exact mass properties.
+
 use super::sq_gauge::{gauge_full, gauge_grad, gauge_value, GaugeEval, Level};
 use super::sq_mass::{sq_inertia, sq_volume};
 use crate::error::{check_positive, check_range, DemResult};
