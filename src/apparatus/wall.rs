@@ -262,6 +262,7 @@ impl Wall {
             && self.motion.is_still()
     }
 
+    #[inline]
     pub fn may_touch(&self, x: &Vec3, r: f64) -> bool {
         self.active && self.signed_distance(x) < r
     }

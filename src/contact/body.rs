@@ -2,22 +2,50 @@
 //! ([`Posed`]), and the body that makes of it for the pair functions ([`Body`]).
 
 use super::convex::{BallPose, SqPose};
-use crate::math::{Mat3, Quat, Vec3};
+use crate::math::{Mat3, Vec3};
 use crate::shape::Shape;
 
-/// One particle's shape and pose, with what the contact pass made of them once for the pass.
-#[derive(Clone, Copy)]
-pub(crate) struct Posed<'a> {
-    pub shape: &'a Shape,
+/// One particle's shape and pose, read part by part where the dispatcher needs it (a sphere
+/// pair reads its two shapes and centres only), with what the contact pass made of them once
+/// for the pass.
+pub(crate) trait Posed<'a> {
+    fn shape(&self) -> &'a Shape;
     /// The centre as stored (a periodic image is seen at `pos + shift`).
-    pub pos: Vec3,
-    pub quat: &'a Quat,
-    /// The contact pass's rotation matrix of `quat`, where it made one.
-    pub rot: Option<&'a Mat3>,
-    /// The contact pass's world sub-sphere centres of a multi-sphere, where it made them.
-    pub ms_world: Option<&'a [Vec3]>,
-    pub bounding_radius: f64,
-    pub equivalent_radius: f64,
+    fn pos(&self) -> &'a Vec3;
+    /// The rotation matrix: the contact pass's, where it made one.
+    fn rot(&self) -> Mat3;
+    /// A multi-sphere's world sub-sphere centres, where the contact pass made them.
+    fn ms_world(&self) -> Option<&'a [Vec3]>;
+    fn bounding_radius(&self) -> f64;
+    fn equivalent_radius(&self) -> f64;
+
+    /// The body seen at `pos + shift` (a periodic image).
+    #[inline]
+    fn body(&self, shift: &Vec3) -> Body<'a> {
+        let pos = self.pos() + shift;
+        match self.shape() {
+            Shape::Sphere(s) => Body::Ball(BallPose {
+                centre: pos,
+                radius: s.radius,
+            }),
+            Shape::Superquadric(sq) => Body::Sq(SqPose {
+                shape: sq,
+                pos,
+                rot: self.rot(),
+            }),
+            Shape::MultiSphere(ms) => Body::Ms {
+                centres: &ms.centres,
+                radii: &ms.radii,
+                pos,
+                rot: self.rot(),
+                // The cache holds the particle itself, not a periodic image of it.
+                world: match self.ms_world() {
+                    Some(w) if unshifted(self.pos(), shift) => Some(w),
+                    _ => None,
+                },
+            },
+        }
+    }
 }
 
 /// A particle as the pair functions see it: a ball, an SQ or a cluster, at its pose.
@@ -42,40 +70,6 @@ fn unshifted(x: &Vec3, shift: &Vec3) -> bool {
     x.iter()
         .zip(shift.iter())
         .all(|(x, s)| *s == 0.0 && (s.to_bits() == 0 || x.to_bits() != (-0.0f64).to_bits()))
-}
-
-impl<'a> Posed<'a> {
-    /// The body seen at `pos + shift` (a periodic image).
-    pub(crate) fn body(&self, shift: &Vec3) -> Body<'a> {
-        let pos = self.pos + shift;
-        // The contact pass's rotation matrices, outside it made here.
-        let rot = || match self.rot {
-            Some(r) => *r,
-            None => *self.quat.to_rotation_matrix().matrix(),
-        };
-        match self.shape {
-            Shape::Sphere(s) => Body::Ball(BallPose {
-                centre: pos,
-                radius: s.radius,
-            }),
-            Shape::Superquadric(sq) => Body::Sq(SqPose {
-                shape: sq,
-                pos,
-                rot: rot(),
-            }),
-            Shape::MultiSphere(ms) => Body::Ms {
-                centres: &ms.centres,
-                radii: &ms.radii,
-                pos,
-                rot: rot(),
-                // The cache holds the particle itself, not a periodic image of it.
-                world: match self.ms_world {
-                    Some(w) if unshifted(&self.pos, shift) => Some(w),
-                    _ => None,
-                },
-            },
-        }
-    }
 }
 
 /// Sub-sphere `s` of a multi-sphere at `pos`, `rot` in world coordinates: the contact pass's

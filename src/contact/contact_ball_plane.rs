@@ -12,6 +12,7 @@ use parry3d_f64::shape::{Ball, HalfSpace};
 /// parry3d-f64 0.25 answers `contact(ball, half-space)` with a wrong `dist` (it reports a
 /// contact, with dist = −(h + r), even for a separated ball), while the half-space-first order
 /// is right; so the query is asked half-space first and the result flipped. A test pins this.
+#[inline]
 pub fn contact_ball_plane(
     centre: &Vec3,
     radius: f64,

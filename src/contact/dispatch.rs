@@ -96,9 +96,10 @@ fn sq_obb(sq: &SqPose) -> Obb {
 /// `ids` = (A, B): the dispatch on the two shapes. SQ–SQ pairs proven apart leave their
 /// separating axis in `seps`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_contacts(
-    a: &Posed,
-    b: &Posed,
+#[inline(always)]
+pub(crate) fn pair_contacts<'a>(
+    a: &impl Posed<'a>,
+    b: &impl Posed<'a>,
     shift: &Vec3,
     ids: (u32, u32),
     settings: &ContactSettings,
@@ -109,19 +110,19 @@ pub(crate) fn pair_contacts(
 ) {
     // Sphere–sphere, the baseline's only pair: straight from the poses (building the two
     // `Body` values cost two 136-byte copies a contact).
-    if let (Shape::Sphere(sa), Shape::Sphere(sb)) = (a.shape, b.shape) {
+    if let (Shape::Sphere(sa), Shape::Sphere(sb)) = (a.shape(), b.shape()) {
         let key = ContactKey {
             a: ids.0,
             b: ids.1,
             sub_a: 0,
             sub_b: 0,
         };
-        let g = contact_ball_ball(&a.pos, sa.radius, &(b.pos + shift), sb.radius);
+        let g = contact_ball_ball(a.pos(), sa.radius, &(b.pos() + shift), sb.radius);
         return ball_sub(key, g, out);
     }
     let (bi, bj) = (a.body(&Vec3::zeros()), b.body(shift));
-    let req_i = a.equivalent_radius;
-    let req_j = b.equivalent_radius;
+    let req_i = a.equivalent_radius();
+    let req_j = b.equivalent_radius();
     let key = |sa: usize, sb: usize| ContactKey {
         a: ids.0,
         b: ids.1,
@@ -245,7 +246,7 @@ pub(crate) fn pair_contacts(
                     radii,
                     pos: *pos,
                     rot: *rot,
-                    bounding_radius: a.bounding_radius,
+                    bounding_radius: a.bounding_radius(),
                     world: *world,
                 },
                 &Cluster {
@@ -253,7 +254,7 @@ pub(crate) fn pair_contacts(
                     radii: r2,
                     pos: *p2,
                     rot: *q2,
-                    bounding_radius: b.bounding_radius,
+                    bounding_radius: b.bounding_radius(),
                     world: *w2,
                 },
                 key,
@@ -270,7 +271,7 @@ pub(crate) fn pair_contacts(
             },
             other,
         ) => {
-            let (ro, co) = (b.bounding_radius, b.pos + shift);
+            let (ro, co) = (b.bounding_radius(), b.pos() + shift);
             for s in 0..centres.len() {
                 let ba = world_ball(*world, centres, radii, pos, rot, s);
                 if !within(&(ba.centre - co), ba.radius + ro) {
@@ -309,7 +310,7 @@ pub(crate) fn pair_contacts(
                 world,
             },
         ) => {
-            let (ro, co) = (a.bounding_radius, a.pos);
+            let (ro, co) = (a.bounding_radius(), *a.pos());
             for t in 0..centres.len() {
                 let bb = world_ball(*world, centres, radii, pos, rot, t);
                 if !within(&(bb.centre - co), bb.radius + ro) {
@@ -343,8 +344,9 @@ pub(crate) fn pair_contacts(
 
 /// The (sub-)contacts of particle A with `wall`, keyed `ids` = (A, wall key): the dispatch on
 /// the particle's shape and the wall's kind.
-pub(crate) fn wall_contacts(
-    a: &Posed,
+#[inline(always)]
+pub(crate) fn wall_contacts<'a>(
+    a: &impl Posed<'a>,
     wall: &Wall,
     ids: (u32, u32),
     rule: &CurvatureRule,
@@ -356,7 +358,7 @@ pub(crate) fn wall_contacts(
         sub_a: s as u32,
         sub_b: sb,
     };
-    let req = a.equivalent_radius;
+    let req = a.equivalent_radius();
     let mut found = Vec::new();
     let emit = |s: usize, found: &mut Vec<(u32, ContactGeometry)>, out: &mut Vec<Sub>| {
         for (sb, g) in found.drain(..) {

@@ -18,9 +18,11 @@ pub struct ContactKey {
 }
 
 impl ContactKey {
+    #[inline]
     pub fn is_wall(&self) -> bool {
         self.b & WALL_FLAG != 0
     }
+    #[inline]
     pub fn wall_index(&self) -> usize {
         (self.b & !WALL_FLAG) as usize
     }

@@ -15,6 +15,7 @@ pub(crate) struct Sub {
 }
 
 /// `g`, if there is a contact, as the closed-form sub-contact `key` (no midway solve).
+#[inline]
 pub(crate) fn ball_sub(key: ContactKey, g: Option<ContactGeometry>, out: &mut Vec<Sub>) {
     if let Some(geom) = g {
         out.push(Sub {

@@ -13,6 +13,7 @@ pub enum MsRule {
 
 /// The factor on each of a pair's `n_sub` sub-contacts: 1 / n_sub under the advanced MS rule
 /// for a pair with a cluster, else 1 (also read by the stability limit, `pipeline/stability.rs`).
+#[inline]
 pub(crate) fn ms_scale(rule: MsRule, ms_pair: bool, n_sub: usize) -> f64 {
     if ms_pair && rule == MsRule::Advanced && n_sub > 1 {
         1.0 / n_sub as f64

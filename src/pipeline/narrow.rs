@@ -1,6 +1,6 @@
 //! A candidate pair of the world handed to the dispatcher, then to the force kernel: each
-//! particle made a [`Posed`] from the world's arrays (with the contact pass's rotation matrices
-//! and cluster centres), and the pair's history read through the pass's cursors.
+//! particle read from the world's arrays as a [`Posed`] shape (with the contact pass's rotation
+//! matrices and cluster centres), and the pair's history read through the pass's cursors.
 
 use super::history::{Cursor, HistoryCursors};
 use super::pair_forces::pair_forces;
@@ -13,29 +13,58 @@ use crate::contact::separation::SepOut;
 use crate::contact::sub_contact::Sub;
 use crate::force::rolling_model::RollingModel;
 use crate::force::tangential_model::TangentialModel;
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
 use crate::shape::Shape;
 use crate::world::settings::StepStats;
-use crate::world::world::World;
+use crate::world::world::{ShapeEntry, World};
 
-/// Particle i as the dispatcher sees it: with the contact pass's rotation matrix and, for a
-/// multi-sphere, its world sub-sphere centres, where the pass made them.
-pub(crate) fn posed(w: &World, i: usize) -> Posed<'_> {
-    let p = &w.particles;
-    let se = &w.shapes[p.shape[i] as usize];
-    Posed {
-        shape: &se.shape,
-        pos: p.pos[i],
-        quat: &p.quat[i],
-        rot: w.spare.rots.get(i),
-        ms_world: match (&se.shape, w.spare.ms_at.get(i..i + 2)) {
-            (Shape::MultiSphere(_), Some(&[a, b])) => {
-                Some(&w.spare.ms_world[a as usize..b as usize])
-            }
+/// Particle i of a world as the dispatcher sees it: its arrays' entries, with the contact
+/// pass's rotation matrix and, for a multi-sphere, its world sub-sphere centres, where the pass
+/// made them.
+#[derive(Clone, Copy)]
+pub(crate) struct Particle<'a> {
+    pub w: &'a World,
+    pub i: usize,
+}
+
+impl<'a> Particle<'a> {
+    #[inline(always)]
+    fn entry(&self) -> &'a ShapeEntry {
+        &self.w.shapes[self.w.particles.shape[self.i] as usize]
+    }
+}
+
+impl<'a> Posed<'a> for Particle<'a> {
+    #[inline(always)]
+    fn shape(&self) -> &'a Shape {
+        &self.entry().shape
+    }
+    #[inline(always)]
+    fn pos(&self) -> &'a Vec3 {
+        &self.w.particles.pos[self.i]
+    }
+    #[inline(always)]
+    fn rot(&self) -> Mat3 {
+        match self.w.spare.rots.get(self.i) {
+            Some(r) => *r,
+            None => *self.w.particles.quat[self.i].to_rotation_matrix().matrix(),
+        }
+    }
+    #[inline(always)]
+    fn ms_world(&self) -> Option<&'a [Vec3]> {
+        let sp = &self.w.spare;
+        match sp.ms_at.get(self.i..self.i + 2) {
+            Some(&[a, b]) => Some(&sp.ms_world[a as usize..b as usize]),
             _ => None,
-        },
-        bounding_radius: se.bounding_radius,
-        equivalent_radius: se.equivalent_radius,
+        }
+    }
+    #[inline(always)]
+    fn bounding_radius(&self) -> f64 {
+        self.entry().bounding_radius
+    }
+    #[inline(always)]
+    fn equivalent_radius(&self) -> f64 {
+        self.entry().equivalent_radius
     }
 }
 
@@ -95,7 +124,7 @@ pub(crate) fn pair_geometry(
         i,
         j,
     };
-    let (a, b) = (posed(w, i), posed(w, j));
+    let (a, b) = (Particle { w, i }, Particle { w, i: j });
     let ids = (i as u32, j as u32);
     pair_contacts(&a, &b, shift, ids, &w.settings, &mut hist, out, st, seps);
 }
@@ -104,7 +133,7 @@ pub(crate) fn pair_geometry(
 pub(crate) fn wall_geometry(w: &World, i: usize, wi: usize, out: &mut Vec<Sub>) {
     let wall = &w.walls[wi];
     let ids = (i as u32, WALL_FLAG | wi as u32);
-    wall_contacts(&posed(w, i), wall, ids, &w.settings.curvature, out);
+    wall_contacts(&Particle { w, i }, wall, ids, &w.settings.curvature, out);
 }
 
 pub(crate) fn is_ms(w: &World, i: usize) -> bool {
