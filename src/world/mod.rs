@@ -1,7 +1,7 @@
 //! The simulation world's state: structure-of-arrays particles, shapes, materials, walls,
 //! contacts and their history, the scene's settings and effects, and checkpoints of it all.
-//! What changes the state lives elsewhere: the step in `pipeline`, the apparatus controls in
-//! `apparatus`.
+//! The step lives in `pipeline`; the controls of walls, the periodic cell, insertion and
+//! removal in `apparatus`.
 //!
 //! - `world.rs`: [`World`] and [`ShapeEntry`]; `particles.rs`: [`Particles`].
 //! - `settings.rs`: [`ContactSettings`] and [`StepStats`]; `effects.rs`: [`Effects`].
