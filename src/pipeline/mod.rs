@@ -34,7 +34,6 @@ pub(crate) mod step;
 pub(crate) mod task_output;
 pub(crate) mod task_size;
 
-pub use block_starts::block_starts;
 pub use history::{HistoryList, HistoryStore, HistoryView};
 pub use neighbour_list::NeighbourList;
 pub use stability::StabilityLimit;
