@@ -1,4 +1,6 @@
-use super::ContactGeometry;
+//! Sphere–sphere contact in closed form.
+
+use super::geometry::ContactGeometry;
 use crate::math::Vec3;
 
 /// Two balls (spheres or MS sub-spheres), closed form.

@@ -1,20 +1,44 @@
-//! Narrow-phase contact geometry.
+//! Narrow-phase contact geometry: what two shapes at their poses touch, as functions of the
+//! shapes and poses alone.
 //!
-//! One shape pair per file. All functions return a [`ContactGeometry`] (or `None` when the
-//! bodies are apart) in the world frame, with the normal pointing from body A to body B.
+//! One shape pair per `contact_*` file. All functions return a [`ContactGeometry`] (or `None`
+//! when the bodies are apart) in the world frame, with the normal pointing from body A to body
+//! B. The dispatcher (`dispatch.rs`) is the one place where a particle pair or a particle–wall
+//! pair is sent to its pair function by the shapes' kinds.
+//!
+//! - `geometry.rs`: [`ContactGeometry`]; `key.rs`: [`ContactKey`], the identity of a
+//!   (sub-)contact across steps; `sub_contact.rs`: one (sub-)contact before forces.
+//! - `body.rs`: a particle's shape and pose as the dispatcher sees it; `dispatch.rs`: the
+//!   dispatch on the shapes.
+//! - `convex.rs`, `support_gauge.rs`, `curvature.rs`: convex bodies as gauge functions, their
+//!   support maps and the radii of curvature the force law uses.
+//! - `midway.rs`, `midway_dual.rs`, `line_surface.rs`: the midway-point Newton solve of two
+//!   convex bodies and its starts.
+//! - `separation.rs`: the separating-axis tests (and their cache) of SQ–SQ pairs.
+//! - `contact_*.rs`: one pair family each (sphere–sphere, sphere–plane, convex–convex, SQ–plane,
+//!   cluster–cluster, convex body–polygon, –frustum, –mesh, –wall of each kind).
 
-mod contact_ball_ball;
-mod contact_ball_plane;
-mod contact_convex_convex;
-mod contact_gauge_frustum;
-mod contact_gauge_polygon;
-mod contact_sq_plane;
-mod convex;
-mod curvature;
-mod line_surface;
-mod midway;
-mod midway_dual;
-mod support_gauge;
+pub(crate) mod body;
+pub(crate) mod contact_ball_ball;
+pub(crate) mod contact_ball_plane;
+pub(crate) mod contact_convex_convex;
+pub(crate) mod contact_gauge_frustum;
+pub(crate) mod contact_gauge_mesh;
+pub(crate) mod contact_gauge_polygon;
+pub(crate) mod contact_gauge_wall;
+pub(crate) mod contact_ms_ms;
+pub(crate) mod contact_sq_plane;
+pub(crate) mod convex;
+pub(crate) mod curvature;
+pub(crate) mod dispatch;
+pub(crate) mod geometry;
+pub(crate) mod key;
+pub(crate) mod line_surface;
+pub(crate) mod midway;
+pub(crate) mod midway_dual;
+pub(crate) mod separation;
+pub(crate) mod sub_contact;
+pub(crate) mod support_gauge;
 
 pub use contact_ball_ball::contact_ball_ball;
 pub use contact_ball_plane::contact_ball_plane;
@@ -24,39 +48,10 @@ pub use contact_gauge_polygon::{contact_gauge_polygon, inside_polygon, PolygonFe
 pub use contact_sq_plane::contact_sq_plane;
 pub use convex::{BallPose, ConvexGauge, SqPose};
 pub use curvature::{CurvatureMode, CurvatureRule};
+pub use geometry::ContactGeometry;
+pub use key::{find as find_history, ContactKey, WALL_FLAG};
 pub use line_surface::line_surface_distance;
 pub use midway::{solve_midway, MidwaySettings, MidwaySolution, LOOSE_AFTER};
 pub use support_gauge::{
     feature_point_contact, segment_gauge_min, support_plane_contact, SupportGauge,
 };
-
-use crate::math::Vec3;
-
-/// Geometry of one contact, world frame.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ContactGeometry {
-    /// Contact point: midway between the two surface points on the normal line.
-    pub point: Vec3,
-    /// Unit normal from A to B.
-    pub normal: Vec3,
-    /// Overlap depth (> 0 in contact).
-    pub overlap: f64,
-    /// Radii of curvature at the contact used by the force law (∞ for a flat wall).
-    pub radius_a: f64,
-    pub radius_b: f64,
-}
-
-impl ContactGeometry {
-    /// R* with 1/R* = 1/R_a + 1/R_b.
-    #[inline]
-    pub fn effective_radius(&self) -> f64 {
-        crate::force::reduced(self.radius_a, self.radius_b)
-    }
-    pub fn is_finite(&self) -> bool {
-        self.point.iter().all(|x| x.is_finite())
-            && self.normal.iter().all(|x| x.is_finite())
-            && self.overlap.is_finite()
-            && !self.radius_a.is_nan()
-            && !self.radius_b.is_nan()
-    }
-}

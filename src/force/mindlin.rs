@@ -1,3 +1,6 @@
+//! The tangential model: Mindlin spring with history and Coulomb cap, or a viscous force
+//! without history; the spring's rotation onto the current tangent plane.
+
 use crate::material::PairParams;
 use crate::math::Vec3;
 
@@ -39,7 +42,7 @@ pub fn mindlin_tangential(
     history: &mut Vec3,
 ) -> Vec3 {
     let k_t = tangential_stiffness(p, sqrt_rd);
-    let gamma_t = super::damping(p.beta, k_t, m_eff);
+    let gamma_t = super::damping::damping(p.beta, k_t, m_eff);
     *history += v_t * dt;
     let mut f = -k_t * *history - gamma_t * v_t;
     let cap = p.friction * fn_abs;
@@ -64,7 +67,7 @@ pub fn tangential_no_history(
     fn_abs: f64,
 ) -> Vec3 {
     let k_t = tangential_stiffness(p, sqrt_rd);
-    let gamma_t = super::damping(p.beta, k_t, m_eff);
+    let gamma_t = super::damping::damping(p.beta, k_t, m_eff);
     let mut f = -gamma_t * v_t;
     let cap = p.friction * fn_abs;
     let fm = f.norm();
