@@ -25,6 +25,11 @@ fn main() {
             eprintln!("ab_step: cannot load {path:?}: {e}");
             std::process::exit(1)
         });
+        // Steps only: no stability checks (they read the state and change nothing, but cost
+        // time that a build without them would not spend).
+        w.time_step_mut()
+            .set_policy(dem_shapes::world::TimeStepPolicy::Fixed)
+            .expect("fixed is always valid");
         let t = std::time::Instant::now();
         w.step(steps).expect("step failed");
         let secs = t.elapsed().as_secs_f64();

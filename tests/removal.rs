@@ -151,7 +151,7 @@ fn discharge_through_an_opened_orifice_conserves_mass() {
         assert!(log.time.iter().all(|&t| t > 4e-3));
         // Events only on the rule's steps.
         for &t in &log.time {
-            let step = (t / w.dt).round() as u64;
+            let step = (t / w.dt()).round() as u64;
             assert_eq!(step % 10, 0, "removal at step {step}");
         }
         // No survivor has a centre in the removal half-space.

@@ -80,9 +80,20 @@ class MultiSphere:
 
 class World:
     def __init__(
-        self, dt: float, gravity: tuple[float, float, float] | list[float] = (0.0, 0.0, 0.0)
+        self,
+        dt: float,
+        gravity: tuple[float, float, float] | list[float] = (0.0, 0.0, 0.0),
+        time_step: Literal["fixed", "warn", "refuse", "adaptive"] = "warn",
     ) -> None: ...
     dt: float
+    time_step: Literal["fixed", "warn", "refuse", "adaptive"]
+    def time_step_record(self) -> dict[str, Any]:
+        """``last_check`` ((step, dt, limit) or None), ``ratio_max`` (largest dt / limit since
+        world step ``ratio_since``; NaN: none), ``changes`` ((time, new dt) rows, (k, 2))."""
+    def reset_time_step_record(self, since: int) -> None: ...
+    def take_time_step_notices(self) -> list[str]: ...
+    def check_stability_limit(self) -> float:
+        """The contacts' stability limit now, recorded and acted on by the policy."""
     @property
     def time(self) -> float: ...
     @property

@@ -14,6 +14,9 @@ from . import _core
 from ._core import MultiSphere, Sphere, Superquadric
 from .errors import InvalidParameterError, TimeStepWarning
 
+TimeStepPolicy = Literal["fixed", "warn", "refuse", "adaptive"]
+"""The time-step policies (``World.time_step``; see ``World``)."""
+
 Tangential = Literal["history", "no_history", "none"]
 RollingModel = Literal["none", "cdt", "epsd"]
 
@@ -78,80 +81,47 @@ class World(_core.World):
 
     >>> w = World(dt=2e-6, gravity=(0, 0, -9.81))
 
-    Time step: before stepping, ``dt`` is compared with ``STABLE_FRACTION`` × the smallest
-    Rayleigh time of the particles (LIGGGHTS' 20 % rule); above it a ``TimeStepWarning`` names
-    the suggested value, and with ``refuse_unstable_dt = True`` the step is refused
-    (``InvalidParameterError``) instead. The Rayleigh time does not see damping: every
-    ``LIMIT_CHECK_EVERY`` steps dt is also compared with the stability limit of the contacts as
-    they are (``dt_limit``), with the same warning or refusal.
+    Time step: one policy, the engine's (``time_step``): "warn" (the default) compares dt,
+    before a run where dt or the particle count changed, with 20 % of the smallest Rayleigh time
+    of the particles (LIGGGHTS' rule), and every 1000 world steps with the stability limit of
+    the contacts as they are (``dt_limit``: it sees damping and how many contacts act in
+    parallel), and gives a ``TimeStepWarning`` for each finding; "refuse" refuses the step
+    instead (``InvalidParameterError``, parameter ``dt``); "adaptive" takes ``dt`` as the largest
+    step, starts at 0.9 × 20 % of the Rayleigh time at most and lowers dt to 0.7 × the limit
+    whenever a check finds it above 0.9 × it (never raising it); "fixed" checks nothing.
+    ``time_step_record()`` holds the checks' record: the largest dt / limit, the lowerings.
     """
 
-    def __init__(self, dt: float, gravity: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
-        """A world stepping by ``dt`` (s) under ``gravity`` (m/s², default none); the
-        engine's constructor checks both (``InvalidParameterError`` naming them)."""
+    def __init__(
+        self,
+        dt: float,
+        gravity: Sequence[float] = (0.0, 0.0, 0.0),
+        time_step: TimeStepPolicy = "warn",
+    ) -> None:
+        """A world stepping by ``dt`` (s) under ``gravity`` (m/s², default none), its dt held
+        to the stability bounds by the ``time_step`` policy (see the class docs); the engine's
+        constructor checks all three (``InvalidParameterError`` naming them)."""
         # The engine's __new__ has built the world from the same arguments.
 
-    STABLE_FRACTION = 0.2
-    refuse_unstable_dt: bool = False
-    _dt_checked: tuple[float, int] | None = None
-    LIMIT_CHECK_EVERY = 1000
-    _limit_warned_dt: float = 0.0
-    last_limit_check: tuple[int, float, float] | None = None
-    """(world step, dt, limit) of the last stability check (``check_stability_limit``), by
-    ``step``'s own periodic check or a scene's."""
-
     def check_time_step(self) -> float | None:
-        """The suggested dt if the current one exceeds the stable limit, else None."""
-        limit = self.STABLE_FRACTION * self.rayleigh_time()
+        """20 % of the smallest Rayleigh time if dt is above it (the suggested dt), else None."""
+        limit = self.suggested_dt()
         return limit if self.dt > limit else None
 
     def step(self, n: int) -> None:  # type: ignore[override]
-        key = (self.dt, self.n_particles)
-        if key != self._dt_checked:
-            suggested = self.check_time_step()
-            if suggested is not None:
-                msg = (
-                    f"dt = {self.dt:.3e} s is above the stable limit {suggested:.3e} s "
-                    f"({self.STABLE_FRACTION:.0%} of the Rayleigh time "
-                    f"{self.rayleigh_time():.3e} s): use dt <= {suggested:.3e}"
-                    if suggested > 0.0
-                    else f"dt = {self.dt:.3e} s: the Rayleigh time of these particles is "
-                    f"{self.rayleigh_time():.3e} s, so no step is stable (a density or Young's "
-                    "modulus so extreme that sqrt(density / shear modulus) underflows in f64?)"
-                )
-                if self.refuse_unstable_dt:
-                    raise InvalidParameterError(msg)
+        """Advance ``n`` steps (GIL released), then give a ``TimeStepWarning`` for each finding
+        of the time-step checks (``time_step``)."""
+        try:
+            super().step(n)
+        finally:
+            for msg in self.take_time_step_notices():
                 warnings.warn(msg, TimeStepWarning, stacklevel=2)
-            self._dt_checked = key
-        last = self.last_limit_check
-        if last is None or abs(self.steps - last[0]) >= self.LIMIT_CHECK_EVERY:
-            self._warn_above_stability_limit()
-        super().step(n)
 
-    def check_stability_limit(self) -> float:
-        """``dt_limit`` now, recorded as this world's periodic check (``last_limit_check``):
-        ``step`` does not repeat it for the next ``LIMIT_CHECK_EVERY`` steps. Warns of nothing;
-        a caller that checks on its own schedule (a scene adapting its step) acts on the value."""
-        limit = self.dt_limit()
-        self.last_limit_check = (self.steps, self.dt, limit)
-        return limit
-
-    def _warn_above_stability_limit(self) -> None:
-        """Warn (or refuse, with ``refuse_unstable_dt``) when dt is above the stability limit of
-        the last force evaluation's contacts (``dt_limit``): there a mode of the packing grows
-        every step. Checked every ``LIMIT_CHECK_EVERY`` steps, warned once per dt."""
-        limit = self.check_stability_limit()
-        if self.dt <= limit or self._limit_warned_dt == self.dt:
-            return
-        self._limit_warned_dt = self.dt
-        msg = (
-            f"dt = {self.dt:.3e} s is above the stability limit {limit:.3e} s of the current "
-            "contacts (their damping and stiffness, World.dt_limit): a mode of the packing "
-            f"grows each step; use dt <= {0.7 * limit:.3e}"
-        )
-        if self.refuse_unstable_dt:
-            raise InvalidParameterError(msg)
-        warnings.warn(msg, TimeStepWarning, stacklevel=3)
+    @property
+    def last_limit_check(self) -> tuple[int, float, float] | None:
+        """(world step, dt, limit) of the last stability-limit check, or None."""
+        c = self.time_step_record()["last_check"]
+        return None if c is None else (int(c[0]), float(c[1]), float(c[2]))
 
     def add_particles(  # type: ignore[override]
         self,

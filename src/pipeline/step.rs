@@ -7,10 +7,15 @@ use crate::error::{DemError, DemResult};
 use crate::force::rolling_model::{CdtRolling, EpsdRolling, NoRolling};
 use crate::force::tangential_model::{NoTangential, SpringTangential, ViscousTangential};
 use crate::world::effects::{Rolling, Tangential};
+use crate::world::time_step::{TimeStepPolicy, CHECK_EVERY};
 use crate::world::world::World;
 
 impl World {
-    /// Advance `n` steps.
+    /// Advance `n` steps, holding dt against the stability bounds as the world's time-step
+    /// policy says (`world/time_step.rs`): the Rayleigh bound before the run when dt or the
+    /// particle count changed, the contacts' stability limit at every world step that is a
+    /// multiple of `CHECK_EVERY` (the run is split there; a split run is bit-identical to an
+    /// unsplit one). A refused dt is an error before the step it would have taken.
     ///
     /// The whole loop runs on a worker of rayon's pool: a parallel loop started from outside the
     /// pool (the Python thread) hands its work over and blocks on a latch, a cross-thread
@@ -19,14 +24,46 @@ impl World {
         if rayon::current_thread_index().is_none() {
             return rayon::scope(|_| self.step(n));
         }
+        if self.time_step.policy() != TimeStepPolicy::Fixed {
+            let rayleigh = self.rayleigh_time();
+            let count = self.particles.len();
+            self.time_step
+                .check_rayleigh(&mut self.dt, rayleigh, count)?;
+        }
         if !self.forces_valid {
             self.compute_forces()?;
         }
-        if self.effects.rotation {
-            self.steps_with::<true>(n)
-        } else {
-            self.steps_with::<false>(n)
+        let mut left = n;
+        while left > 0 {
+            let m = if self.time_step.policy() == TimeStepPolicy::Fixed {
+                left
+            } else {
+                if self.time_step.limit_due(self.steps)
+                    && self.time_step.last_check().map(|c| c.step) != Some(self.steps)
+                {
+                    self.check_stability_limit()?;
+                }
+                left.min(CHECK_EVERY - self.steps % CHECK_EVERY)
+            };
+            if self.effects.rotation {
+                self.steps_with::<true>(m)?;
+            } else {
+                self.steps_with::<false>(m)?;
+            }
+            left -= m;
         }
+        Ok(())
+    }
+
+    /// The contacts' stability limit now (`stability_limit`), folded into the time-step record
+    /// and acted on by the policy (reported, refused or adapted to), as `step` does at its
+    /// checks. Returns the limit.
+    pub fn check_stability_limit(&mut self) -> DemResult<f64> {
+        let limit = self.stability_limit().dt_limit;
+        let (steps, time) = (self.steps, self.time);
+        self.time_step
+            .check_limit(&mut self.dt, steps, time, limit)?;
+        Ok(limit)
     }
 
     /// `n` velocity-Verlet steps. Between two steps of one call (and no removal rule to apply

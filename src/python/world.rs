@@ -9,8 +9,9 @@ use crate::dynamics::DofLocks;
 use crate::error::DemError;
 use crate::force::MsRule;
 use crate::material::{Material, PairSpec};
+use crate::world::time_step::TimeStepPolicy;
 use crate::world::{Effects, Rolling, Tangential, World};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -47,17 +48,18 @@ fn check_ids(w: &World, name: &str, a: &PyReadonlyArray1<'_, i64>) -> PyResult<V
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (dt, gravity = [0.0, 0.0, 0.0]))]
-    fn new(dt: f64, gravity: [f64; 3]) -> PyResult<Self> {
+    #[pyo3(signature = (dt, gravity = [0.0, 0.0, 0.0], time_step = "warn"))]
+    fn new(dt: f64, gravity: [f64; 3], time_step: &str) -> PyResult<Self> {
         let g = vec3_arg("gravity", gravity)?;
-        Ok(PyWorld {
-            w: World::new(dt, g).map_err(to_py_err)?,
-        })
+        let mut w = World::new(dt, g).map_err(to_py_err)?;
+        let policy = TimeStepPolicy::from_name(time_step).map_err(to_py_err)?;
+        w.time_step_mut().set_policy(policy).map_err(to_py_err)?;
+        Ok(PyWorld { w })
     }
 
     #[getter]
     fn dt(&self) -> f64 {
-        self.w.dt
+        self.w.dt()
     }
     #[setter]
     fn set_dt(&mut self, dt: f64) -> PyResult<()> {
@@ -465,7 +467,7 @@ impl PyWorld {
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let s = &self.w.settings;
-        d.set_item("dt", self.w.dt)?;
+        d.set_item("dt", self.w.dt())?;
         d.set_item("gravity", <[f64; 3]>::from(self.w.gravity))?;
         d.set_item("ms_rule", self.ms_rule())?;
         d.set_item(
@@ -594,8 +596,67 @@ impl PyWorld {
     /// checked completely first: a missing, truncated or corrupt file raises `CheckpointError`
     /// and leaves the world as it was.
     fn load_checkpoint(&mut self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
-        let loaded = detach(py, move || World::load_checkpoint(&path))?;
+        let mut loaded = detach(py, move || World::load_checkpoint(&path))?;
+        // The policy is how this world is driven, not part of the saved state: it stays, and
+        // the record of checks starts afresh at the loaded step.
+        let policy = self.w.time_step().policy();
+        let steps = loaded.steps;
+        let ts = loaded.time_step_mut();
+        ts.set_policy(policy).map_err(to_py_err)?;
+        ts.reset_record(steps);
         self.w = loaded;
         Ok(())
+    }
+    /// The time-step policy: "fixed" (dt as given, nothing checked), "warn" (the default: a
+    /// dt above 20 % of the Rayleigh time, or above the contacts' stability limit checked every
+    /// 1000 steps, gives a `TimeStepWarning`), "refuse" (the same checks refuse the step with
+    /// `InvalidParameterError`, parameter "dt") or "adaptive" (dt is the largest step: it starts
+    /// at 0.9 x 20 % of the Rayleigh time at most, and is lowered to 0.7 x the limit whenever a
+    /// check finds it above 0.9 x the limit; never raised).
+    #[getter]
+    fn time_step(&self) -> &'static str {
+        self.w.time_step().policy().name()
+    }
+    #[setter]
+    fn set_time_step(&mut self, policy: &str) -> PyResult<()> {
+        let p = TimeStepPolicy::from_name(policy).map_err(to_py_err)?;
+        self.w.time_step_mut().set_policy(p).map_err(to_py_err)
+    }
+    /// The record of the stability-limit checks: `last_check` ((world step, dt, limit) or
+    /// None), `ratio_max` (the largest dt / limit since world step `ratio_since`; NaN: no check
+    /// yet) and `changes` ((time, new dt) of each lowering by the adaptive policy, shape (k, 2)).
+    fn time_step_record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = self.w.time_step();
+        let d = PyDict::new(py);
+        d.set_item(
+            "last_check",
+            t.last_check().map(|c| (c.step, c.dt, c.limit)),
+        )?;
+        d.set_item("ratio_max", t.ratio_max())?;
+        d.set_item("ratio_since", t.ratio_since())?;
+        let flat: Vec<f64> = t.changes().iter().flat_map(|&(a, b)| [a, b]).collect();
+        let k = flat.len() / 2;
+        d.set_item("changes", PyArray1::from_vec(py, flat).reshape([k, 2])?)?;
+        Ok(d)
+    }
+    /// Start the record of checks afresh from world step `since` (a resumed scene merges the
+    /// record it saved with the one from here on).
+    fn reset_time_step_record(&mut self, since: u64) {
+        self.w.time_step_mut().reset_record(since);
+    }
+    /// The messages of the checks' findings since the last call (`World.step` turns each into
+    /// a `TimeStepWarning`).
+    fn take_time_step_notices(&mut self) -> Vec<String> {
+        self.w
+            .time_step_mut()
+            .take_notices()
+            .iter()
+            .map(|n| n.to_string())
+            .collect()
+    }
+    /// The contacts' stability limit now (`dt_limit`), recorded as a check and acted on by the
+    /// time-step policy (reported, refused or adapted to), as `step` does every 1000 steps.
+    fn check_stability_limit(&mut self) -> PyResult<f64> {
+        self.w.check_stability_limit().map_err(to_py_err)
     }
 }

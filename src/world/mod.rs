@@ -6,6 +6,7 @@
 //! - `world.rs`: [`World`] and [`ShapeEntry`]; `particles.rs`: [`Particles`].
 //! - `settings.rs`: [`ContactSettings`] and [`StepStats`]; `effects.rs`: [`Effects`].
 //! - `contact_record.rs`, `contact_list.rs`: the live contacts.
+//! - `time_step.rs`: the time-step policy ([`TimeStepPolicy`]) and the record of its checks.
 //! - `checkpoint.rs`: checkpoint and restart.
 
 pub(crate) mod checkpoint;
@@ -14,6 +15,7 @@ pub(crate) mod contact_record;
 pub(crate) mod effects;
 pub(crate) mod particles;
 pub(crate) mod settings;
+pub(crate) mod time_step;
 #[allow(clippy::module_inception)]
 pub(crate) mod world;
 
@@ -22,4 +24,7 @@ pub use contact_record::ContactRecord;
 pub use effects::{Effects, Rolling, Tangential};
 pub use particles::Particles;
 pub use settings::{ContactSettings, StepStats};
+pub use time_step::{
+    Adaptive, LimitCheck, TimeStep, TimeStepNotice, TimeStepPolicy, CHECK_EVERY, RAYLEIGH_FRACTION,
+};
 pub use world::{ShapeEntry, World};

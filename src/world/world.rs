@@ -5,6 +5,7 @@ use super::contact_list::ContactList;
 use super::effects::Effects;
 use super::particles::Particles;
 use super::settings::{ContactSettings, StepStats};
+use super::time_step::TimeStep;
 use crate::apparatus::periodic::Periodic;
 use crate::apparatus::removal::Removal;
 use crate::apparatus::wall::Wall;
@@ -31,7 +32,9 @@ pub struct ShapeEntry {
 /// The simulation world.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
-    pub dt: f64,
+    /// The time step (s): read with [`World::dt`], set with [`World::set_dt`], held against
+    /// the stability bounds by `time_step`'s policy.
+    pub(crate) dt: f64,
     pub time: f64,
     pub steps: u64,
     pub gravity: Vec3,
@@ -81,6 +84,10 @@ pub struct World {
     /// The time the springs advance by in the current force evaluation: dt in a step, 0 in a
     /// re-evaluation at an unchanged time (after a set_* call), which must not advance them.
     pub(crate) spring_dt: f64,
+    /// How dt is checked against the stability bounds, and the record of those checks (see
+    /// `time_step.rs`). Not checkpointed: a run setting, like the thread count.
+    #[serde(skip)]
+    pub(crate) time_step: TimeStep,
 }
 
 impl World {
@@ -113,6 +120,7 @@ impl World {
             forces_valid: false,
             ms_centres_uncached: false,
             spring_dt: 0.0,
+            time_step: TimeStep::default(),
         })
     }
 
@@ -129,9 +137,25 @@ impl World {
         Ok(())
     }
 
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Set the time step (s); with the adaptive policy, the largest step it may take.
     pub fn set_dt(&mut self, dt: f64) -> DemResult<()> {
         self.dt = check_positive("dt", dt)?;
         Ok(())
+    }
+
+    /// The time-step policy and the record of its checks.
+    pub fn time_step(&self) -> &TimeStep {
+        &self.time_step
+    }
+
+    /// Mutable access to the time-step policy and record (`set_policy`, `take_notices`).
+    pub fn time_step_mut(&mut self) -> &mut TimeStep {
+        &mut self.time_step
     }
 
     pub fn add_material(&mut self, m: Material) -> usize {
