@@ -48,7 +48,10 @@ fn check_ids(w: &World, name: &str, a: &PyReadonlyArray1<'_, i64>) -> PyResult<V
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (dt, gravity = [0.0, 0.0, 0.0], time_step = "warn"))]
+    #[pyo3(
+        signature = (dt, gravity = [0.0, 0.0, 0.0], time_step = "warn"),
+        text_signature = "(dt, gravity=(0.0, 0.0, 0.0), time_step='warn')"
+    )]
     fn new(dt: f64, gravity: [f64; 3], time_step: &str) -> PyResult<Self> {
         let g = vec3_arg("gravity", gravity)?;
         let mut w = World::new(dt, g).map_err(to_py_err)?;
