@@ -176,9 +176,10 @@ def _command(args: argparse.Namespace) -> int:
     if args.command == "bench" and args.name == "accuracy":
         from .bench import accuracy
 
-        acc = accuracy(out, quick=args.quick)
-        print(acc["table"])
-        print(f"wrote {out}/accuracy.json and {out}/accuracy.png")
+        report = accuracy(quick=args.quick)
+        print(report.table())
+        j, p = report.save(out)
+        print(f"wrote {j} and {p}")
         return 0
     if args.command == "bench" and args.combine:
         from .bench.cost import combine

@@ -21,37 +21,85 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
 - SQ blockiness N: the same support-function deviation, the volume error against the cube, and
   the impact rebound vs 0.5.
 - Hook for the rotating plate II (critical angle vs arctan μ) and sliding (work W vs 1) errors:
-  those scenes do not exist yet; ``SCENE_HOOKS`` names them and the JSON records them as
-  pending. Adding a callable there adds its rows and points to the table and the figure.
+  ``SCENE_HOOKS`` names them (a name without a callable is recorded as pending). Adding a
+  callable there adds its rows to the table.
+
+``accuracy()`` returns an :class:`AccuracyReport`, typed as the scenes' results are: one frozen
+dataclass per knob (``newton``: :class:`NewtonKnob` of :class:`NewtonRow`, ``time_step``:
+:class:`TimeStepKnob`, ``bulk_time_step``: :class:`BulkTimeStepKnob`, ``representations``:
+:class:`Representations` of :class:`RepresentationRow`, ``scene_errors``: :class:`SceneError`
+by hook and label), ``config`` (:class:`AccuracyConfig`), ``wall_seconds``, and ``table()``,
+``plot(path=None)``, ``save(out_dir)`` (``DIR/accuracy.json`` and ``DIR/accuracy.png``) and
+``from_json(path)``, which reads back what ``save`` wrote.
 """
 
 from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Literal, TypeVar, get_args
 
 import numpy as np
 
 from .. import _core
-from ..output import write_json
+from ..output import finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
 from ..shapes import EDGE, study_shape
 
 R = EDGE / 2
-TOLERANCES = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
-DTS = [8e-6, 4e-6, 2e-6, 1e-6, 5e-7]
+TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
+DTS = (8e-6, 4e-6, 2e-6, 1e-6, 5e-7)
 DT_REF = 1.25e-7
-BULK_DTS = [2e-6, 4e-6, 0.0, 1e-5]  # 0.0: the scenes' automatic step
+BULK_DTS = (2e-6, 4e-6, 0.0, 1e-5)  # 0.0: the scenes' automatic step
 BULK_LABEL = "MS(8)"
-SQ_NS = [2, 4, 6, 8, 10, 14, 20]
-MS_KS = [2, 3, 4, 5]
+SQ_NS = (2, 4, 6, 8, 10, 14, 20)
+MS_KS = (2, 3, 4, 5)
+HOOK_LABELS = ("SQ(N4)", "SQ(N10)", "MS(27)", "MS(125)")
+"""The shapes the scene hooks run (full report only)."""
+
+Hook = Literal["rotating_plate_II_critical_angle_vs_arctan_mu", "sliding_work_vs_1"]
+"""The scene errors of the full report (``SCENE_HOOKS``)."""
+PlateMode = Literal["slide", "tilt", "none"]
+"""How a particle on the rotating plate went (``scenes.plates.Mode``)."""
 
 
-def _plate2_error(label: str) -> dict[str, Any]:
+def _float(x: Any) -> float:
+    """A float of the saved JSON (null: a non-finite value, NaN again); not a bool or text."""
+    if isinstance(x, bool) or not (x is None or isinstance(x, int | float)):
+        raise TypeError(f"{x!r} is not a number")
+    return num(x)
+
+
+@dataclass(frozen=True)
+class SceneError:
+    """One shape's error in a whole scene (a ``SCENE_HOOKS`` entry): the error, what it is
+    measured in, the wall time of the run and, for the rotating plate, the mode."""
+
+    error: float
+    what: str
+    seconds: float
+    mode: PlateMode | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"error": self.error, "what": self.what}
+        if self.mode is not None:
+            d["mode"] = self.mode
+        d["seconds"] = self.seconds
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> SceneError:
+        mode = d.get("mode")
+        if mode is not None and mode not in get_args(PlateMode):
+            raise ValueError(f"mode = {mode!r}")
+        return cls(_float(d["error"]), str(d["what"]), _float(d["seconds"]), mode)
+
+
+def _plate2_error(label: str) -> SceneError:
     """|critical angle − arctan μ_pp| of rotating plate II (μ_pp = 0.3, quick start 4° below)."""
     import math
 
@@ -61,30 +109,23 @@ def _plate2_error(label: str) -> dict[str, Any]:
     t = time.perf_counter()
     o = plate2_case((label, mu, L_DEFAULT, math.atan(mu) - math.radians(4.0), OMEGA))
     err = abs(o.critical_angle_deg - math.degrees(math.atan(mu)))
-    return {
-        "error": err,
-        "what": "deg, plate II, mu_pp = 0.3",
-        "mode": o.mode,
-        "seconds": time.perf_counter() - t,
-    }
+    return SceneError(err, "deg, plate II, mu_pp = 0.3", time.perf_counter() - t, o.mode)
 
 
-def _sliding_error(label: str) -> dict[str, Any]:
+def _sliding_error(label: str) -> SceneError:
     """|W − 1| of the sliding test (μ_pp = 0.3, driven at 20 mm/s)."""
     from ..scenes.sliding import sliding_case
 
     t = time.perf_counter()
     c = sliding_case((label, 0.3, 0.02, 400))
-    return {
-        "error": abs(c.work_ratio - 1.0),
-        "what": "|W - 1|, sliding, mu_pp = 0.3",
-        "seconds": time.perf_counter() - t,
-    }
+    return SceneError(
+        abs(c.work_ratio - 1.0), "|W - 1|, sliding, mu_pp = 0.3", time.perf_counter() - t
+    )
 
 
-# name -> callable(label) returning {"error": float, "what": str, "seconds": float}; these run
-# whole scenes (tens of seconds each), so only in the full report, not in --quick.
-SCENE_HOOKS: dict[str, Callable[[str], dict[str, Any]] | None] = {
+# name -> callable(label) giving its SceneError, or None for a scene not built yet (pending);
+# these run whole scenes (tens of seconds each), so only in the full report, not in --quick.
+SCENE_HOOKS: dict[Hook, Callable[[str], SceneError] | None] = {
     "rotating_plate_II_critical_angle_vs_arctan_mu": _plate2_error,
     "sliding_work_vs_1": _sliding_error,
 }
@@ -131,12 +172,181 @@ def _contact_cases(n_cases: int, seed: int = 7) -> list[dict[str, Any]]:
     return out
 
 
+T = TypeVar("T", bound="_Row")
+
+
+@dataclass(frozen=True)
+class _Row:
+    """A row of a knob: its fields (floats, bools, text) are the keys of its JSON row."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_dict(cls: type[T], d: Mapping[str, Any]) -> T:
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            v = d[f.name]
+            if f.type == "float":
+                kw[f.name] = _float(v)
+            elif f.type == "bool":
+                if not isinstance(v, bool):
+                    raise TypeError(f"{f.name} = {v!r} is not a bool")
+                kw[f.name] = v
+            else:
+                kw[f.name] = str(v)
+        return cls(**kw)
+
+
+@dataclass(frozen=True)
+class NewtonRow(_Row):
+    """One Newton tolerance: the overlap error (max and median over the cases, / r), the median
+    time of one cold contact query and the median iteration count."""
+
+    tolerance: float
+    overlap_error_max_r: float
+    overlap_error_median_r: float
+    seconds_per_contact: float
+    iterations_median: float
+
+
+@dataclass(frozen=True)
+class NewtonKnob:
+    """The Newton tolerances against ``reference`` (which overlap they were measured against),
+    over ``cases`` random SQ–SQ contacts."""
+
+    reference: str
+    cases: int
+    rows: tuple[NewtonRow, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "reference": self.reference,
+            "cases": self.cases,
+            "rows": [r.to_dict() for r in self.rows],
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> NewtonKnob:
+        rows = tuple(NewtonRow.from_dict(r) for r in d["rows"])
+        return cls(str(d["reference"]), int(d["cases"]), rows)
+
+
+@dataclass(frozen=True)
+class TimeStepRow(_Row):
+    """One time step of the impact: its rebound ratio, the error against the small-dt rebound
+    and the wall seconds per simulated second."""
+
+    dt: float
+    rebound: float
+    error_vs_small_dt: float
+    wall_s_per_simulated_s: float
+
+
+@dataclass(frozen=True)
+class TimeStepKnob:
+    """The time step on one impact (``scene``), against the rebound at ``reference_dt``."""
+
+    scene: str
+    reference_dt: float
+    reference_rebound: float
+    rows: tuple[TimeStepRow, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "scene": self.scene,
+            "reference_dt": self.reference_dt,
+            "reference_rebound": self.reference_rebound,
+            "rows": [r.to_dict() for r in self.rows],
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> TimeStepKnob:
+        rows = tuple(TimeStepRow.from_dict(r) for r in d["rows"])
+        return cls(str(d["scene"]), _float(d["reference_dt"]), _float(d["reference_rebound"]), rows)
+
+
+@dataclass(frozen=True)
+class BulkTimeStepRow(_Row):
+    """One time step of the consolidated packing (``automatic``: the scenes' own step): the
+    largest mean |v| and the lid's creep after consolidation, and the wall seconds per simulated
+    second."""
+
+    dt: float
+    automatic: bool
+    mean_speed_max: float
+    lid_creep: float
+    wall_s_per_simulated_s: float
+
+
+@dataclass(frozen=True)
+class BulkTimeStepKnob:
+    """The time step in bulk (``scene``), or why it was not run (``skipped``: the quick report
+    leaves it out)."""
+
+    rows: tuple[BulkTimeStepRow, ...] = ()
+    scene: str | None = None
+    skipped: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        if self.skipped is not None:
+            return {"skipped": self.skipped}
+        return {"scene": self.scene, "rows": [r.to_dict() for r in self.rows]}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> BulkTimeStepKnob:
+        if "skipped" in d:
+            return cls(skipped=str(d["skipped"]))
+        return cls(tuple(BulkTimeStepRow.from_dict(r) for r in d["rows"]), str(d["scene"]))
+
+
+@dataclass(frozen=True)
+class RepresentationRow(_Row):
+    """One shape against the ideal cube: volume error, wall-contact (support function) error,
+    mean and max over wall orientations (/ r), |rebound − 0.5| and the impact's wall seconds per
+    simulated second."""
+
+    label: str
+    volume_error: float
+    wall_contact_error_mean_r: float
+    wall_contact_error_max_r: float
+    rebound_error: float
+    wall_s_per_simulated_s: float
+
+
+@dataclass(frozen=True)
+class Representations:
+    """The SQ blockiness rows (``sq``) and the MS sub-sphere count rows (``ms_standard``, the
+    standard rule)."""
+
+    sq: tuple[RepresentationRow, ...]
+    ms_standard: tuple[RepresentationRow, ...]
+
+    @property
+    def rows(self) -> tuple[RepresentationRow, ...]:
+        """The SQ rows, then the MS rows."""
+        return self.sq + self.ms_standard
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "sq": [r.to_dict() for r in self.sq],
+            "ms_standard": [r.to_dict() for r in self.ms_standard],
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Representations:
+        return cls(
+            tuple(RepresentationRow.from_dict(r) for r in d["sq"]),
+            tuple(RepresentationRow.from_dict(r) for r in d["ms_standard"]),
+        )
+
+
 def newton_tolerance(
     quick: bool = False,
     repeats: int = 5,
     reference: Reference | None = None,
     reference_name: str = "independent reference",
-) -> dict[str, Any]:
+) -> NewtonKnob:
     """The overlap error and the cost of SQ–SQ contacts at each Newton tolerance, against
     ``reference`` (default: the engine at tolerance 1e-14)."""
     cases = _contact_cases(4 if quick else 12)
@@ -165,19 +375,19 @@ def newton_tolerance(
             errs.append(abs(res[0]["overlap"] - ref) / R)
             its.append(res[0]["iterations"])
         rows.append(
-            {
-                "tolerance": tol,
-                "overlap_error_max_r": max(errs),
-                "overlap_error_median_r": statistics.median(errs),
-                "seconds_per_contact": statistics.median(times),
-                "iterations_median": statistics.median(its),
-            }
+            NewtonRow(
+                tolerance=tol,
+                overlap_error_max_r=max(errs),
+                overlap_error_median_r=statistics.median(errs),
+                seconds_per_contact=statistics.median(times),
+                iterations_median=statistics.median(its),
+            )
         )
-    return {
-        "reference": reference_name if reference is not None else "engine at tolerance 1e-14",
-        "cases": len(cases),
-        "rows": rows,
-    }
+    return NewtonKnob(
+        reference=reference_name if reference is not None else "engine at tolerance 1e-14",
+        cases=len(cases),
+        rows=tuple(rows),
+    )
 
 
 def _impact_cost(label: str, dt: float, repeats: int) -> tuple[float, float]:
@@ -187,47 +397,37 @@ def _impact_cost(label: str, dt: float, repeats: int) -> tuple[float, float]:
     return cases[0].rebound_ratio, statistics.median(per_sim)
 
 
-def time_step(quick: bool = False, repeats: int = 3) -> dict[str, Any]:
+def time_step(quick: bool = False, repeats: int = 3) -> TimeStepKnob:
+    """The impact's rebound (SQ(N6), face first) at each dt against its rebound at ``DT_REF``,
+    and the wall time per simulated second."""
     label = "SQ(N6)"
     ref, _ = _impact_cost(label, DT_REF, 1)
     rows = []
     for dt in DTS[1:4] if quick else DTS:
         e, cost = _impact_cost(label, dt, repeats)
-        rows.append(
-            {
-                "dt": dt,
-                "rebound": e,
-                "error_vs_small_dt": abs(e - ref),
-                "wall_s_per_simulated_s": cost,
-            }
-        )
-    return {
-        "scene": f"impact {label}",
-        "reference_dt": DT_REF,
-        "reference_rebound": ref,
-        "rows": rows,
-    }
+        rows.append(TimeStepRow(dt, e, abs(e - ref), cost))
+    return TimeStepKnob(f"impact {label}", DT_REF, ref, tuple(rows))
 
 
-def bulk_time_step(quick: bool = False) -> dict[str, Any]:
+def bulk_time_step(quick: bool = False) -> BulkTimeStepKnob:
     """Rest of a consolidated packing against dt (skipped in the quick report: minutes)."""
     if quick:
-        return {"skipped": "quick report"}
+        return BulkTimeStepKnob(skipped="quick report")
     from ..scenes.jenike import consolidated_rest
 
     rows = []
     for dt in BULK_DTS:
         r = consolidated_rest(BULK_LABEL, dt=dt)
         rows.append(
-            {
-                "dt": r.dt,
-                "automatic": dt == 0.0,
-                "mean_speed_max": r.mean_speed_max,
-                "lid_creep": r.lid_creep,
-                "wall_s_per_simulated_s": r.wall_seconds_per_simulated_second,
-            }
+            BulkTimeStepRow(
+                dt=r.dt,
+                automatic=dt == 0.0,
+                mean_speed_max=r.mean_speed_max,
+                lid_creep=r.lid_creep,
+                wall_s_per_simulated_s=r.wall_seconds_per_simulated_second,
+            )
         )
-    return {"scene": f"Jenike quick cell, {BULK_LABEL}, 10 kPa", "rows": rows}
+    return BulkTimeStepKnob(tuple(rows), f"Jenike quick cell, {BULK_LABEL}, 10 kPa")
 
 
 def _support_error(h: Callable[[np.ndarray], float], n_dirs: int = 400) -> tuple[float, float]:
@@ -241,9 +441,11 @@ def _support_error(h: Callable[[np.ndarray], float], n_dirs: int = 400) -> tuple
     return float(np.mean(errs)), float(np.max(errs))
 
 
-def representations(quick: bool = False, repeats: int = 3) -> dict[str, Any]:
+def representations(quick: bool = False, repeats: int = 3) -> Representations:
+    """SQ(N) for each blockiness and MS(k³) for each sub-sphere count (standard rule) against
+    the ideal cube: volume, wall contact and impact rebound, and the impact's cost."""
     sq_rows, ms_rows = [], []
-    for n in [2, 6, 10] if quick else SQ_NS:
+    for n in (2, 6, 10) if quick else SQ_NS:
         sq = _core.Superquadric.cube(R, float(n))
 
         def h_sq(u: np.ndarray, sq: Any = sq) -> float:
@@ -252,16 +454,16 @@ def representations(quick: bool = False, repeats: int = 3) -> dict[str, Any]:
         mean_e, max_e = _support_error(h_sq)
         e, cost = _impact_cost(f"SQ(N{n})", 2e-6, repeats)
         sq_rows.append(
-            {
-                "label": f"SQ(N{n})",
-                "volume_error": abs(sq.volume / (2 * R) ** 3 - 1),
-                "wall_contact_error_mean_r": mean_e,
-                "wall_contact_error_max_r": max_e,
-                "rebound_error": abs(e - 0.5),
-                "wall_s_per_simulated_s": cost,
-            }
+            RepresentationRow(
+                label=f"SQ(N{n})",
+                volume_error=abs(sq.volume / (2 * R) ** 3 - 1),
+                wall_contact_error_mean_r=mean_e,
+                wall_contact_error_max_r=max_e,
+                rebound_error=abs(e - 0.5),
+                wall_s_per_simulated_s=cost,
+            )
         )
-    for k in [2, 3] if quick else MS_KS:
+    for k in (2, 3) if quick else MS_KS:
         label = f"MS({k**3})"
         ms = study_shape(label)
         centres, radii = np.asarray(ms.centres), np.asarray(ms.radii)  # type: ignore[union-attr]
@@ -272,188 +474,300 @@ def representations(quick: bool = False, repeats: int = 3) -> dict[str, Any]:
         mean_e, max_e = _support_error(h_ms)
         e, cost = _impact_cost(label, 2e-6, repeats)
         ms_rows.append(
-            {
-                "label": label,
-                "volume_error": abs(ms.volume / (2 * R) ** 3 - 1),
-                "wall_contact_error_mean_r": mean_e,
-                "wall_contact_error_max_r": max_e,
-                "rebound_error": abs(e - 0.5),
-                "wall_s_per_simulated_s": cost,
-            }
-        )
-    return {"sq": sq_rows, "ms_standard": ms_rows}
-
-
-def table(result: dict[str, Any]) -> str:
-    lines = ["Newton tolerance (overlap error vs " + result["newton"]["reference"] + ")"]
-    lines.append(f"{'tol':>8}{'max err/r':>12}{'med err/r':>12}{'µs/contact':>12}{'it':>5}")
-    for r in result["newton"]["rows"]:
-        lines.append(
-            f"{r['tolerance']:>8.0e}{r['overlap_error_max_r']:>12.2e}"
-            f"{r['overlap_error_median_r']:>12.2e}{r['seconds_per_contact'] * 1e6:>12.2f}"
-            f"{r['iterations_median']:>5.0f}"
-        )
-    ts = result["time_step"]
-    lines.append(f"\nTime step ({ts['scene']}, rebound vs dt = {ts['reference_dt']:.2e})")
-    lines.append(f"{'dt':>8}{'rebound':>10}{'error':>11}{'wall s/sim s':>14}")
-    for r in ts["rows"]:
-        lines.append(
-            f"{r['dt']:>8.1e}{r['rebound']:>10.5f}{r['error_vs_small_dt']:>11.2e}"
-            f"{r['wall_s_per_simulated_s']:>14.3f}"
-        )
-    bt = result.get("bulk_time_step", {})
-    if bt.get("rows"):
-        lines.append(f"\nTime step in bulk ({bt['scene']}: still after 0.1 s under the lid?)")
-        lines.append(f"{'dt':>9}{'mean |v| max':>14}{'lid creep':>11}{'wall s/sim s':>14}")
-        for r in bt["rows"]:
-            mark = "*" if r["automatic"] else " "
-            lines.append(
-                f"{r['dt']:>8.2e}{mark}{r['mean_speed_max']:>12.2e}m/s{r['lid_creep']:>9.2e}m"
-                f"{r['wall_s_per_simulated_s']:>14.3f}"
+            RepresentationRow(
+                label=label,
+                volume_error=abs(ms.volume / (2 * R) ** 3 - 1),
+                wall_contact_error_mean_r=mean_e,
+                wall_contact_error_max_r=max_e,
+                rebound_error=abs(e - 0.5),
+                wall_s_per_simulated_s=cost,
             )
-        lines.append("(* the scenes' automatic step)")
-    lines.append("\nRepresentation (errors vs the ideal cube; impact at dt = 2e-6)")
-    lines.append(
-        f"{'shape':<10}{'volume':>10}{'wall mean/r':>12}{'wall max/r':>11}{'|e-0.5|':>9}"
-        f"{'wall s/sim s':>14}"
-    )
-    for r in result["representations"]["sq"] + result["representations"]["ms_standard"]:
+        )
+    return Representations(tuple(sq_rows), tuple(ms_rows))
+
+
+@dataclass(frozen=True)
+class AccuracyConfig:
+    """What the report ran: ``quick`` (the small report the tests run: fewer cases and steps, no
+    bulk time step, no scene errors), the cube's half-edge ``r_m`` and the knobs' values."""
+
+    quick: bool = False
+    r_m: float = R
+    tolerances: tuple[float, ...] = TOLERANCES
+    dts: tuple[float, ...] = DTS
+    dt_ref: float = DT_REF
+    bulk_dts: tuple[float, ...] = BULK_DTS
+
+    @property
+    def variant(self) -> Literal["quick", "full"]:
+        """``quick`` or ``full``: which report this is."""
+        return "quick" if self.quick else "full"
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields by name, tuples as lists (the ``config`` of the saved JSON)."""
+        return {
+            f.name: list(v) if isinstance(v, tuple) else v
+            for f in fields(self)
+            for v in [getattr(self, f.name)]
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> AccuracyConfig:
+        """The config ``to_dict`` wrote."""
+        if not isinstance(d["quick"], bool):
+            raise TypeError(f"quick = {d['quick']!r} is not a bool")
+        return cls(
+            quick=d["quick"],
+            r_m=_float(d["r_m"]),
+            tolerances=tuple(_float(x) for x in d["tolerances"]),
+            dts=tuple(_float(x) for x in d["dts"]),
+            dt_ref=_float(d["dt_ref"]),
+            bulk_dts=tuple(_float(x) for x in d["bulk_dts"]),
+        )
+
+
+@dataclass
+class AccuracyReport:
+    """Error against cost for every fidelity knob (see the module's docs), as the scenes'
+    results are: ``table()``, ``plot(path=None)``, ``save(out_dir)`` and ``from_json(path)``.
+    ``scene_errors``: the ``SCENE_HOOKS`` that ran, by hook and shape label (none in the quick
+    report); ``pending_hooks``: those without a scene yet, with the reason."""
+
+    newton: NewtonKnob
+    time_step: TimeStepKnob
+    bulk_time_step: BulkTimeStepKnob
+    representations: Representations
+    config: AccuracyConfig = field(default_factory=AccuracyConfig)
+    scene_errors: dict[Hook, dict[str, SceneError]] = field(default_factory=dict)
+    pending_hooks: dict[Hook, str] = field(default_factory=dict)
+    wall_seconds: float = 0.0
+
+    SCENE: ClassVar[str] = "accuracy"
+
+    def table(self) -> str:
+        lines = ["Newton tolerance (overlap error vs " + self.newton.reference + ")"]
+        lines.append(f"{'tol':>8}{'max err/r':>12}{'med err/r':>12}{'µs/contact':>12}{'it':>5}")
+        for r in self.newton.rows:
+            lines.append(
+                f"{r.tolerance:>8.0e}{r.overlap_error_max_r:>12.2e}"
+                f"{r.overlap_error_median_r:>12.2e}{r.seconds_per_contact * 1e6:>12.2f}"
+                f"{r.iterations_median:>5.0f}"
+            )
+        ts = self.time_step
+        lines.append(f"\nTime step ({ts.scene}, rebound vs dt = {ts.reference_dt:.2e})")
+        lines.append(f"{'dt':>8}{'rebound':>10}{'error':>11}{'wall s/sim s':>14}")
+        for t in ts.rows:
+            lines.append(
+                f"{t.dt:>8.1e}{t.rebound:>10.5f}{t.error_vs_small_dt:>11.2e}"
+                f"{t.wall_s_per_simulated_s:>14.3f}"
+            )
+        bt = self.bulk_time_step
+        if bt.rows:
+            lines.append(f"\nTime step in bulk ({bt.scene}: still after 0.1 s under the lid?)")
+            lines.append(f"{'dt':>9}{'mean |v| max':>14}{'lid creep':>11}{'wall s/sim s':>14}")
+            for b in bt.rows:
+                mark = "*" if b.automatic else " "
+                lines.append(
+                    f"{b.dt:>8.2e}{mark}{b.mean_speed_max:>12.2e}m/s{b.lid_creep:>9.2e}m"
+                    f"{b.wall_s_per_simulated_s:>14.3f}"
+                )
+            lines.append("(* the scenes' automatic step)")
+        lines.append("\nRepresentation (errors vs the ideal cube; impact at dt = 2e-6)")
         lines.append(
-            f"{r['label']:<10}{r['volume_error']:>10.2e}{r['wall_contact_error_mean_r']:>12.2e}"
-            f"{r['wall_contact_error_max_r']:>11.2e}{r['rebound_error']:>9.4f}"
-            f"{r['wall_s_per_simulated_s']:>14.3f}"
+            f"{'shape':<10}{'volume':>10}{'wall mean/r':>12}{'wall max/r':>11}{'|e-0.5|':>9}"
+            f"{'wall s/sim s':>14}"
         )
-    for name in SCENE_HOOKS:
-        rows = result.get(name)
-        if not rows:
-            continue
-        first = next(iter(rows.values()))
-        lines.append(f"\n{name} ({first['what']})")
-        lines.append(f"{'shape':<10}{'error':>10}{'wall s':>10}")
-        for lab, r in rows.items():
-            lines.append(f"{lab:<10}{r['error']:>10.4f}{r['seconds']:>10.1f}")
-    pending = [k for k, v in SCENE_HOOKS.items() if v is None]
-    if pending:
-        lines.append("\nPending (scenes not built yet): " + ", ".join(pending))
-    return "\n".join(lines)
+        for p in self.representations.rows:
+            lines.append(
+                f"{p.label:<10}{p.volume_error:>10.2e}{p.wall_contact_error_mean_r:>12.2e}"
+                f"{p.wall_contact_error_max_r:>11.2e}{p.rebound_error:>9.4f}"
+                f"{p.wall_s_per_simulated_s:>14.3f}"
+            )
+        for name, per in self.scene_errors.items():
+            if not per:
+                continue
+            first = next(iter(per.values()))
+            lines.append(f"\n{name} ({first.what})")
+            lines.append(f"{'shape':<10}{'error':>10}{'wall s':>10}")
+            for lab, s in per.items():
+                lines.append(f"{lab:<10}{s.error:>10.4f}{s.seconds:>10.1f}")
+        if self.pending_hooks:
+            lines.append("\nPending (scenes not built yet): " + ", ".join(self.pending_hooks))
+        return "\n".join(lines)
 
+    def figure_notes(self) -> list[str]:
+        """The lines under the figure: which report it shows, and what it leaves out."""
+        notes = [f"{self.config.variant} report"]
+        if self.bulk_time_step.skipped is not None:
+            notes.append(f"time step in bulk: not run ({self.bulk_time_step.skipped})")
+        return notes
 
-def plot(result: dict[str, Any], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    bt = result.get("bulk_time_step", {}).get("rows")
-    fig, ax = plt.subplots(1, 4 if bt else 3, figsize=(20 if bt else 15, 4.4))
-    nr = result["newton"]["rows"]
-    ax[0].loglog(
-        [r["seconds_per_contact"] * 1e6 for r in nr],
-        [max(r["overlap_error_max_r"], 1e-17) for r in nr],
-        "o-",
-    )
-    for r in nr:
-        ax[0].annotate(
-            f"{r['tolerance']:.0e}",
-            (r["seconds_per_contact"] * 1e6, max(r["overlap_error_max_r"], 1e-17)),
-            fontsize=7,
+    def plot(self, path: str | Path | None = None) -> Any:
+        """The figure: error against cost for each knob; with ``path``, saved there."""
+        bt = self.bulk_time_step.rows
+        fig, ax = subplots(1, 4 if bt else 3, figsize=(20 if bt else 15, 4.4))
+        nr = self.newton.rows
+        ax[0].loglog(
+            [r.seconds_per_contact * 1e6 for r in nr],
+            [max(r.overlap_error_max_r, 1e-17) for r in nr],
+            "o-",
         )
-    ax[0].set_xlabel("time per SQ–SQ contact query [µs]")
-    ax[0].set_ylabel("max overlap error / r")
-    ax[0].set_title("Newton tolerance")
-    tr = result["time_step"]["rows"]
-    ax[1].loglog(
-        [r["wall_s_per_simulated_s"] for r in tr],
-        [max(r["error_vs_small_dt"], 1e-12) for r in tr],
-        "s-",
-    )
-    for r in tr:
-        ax[1].annotate(
-            f"{r['dt']:.0e}",
-            (r["wall_s_per_simulated_s"], max(r["error_vs_small_dt"], 1e-12)),
-            fontsize=7,
+        for r in nr:
+            ax[0].annotate(
+                f"{r.tolerance:.0e}",
+                (r.seconds_per_contact * 1e6, max(r.overlap_error_max_r, 1e-17)),
+                fontsize=7,
+            )
+        ax[0].set_xlabel("time per SQ–SQ contact query [µs]")
+        ax[0].set_ylabel("max overlap error / r")
+        ax[0].set_title("Newton tolerance")
+        tr = self.time_step.rows
+        ax[1].loglog(
+            [t.wall_s_per_simulated_s for t in tr],
+            [max(t.error_vs_small_dt, 1e-12) for t in tr],
+            "s-",
         )
-    ax[1].set_xlabel("wall seconds per simulated second")
-    ax[1].set_ylabel("|rebound − rebound(dt → 0)|")
-    ax[1].set_title(f"time step ({result['time_step']['scene']})")
-    rep = result["representations"]
-    for rows, mk, name in ((rep["sq"], "o", "SQ(N)"), (rep["ms_standard"], "s", "MS(k³)")):
-        x = [r["wall_s_per_simulated_s"] for r in rows]
+        for t in tr:
+            ax[1].annotate(
+                f"{t.dt:.0e}",
+                (t.wall_s_per_simulated_s, max(t.error_vs_small_dt, 1e-12)),
+                fontsize=7,
+            )
+        ax[1].set_xlabel("wall seconds per simulated second")
+        ax[1].set_ylabel("|rebound − rebound(dt → 0)|")
+        ax[1].set_title(f"time step ({self.time_step.scene})")
+        rep = self.representations
+        for rows, mk, name in ((rep.sq, "o", "SQ(N)"), (rep.ms_standard, "s", "MS(k³)")):
+            x = [p.wall_s_per_simulated_s for p in rows]
+            ax[2].loglog(
+                x,
+                [p.wall_contact_error_mean_r for p in rows],
+                mk + "-",
+                label=f"{name}: wall contact vs cube",
+            )
+            for p, xx in zip(rows, x, strict=True):
+                ax[2].annotate(p.label, (xx, p.wall_contact_error_mean_r), fontsize=7)
         ax[2].loglog(
-            x,
-            [r["wall_contact_error_mean_r"] for r in rows],
-            mk + "-",
-            label=f"{name}: wall contact vs cube",
+            [p.wall_s_per_simulated_s for p in rep.ms_standard],
+            [max(p.rebound_error, 1e-6) for p in rep.ms_standard],
+            "s--",
+            label="MS(k³) standard: |rebound − 0.5|",
         )
-        for r, xx in zip(rows, x, strict=True):
-            ax[2].annotate(r["label"], (xx, r["wall_contact_error_mean_r"]), fontsize=7)
-    ax[2].loglog(
-        [r["wall_s_per_simulated_s"] for r in rep["ms_standard"]],
-        [max(r["rebound_error"], 1e-6) for r in rep["ms_standard"]],
-        "s--",
-        label="MS(k³) standard: |rebound − 0.5|",
-    )
-    ax[2].loglog(
-        [r["wall_s_per_simulated_s"] for r in rep["sq"]],
-        [max(r["rebound_error"], 1e-6) for r in rep["sq"]],
-        "o--",
-        label="SQ(N): |rebound − 0.5|",
-    )
-    ax[2].set_xlabel("wall seconds per simulated second (impact, one particle)")
-    ax[2].set_ylabel("error")
-    ax[2].set_title("SQ vs MS: error against cost")
-    ax[2].legend(fontsize=7)
-    if bt:
-        x = [r["wall_s_per_simulated_s"] for r in bt]
-        ax[3].loglog(x, [max(r["mean_speed_max"], 1e-12) for r in bt], "d-", label="mean |v| max")
-        ax[3].loglog(x, [max(r["lid_creep"], 1e-12) for r in bt], "^--", label="lid creep [m]")
-        for r, xx in zip(bt, x, strict=True):
-            tag = f"{r['dt']:.1e}" + (" (auto)" if r["automatic"] else "")
-            ax[3].annotate(tag, (xx, max(r["mean_speed_max"], 1e-12)), fontsize=7)
-        ax[3].set_xlabel("wall seconds per simulated second")
-        ax[3].set_ylabel("motion left under the lid")
-        ax[3].set_title(f"time step in bulk ({BULK_LABEL} at 10 kPa)")
-        ax[3].legend(fontsize=7)
-    for a in ax:
-        a.grid(alpha=0.3, which="both")
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+        ax[2].loglog(
+            [p.wall_s_per_simulated_s for p in rep.sq],
+            [max(p.rebound_error, 1e-6) for p in rep.sq],
+            "o--",
+            label="SQ(N): |rebound − 0.5|",
+        )
+        ax[2].set_xlabel("wall seconds per simulated second (impact, one particle)")
+        ax[2].set_ylabel("error")
+        ax[2].set_title("SQ vs MS: error against cost")
+        ax[2].legend(fontsize=7)
+        if bt:
+            x = [b.wall_s_per_simulated_s for b in bt]
+            ax[3].loglog(x, [max(b.mean_speed_max, 1e-12) for b in bt], "d-", label="mean |v| max")
+            ax[3].loglog(x, [max(b.lid_creep, 1e-12) for b in bt], "^--", label="lid creep [m]")
+            for b, xx in zip(bt, x, strict=True):
+                tag = f"{b.dt:.1e}" + (" (auto)" if b.automatic else "")
+                ax[3].annotate(tag, (xx, max(b.mean_speed_max, 1e-12)), fontsize=7)
+            ax[3].set_xlabel("wall seconds per simulated second")
+            ax[3].set_ylabel("motion left under the lid")
+            ax[3].set_title(f"time step in bulk ({BULK_LABEL} at 10 kPa)")
+            ax[3].legend(fontsize=7)
+        for a in ax:
+            a.grid(alpha=0.3, which="both")
+        return finish(fig, path, dpi=130, notes=self.figure_notes())
+
+    def _results_json(self) -> dict[str, Any]:
+        results: dict[str, Any] = {
+            "newton": self.newton.to_dict(),
+            "time_step": self.time_step.to_dict(),
+            "bulk_time_step": self.bulk_time_step.to_dict(),
+            "representations": self.representations.to_dict(),
+            "pending_hooks": dict(self.pending_hooks),
+        }
+        for name, per in self.scene_errors.items():
+            results[name] = {lab: s.to_dict() for lab, s in per.items()}
+        return results
+
+    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        """Write ``OUT/accuracy.json`` and ``OUT/accuracy.png``; returns (json path, png
+        path)."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        timing = {"wall_seconds": self.wall_seconds}
+        j = write_json(
+            out / f"{self.SCENE}.json",
+            self.SCENE,
+            self._results_json(),
+            self.config.to_dict(),
+            timing,
+        )
+        p = out / f"{self.SCENE}.png"
+        self.plot(p)
+        return j, p
+
+    @classmethod
+    def from_json(cls, path: str | Path) -> AccuracyReport:
+        """A saved ``accuracy.json`` (``save``) read back. A file of another scene, or one that
+        lacks an entry, raises ``InvalidParameterError`` naming the path."""
+        p = Path(path)
+        with reading(p):
+            doc = read_scene(p, cls.SCENE)
+            res = doc["results"]
+            hooks: tuple[Hook, ...] = get_args(Hook)
+            pending: dict[Hook, str] = {}
+            for k, v in res["pending_hooks"].items():
+                if k not in hooks:
+                    raise ValueError(f"pending_hooks: {k!r} is not a scene hook")
+                pending[k] = str(v)
+            errors = {
+                h: {lab: SceneError.from_dict(s) for lab, s in res[h].items()}
+                for h in hooks
+                if h in res
+            }
+            return cls(
+                newton=NewtonKnob.from_dict(res["newton"]),
+                time_step=TimeStepKnob.from_dict(res["time_step"]),
+                bulk_time_step=BulkTimeStepKnob.from_dict(res["bulk_time_step"]),
+                representations=Representations.from_dict(res["representations"]),
+                config=AccuracyConfig.from_dict(doc["config"]),
+                scene_errors=errors,
+                pending_hooks=pending,
+                wall_seconds=_float(doc["timing"]["wall_seconds"]),
+            )
 
 
 def accuracy(
-    out: str | Path = "results",
+    out: str | Path | None = None,
     quick: bool = False,
     reference: Reference | None = None,
     reference_name: str = "independent reference",
-) -> dict[str, Any]:
-    """Run every knob, write OUT/accuracy.json and OUT/accuracy.png; returns the results.
-    ``reference``: the SQ–SQ overlap the Newton tolerances are measured against (default: the
-    engine at tolerance 1e-14), named ``reference_name`` in the JSON."""
+) -> AccuracyReport:
+    """Run every knob; with ``out``, write OUT/accuracy.json and OUT/accuracy.png
+    (``AccuracyReport.save``). ``reference``: the SQ–SQ overlap the Newton tolerances are
+    measured against (default: the engine at tolerance 1e-14), named ``reference_name`` in the
+    report."""
     t0 = time.perf_counter()
     reps = 2 if quick else 5
-    result: dict[str, Any] = {
-        "newton": newton_tolerance(quick, reps, reference, reference_name),
-        "time_step": time_step(quick, 1 if quick else 3),
-        "bulk_time_step": bulk_time_step(quick),
-        "representations": representations(quick, 1 if quick else 3),
-        "pending_hooks": {k: "scene not built yet" for k, v in SCENE_HOOKS.items() if v is None},
-    }
+    newton = newton_tolerance(quick, reps, reference, reference_name)
+    steps = time_step(quick, 1 if quick else 3)
+    bulk = bulk_time_step(quick)
+    reps_ = representations(quick, 1 if quick else 3)
+    errors: dict[Hook, dict[str, SceneError]] = {}
     for name, hook in SCENE_HOOKS.items():
         if hook is not None and not quick:
-            result[name] = {lab: hook(lab) for lab in ("SQ(N4)", "SQ(N10)", "MS(27)", "MS(125)")}
-    out_dir = Path(out)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    config = {
-        "quick": quick,
-        "r_m": R,
-        "tolerances": TOLERANCES,
-        "dts": DTS,
-        "dt_ref": DT_REF,
-        "bulk_dts": BULK_DTS,
-    }
-    timing = {"wall_seconds": time.perf_counter() - t0}
-    write_json(out_dir / "accuracy.json", "accuracy", result, config, timing)
-    plot(result, out_dir / "accuracy.png")
-    result["table"] = table(result)
-    return result
+            errors[name] = {lab: hook(lab) for lab in HOOK_LABELS}
+    report = AccuracyReport(
+        newton=newton,
+        time_step=steps,
+        bulk_time_step=bulk,
+        representations=reps_,
+        config=AccuracyConfig(quick=quick),
+        scene_errors=errors,
+        pending_hooks={k: "scene not built yet" for k, v in SCENE_HOOKS.items() if v is None},
+        wall_seconds=time.perf_counter() - t0,
+    )
+    if out is not None:
+        report.save(out)
+    return report
