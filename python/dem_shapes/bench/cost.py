@@ -7,6 +7,12 @@ Y = 2.5e10 Pa, Poisson 0.25, density 4100, e = 0.5 and friction 0.5 for every pa
 dt = 2e-6 s; settle, then time. The baseline, ``sphere_volume_equivalent``, is the sphere of the
 cube's volume (edge 2 mm; diameter 2.48 mm): not the study label ``sphere``, the sphere of
 diameter = edge (SQ(N2)), which the bench runs too when asked for it.
+
+``cost()`` returns a :class:`CostResult`, typed as the scenes' results are: ``cases``
+(:class:`CostCase` by label), ``config`` (:class:`CostConfig`), ``wall_seconds``, and
+``table()``, ``plot(path=None)``, ``save(out_dir)`` (``DIR/cost.json`` and ``DIR/cost.png``) and
+``from_json(path)``, which reads back what ``save`` wrote. ``targets()`` judges the run against
+the project's cost targets (a list of :class:`Target`).
 """
 
 from __future__ import annotations
@@ -15,15 +21,16 @@ import json
 import math
 import tempfile
 import time
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
 
 from .._core import Sphere
 from ..errors import InvalidParameterError
-from ..output import finish, subplots, write_json
+from ..output import finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, parse_label, study_shape
 from ..world import World
@@ -49,7 +56,17 @@ COST_LABELS = [
     "MS(64) hollow",
     "MS(125) hollow",
 ]
-SIZES = {"small": (15, 15, 9), "large": (32, 32, 20)}
+Size = Literal["small", "large"]
+"""The cost beds: small = 15 × 15 × 9 = 2025 particles, large = 32 × 32 × 20 = 20480."""
+SIZES: dict[Size, tuple[int, int, int]] = {"small": (15, 15, 9), "large": (32, 32, 20)}
+QUICK_DIMS = (4, 4, 3)
+"""The quick bed (what the tests run)."""
+TIMING = (
+    "every bed settled first; then `repeats` rounds over all shapes (and variants), "
+    "timed_steps // repeats steps each; medians"
+)
+TargetName = Literal["sq_us_per_particle_step", "sq_over_sphere", "sq_flat_in_n", "ms_slope"]
+"""The cost targets of issue 3 that the bench judges (``targets``)."""
 
 
 def _shape(label: str) -> Any:
@@ -86,12 +103,69 @@ def cost_bed(label: str, dims: tuple[int, int, int] = SIZES["small"], seed: int 
     return w
 
 
-@dataclass
+@dataclass(frozen=True)
+class CostConfig:
+    """What a cost run ran: the bed (``size``, ``dims``; ``size`` is "quick" for the quick
+    bed), the steps, the model's parameters, the shapes (``labels``) and how it was timed."""
+
+    size: Literal["quick", "small", "large"] = "small"
+    dims: tuple[int, int, int] = SIZES["small"]
+    settle_steps: int = 30_000
+    timed_steps: int = 20_000
+    repeats: int = 3
+    dt: float = 2e-6
+    young_particle: float = 2.5e7
+    young_wall: float = 2.5e10
+    poisson: float = 0.25
+    density: float = 4100.0
+    restitution: float = 0.5
+    friction: float = 0.5
+    spacing_over_bounding_radius: float = 2.08
+    jitter_over_bounding_radius: float = 0.035
+    labels: tuple[str, ...] = ()
+    quick: bool = False
+    timing: str = TIMING
+
+    def note(self) -> str:
+        """What a figure says about the run: "quick bed, 4 × 4 × 3 lattice"."""
+        return f"{self.size} bed, {' × '.join(map(str, self.dims))} lattice"
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields by name, tuples as lists (the ``config`` of the saved JSON)."""
+        return {
+            f.name: list(v) if isinstance(v, tuple) else v
+            for f in fields(self)
+            for v in [getattr(self, f.name)]
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> CostConfig:
+        """The config ``to_dict`` wrote; every field must be there, and nothing else."""
+        names = [f.name for f in fields(cls)]
+        missing = [n for n in names if n not in d]
+        extra = [k for k in d if k not in names]
+        if missing or extra:
+            raise ValueError(f"config: missing {missing}, unknown {extra}")
+        if d["size"] not in ("quick", *get_args(Size)):
+            raise ValueError(f"size = {d['size']!r}")
+        nx, ny, nz = (int(x) for x in d["dims"])
+        return cls(
+            **{n: d[n] for n in names if n not in ("dims", "labels")},
+            dims=(nx, ny, nz),
+            labels=tuple(str(x) for x in d["labels"]),
+        )
+
+
+@dataclass(frozen=True)
 class CostCase:
+    """One shape (or effect variant) on the bed: the median µs per particle-step and each timed
+    run's, contacts per particle, the Newton solves' iterations and fallbacks, the shape's
+    sub-spheres and blockiness, and the seconds its bed took to settle."""
+
     label: str
     particles: int
     us_per_particle_step: float
-    us_per_particle_step_runs: list[float]
+    us_per_particle_step_runs: tuple[float, ...]
     contacts_per_particle: float
     newton_iterations_mean: float
     newton_iterations_max: int
@@ -103,9 +177,19 @@ class CostCase:
 
 @dataclass
 class CostResult:
+    """The cost bed's cases by label (effect variants "LABEL [variant]"), as the scenes'
+    results are: ``table()``, ``plot(path=None)``, ``save(out_dir)``, ``from_json(path)``."""
+
     cases: dict[str, CostCase]
-    config: dict[str, Any] = field(default_factory=dict)
+    config: CostConfig
     wall_seconds: float = 0.0
+
+    SCENE: ClassVar[str] = "cost"
+
+    @property
+    def particles(self) -> int:
+        """The bed's particle count (0 without cases)."""
+        return next(iter(self.cases.values())).particles if self.cases else 0
 
     @property
     def relative_costs(self) -> dict[str, float]:
@@ -132,23 +216,24 @@ class CostResult:
         t = targets_table(self.targets())
         return "\n".join(lines) + ("\n" + t if t else "")
 
-    def rows(self) -> list[_Row]:
+    def rows(self) -> list[CostRow]:
+        """The shapes of the figure and the targets: those with a ratio to the baseline."""
         rel = self.relative_costs
         return [
-            _Row(k, c.sub_spheres, c.blockiness, rel[k], c.us_per_particle_step)
+            CostRow(k, c.sub_spheres, c.blockiness, rel[k], c.us_per_particle_step)
             for k, c in self.cases.items()
             if k in rel
         ]
 
-    def targets(self) -> dict[str, dict[str, Any]]:
+    def targets(self) -> list[Target]:
         """Issue 3's cost targets against this run (see ``targets``)."""
         return targets(self.rows())
 
     def plot(self, path: str | Path | None = None) -> Any:
-        n = next(iter(self.cases.values())).particles if self.cases else 0
-        return _draw(self.rows(), f"{n} particles", path)
+        return _draw(self.rows(), f"{self.particles} particles", path, [self.config.note()])
 
     def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+        """Write ``OUT/cost.json`` and ``OUT/cost.png``; returns (json path, png path)."""
         out = Path(out_dir)
         rel = self.relative_costs
         results = {
@@ -162,26 +247,79 @@ class CostResult:
                 "newton_fallbacks": c.newton_fallbacks,
                 "sub_spheres": c.sub_spheres,
                 "blockiness": c.blockiness,
+                "settle_seconds": c.settle_seconds,
             }
             for k, c in self.cases.items()
         }
-        n = next(iter(self.cases.values())).particles if self.cases else 0
         timing = {
             "wall_seconds": self.wall_seconds,
-            "particles": n,
-            "steps": self.config.get("settle_steps", 0) + self.config.get("timed_steps", 0),
+            "particles": self.particles,
+            "steps": self.config.settle_steps + self.config.timed_steps,
         }
+        tg = {t.name: t.to_dict() for t in self.targets()}
         j = write_json(
-            out / "cost.json", "cost", results, self.config, timing, {"targets": self.targets()}
+            out / f"{self.SCENE}.json",
+            self.SCENE,
+            results,
+            self.config.to_dict(),
+            timing,
+            {"targets": tg},
         )
-        p = out / "cost.png"
+        p = out / f"{self.SCENE}.png"
         self.plot(p)
         return j, p
 
+    @classmethod
+    def from_json(cls, path: str | Path) -> CostResult:
+        """A saved ``cost.json`` (``save``) read back. A file of another scene, one that lacks
+        an entry, or one whose ratios are not to ``BASELINE`` (files from before the baseline
+        had its own label called it "sphere"; ``plot_files`` and ``bench cost --combine`` still
+        draw them) raises ``InvalidParameterError`` naming the path."""
+        p = Path(path)
+        with reading(p):
+            doc = read_scene(p, cls.SCENE)
+            particles = int(doc["timing"]["particles"])
+            cases = {
+                k: CostCase(
+                    label=_case_label(k),
+                    particles=particles,
+                    us_per_particle_step=num(r["us_per_particle_step"]),
+                    us_per_particle_step_runs=tuple(num(x) for x in r["us_per_particle_step_runs"]),
+                    contacts_per_particle=num(r["contacts_per_particle"]),
+                    newton_iterations_mean=num(r["newton_iterations_mean"]),
+                    newton_iterations_max=int(r["newton_iterations_max"]),
+                    newton_fallbacks=int(r["newton_fallbacks"]),
+                    sub_spheres=int(r["sub_spheres"]),
+                    blockiness=num(r["blockiness"]),
+                    settle_seconds=num(r.get("settle_seconds")),
+                )
+                for k, r in doc["results"].items()
+            }
+            res = cls(
+                cases, CostConfig.from_dict(doc["config"]), num(doc["timing"]["wall_seconds"])
+            )
+        rel = res.relative_costs
+        for k, r in doc["results"].items():
+            saved = r.get("relative_to_sphere")
+            if saved is not None and not math.isclose(saved, rel.get(k, math.nan), rel_tol=1e-12):
+                raise InvalidParameterError(
+                    f"path = {str(p)!r}: relative_to_sphere of {k} = {saved} is not its cost "
+                    f"over that of {BASELINE} (a file from before the baseline had its own "
+                    "label; `dem-shapes bench cost --combine` draws it)",
+                    parameter="path",
+                )
+        return res
 
-@dataclass
-class _Row:
-    """One shape of a cost figure: its label, sub-spheres, blockiness and cost / sphere cost."""
+
+def _case_label(key: str) -> str:
+    """The shape label of a case key ("LABEL [variant]" for an effect variant)."""
+    return key.split(" [", 1)[0]
+
+
+@dataclass(frozen=True)
+class CostRow:
+    """One shape of a cost figure: its label, sub-spheres, blockiness, cost / sphere cost and
+    µs per particle-step."""
 
     label: str
     sub_spheres: int
@@ -190,7 +328,9 @@ class _Row:
     us: float = float("nan")
 
 
-def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
+def _draw(
+    rows: list[CostRow], what: str, path: str | Path | None, notes: list[str] | None = None
+) -> Any:
     """The study's Fig. 15: cost / sphere cost against sub-sphere count (MS, full and hollow) and
     against blockiness (SQ), one panel per family present. Effect variants ("LABEL [variant]")
     are left out."""
@@ -219,13 +359,13 @@ def _draw(rows: list[_Row], what: str, path: str | Path | None) -> Any:
         ax.set_ylim(bottom=0)
     axes[0][0].set_ylabel("cost / volume-equivalent sphere's cost")
     fig.suptitle(f"Cost per particle-step relative to the volume-equivalent sphere ({what})")
-    return finish(fig, path, dpi=130)
+    return finish(fig, path, dpi=130, notes=notes)
 
 
-def load_rows(paths: list[str | Path]) -> tuple[list[_Row], list[int]]:
+def load_rows(paths: list[str | Path]) -> tuple[list[CostRow], list[int]]:
     """The shapes of saved ``cost.json`` files, each with its own run's sphere ratio, and the
     files' particle counts."""
-    rows: list[_Row] = []
+    rows: list[CostRow] = []
     sizes = []
     for f in paths:
         doc = json.loads(Path(f).read_text())
@@ -233,7 +373,7 @@ def load_rows(paths: list[str | Path]) -> tuple[list[_Row], list[int]]:
         for k, r in doc["results"].items():
             if r.get("relative_to_sphere") is not None:
                 rows.append(
-                    _Row(
+                    CostRow(
                         k,
                         r["sub_spheres"],
                         r["blockiness"],
@@ -244,7 +384,7 @@ def load_rows(paths: list[str | Path]) -> tuple[list[_Row], list[int]]:
     return rows, sizes
 
 
-def _draw_files(rows: list[_Row], sizes: list[int], path: str | Path | None) -> Any:
+def _draw_files(rows: list[CostRow], sizes: list[int], path: str | Path | None) -> Any:
     what = ", ".join(f"{n} particles" for n in sorted(set(sizes)))
     return _draw(rows, f"{what}; each file's own sphere run", path)
 
@@ -265,9 +405,37 @@ def combine(paths: list[str | Path], out_dir: str | Path) -> tuple[str, Path]:
     return targets_table(targets(rows)), out
 
 
-def targets(rows: list[_Row]) -> dict[str, dict[str, Any]]:
-    """The cost targets of issue 3 that this bench measures, each with the measured value, its
-    limit, whether it is met and ``factor`` = measured / limit (> 1: missed by that factor).
+@dataclass(frozen=True)
+class Target:
+    """One cost target: its name, what it asks (``target``), the measured value and its limit;
+    ``met`` and ``factor`` = measured / limit (> 1: missed by that factor)."""
+
+    name: TargetName
+    target: str
+    measured: float
+    limit: float
+
+    @property
+    def met(self) -> bool:
+        return bool(self.measured <= self.limit)
+
+    @property
+    def factor(self) -> float:
+        return self.measured / self.limit
+
+    def to_dict(self) -> dict[str, Any]:
+        """The entry of the saved JSON's ``targets`` (keyed by ``name``)."""
+        return {
+            "target": self.target,
+            "measured": self.measured,
+            "limit": self.limit,
+            "met": self.met,
+            "factor": self.factor,
+        }
+
+
+def targets(rows: list[CostRow]) -> list[Target]:
+    """The cost targets of issue 3 that this bench measures (see ``Target``), in a fixed order.
     Only those whose shapes are present; effect variants are left out. The µs target is a
     one-core figure: run with ``RAYON_NUM_THREADS=1``."""
     rows = [r for r in rows if "[" not in r.label]
@@ -278,16 +446,10 @@ def targets(rows: list[_Row]) -> dict[str, dict[str, Any]]:
         for r in rows
         if r.label.startswith("MS") and "hollow" not in r.label
     )
-    out: dict[str, dict[str, Any]] = {}
+    out: list[Target] = []
 
-    def put(name: str, what: str, measured: float, limit: float) -> None:
-        out[name] = {
-            "target": what,
-            "measured": measured,
-            "limit": limit,
-            "met": bool(measured <= limit),
-            "factor": measured / limit,
-        }
+    def put(name: TargetName, what: str, measured: float, limit: float) -> None:
+        out.append(Target(name, what, measured, limit))
 
     if sq_study:
         put(
@@ -308,11 +470,12 @@ def targets(rows: list[_Row]) -> dict[str, dict[str, Any]]:
     return out
 
 
-def targets_table(t: dict[str, dict[str, Any]]) -> str:
+def targets_table(ts: list[Target]) -> str:
+    """One line per target: what it asks, the measured value, met or by what factor missed."""
     lines = []
-    for v in t.values():
-        verdict = "met" if v["met"] else f"missed, {v['factor']:.2f}x the limit"
-        lines.append(f"target {v['target']}: {v['measured']:.3f} ({verdict})")
+    for t in ts:
+        verdict = "met" if t.met else f"missed, {t.factor:.2f}x the limit"
+        lines.append(f"target {t.target}: {t.measured:.3f} ({verdict})")
     return "\n".join(lines)
 
 
@@ -396,7 +559,7 @@ def _case(label: str, n: int, wins: list[_Window], settle_s: float) -> CostCase:
         label=label,
         particles=n,
         us_per_particle_step=float(np.median(runs)),
-        us_per_particle_step_runs=runs,
+        us_per_particle_step_runs=tuple(runs),
         contacts_per_particle=float(np.mean([c for x in wins for c in x.contacts])),
         newton_iterations_mean=sum(x.it_sum for x in wins) / solves if solves else 0.0,
         newton_iterations_max=max(x.it_max for x in wins),
@@ -409,7 +572,7 @@ def _case(label: str, n: int, wins: list[_Window], settle_s: float) -> CostCase:
 
 def cost(
     labels: list[str] | None = None,
-    size: Literal["small", "large"] = "small",
+    size: Size = "small",
     settle_steps: int = 30_000,
     timed_steps: int = 20_000,
     repeats: int = 3,
@@ -431,32 +594,21 @@ def cost(
         )
     dims = SIZES[size]
     if quick:
-        dims, settle_steps, timed_steps = (4, 4, 3), 8000, 300
+        dims, settle_steps, timed_steps = QUICK_DIMS, 8000, 300
         labels = labels or [BASELINE, "SQ(N4)", "MS(8)"]
     labels = labels or COST_LABELS
     for lb in labels:
         if lb != BASELINE:
             parse_label(lb)
-    config = {
-        "size": "quick" if quick else size,
-        "dims": list(dims),
-        "settle_steps": settle_steps,
-        "timed_steps": timed_steps,
-        "repeats": repeats,
-        "dt": 2e-6,
-        "young_particle": 2.5e7,
-        "young_wall": 2.5e10,
-        "poisson": 0.25,
-        "density": 4100.0,
-        "restitution": 0.5,
-        "friction": 0.5,
-        "spacing_over_bounding_radius": 2.08,
-        "jitter_over_bounding_radius": 0.035,
-        "labels": labels,
-        "quick": quick,
-        "timing": "every bed settled first; then `repeats` rounds over all shapes (and "
-        "variants), timed_steps // repeats steps each; medians",
-    }
+    config = CostConfig(
+        size="quick" if quick else size,
+        dims=dims,
+        settle_steps=settle_steps,
+        timed_steps=timed_steps,
+        repeats=repeats,
+        labels=tuple(labels),
+        quick=quick,
+    )
     t0 = time.perf_counter()
     variants = list(EFFECT_VARIANTS) if effects else ["full"]
     per_run = max(1, timed_steps // repeats)
