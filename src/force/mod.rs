@@ -2,13 +2,15 @@
 //! a normal model (Hertz spring + viscous damping), a tangential model (none, viscous, or the
 //! Mindlin spring with history and Coulomb cap), a rolling-resistance model (none, CDT, EPSD)
 //! and the multi-sphere rule. Each law is a plain function of the contact's kinematics; the
-//! tangential and rolling models are also traits (`tangential_model.rs`, `rolling_model.rs`)
-//! that the force kernel takes as compile-time parameters.
+//! normal, tangential and rolling models are also traits (`normal_model.rs`,
+//! `tangential_model.rs`, `rolling_model.rs`) that the force kernel takes as compile-time
+//! parameters.
 
 pub(crate) mod damping;
 pub(crate) mod hertz;
 pub(crate) mod mindlin;
 pub(crate) mod ms_rule;
+pub(crate) mod normal_model;
 pub(crate) mod reduced;
 pub(crate) mod rolling;
 pub(crate) mod rolling_model;

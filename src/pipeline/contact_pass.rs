@@ -13,6 +13,7 @@ use super::task_size::PARTICLES_PER_TASK;
 use crate::contact::key::ContactKey;
 use crate::contact::separation::SepOut;
 use crate::error::{DemError, DemResult};
+use crate::force::normal_model::NormalModel;
 use crate::force::rolling_model::RollingModel;
 use crate::force::tangential_model::TangentialModel;
 use crate::math::{Mat3, Vec3};
@@ -23,7 +24,12 @@ use crate::world::world::World;
 use rayon::prelude::*;
 
 impl World {
-    pub(super) fn compute_forces_with<T: TangentialModel, R: RollingModel, const ROT: bool>(
+    pub(super) fn compute_forces_with<
+        N: NormalModel,
+        T: TangentialModel,
+        R: RollingModel,
+        const ROT: bool,
+    >(
         &mut self,
         rolling: &R,
         keep: bool,
@@ -131,7 +137,7 @@ impl World {
                 for a in a0..a1 {
                     while k < ps.len() && ps[k].0 == a {
                         let j = ps[k].1 as usize;
-                        particle_pair::<T, R, ROT>(
+                        particle_pair::<N, T, R, ROT>(
                             this,
                             &mut cursors,
                             rolling,
@@ -144,7 +150,7 @@ impl World {
                     }
                     while l < ws.len() && ws[l].0 == a {
                         let wi = ws[l].1 as usize;
-                        particle_wall::<T, R, ROT>(
+                        particle_wall::<N, T, R, ROT>(
                             this,
                             &mut cursors,
                             rolling,

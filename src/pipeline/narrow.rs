@@ -11,6 +11,7 @@ use crate::contact::dispatch::{pair_contacts, wall_contacts, PairHistory};
 use crate::contact::key::{ContactKey, WALL_FLAG};
 use crate::contact::separation::SepOut;
 use crate::contact::sub_contact::Sub;
+use crate::force::normal_model::NormalModel;
 use crate::force::rolling_model::RollingModel;
 use crate::force::tangential_model::TangentialModel;
 use crate::math::{Mat3, Vec3};
@@ -145,7 +146,12 @@ pub(crate) fn is_ms(w: &World, i: usize) -> bool {
 
 /// All (sub-)contacts and forces of the candidate pair i < j, appended to `out`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool>(
+pub(crate) fn particle_pair<
+    N: NormalModel,
+    T: TangentialModel,
+    R: RollingModel,
+    const ROT: bool,
+>(
     w: &World,
     hist: &mut HistoryCursors<'_>,
     rolling: &R,
@@ -183,11 +189,16 @@ pub(crate) fn particle_pair<T: TangentialModel, R: RollingModel, const ROT: bool
         return;
     }
     let ms = is_ms(w, i) || is_ms(w, j);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, ms, &shift, out);
+    pair_forces::<N, T, R, ROT>(w, hist, rolling, subs, ms, &shift, out);
 }
 
 /// All contacts and forces of particle i with wall `wall`, appended to `out` in key order.
-pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool>(
+pub(crate) fn particle_wall<
+    N: NormalModel,
+    T: TangentialModel,
+    R: RollingModel,
+    const ROT: bool,
+>(
     w: &World,
     hist: &mut HistoryCursors<'_>,
     rolling: &R,
@@ -201,5 +212,5 @@ pub(crate) fn particle_wall<T: TangentialModel, R: RollingModel, const ROT: bool
         return;
     }
     subs.sort_by_key(|s| s.key);
-    pair_forces::<T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &Vec3::zeros(), out);
+    pair_forces::<N, T, R, ROT>(w, hist, rolling, subs, is_ms(w, i), &Vec3::zeros(), out);
 }

@@ -1,15 +1,16 @@
 //! The force kernel: the forces of one pair's (sub-)contacts, specialised per effect set.
-//! `TangentialModel`, `RollingModel` (`force::tangential_model`, `force::rolling_model`) and the
-//! const `ROT` (rotation on) are compile-time parameters: every combination is its own
-//! monomorphised loop, with no per-contact branch for a disabled effect, no history for a model
-//! without one, and no angular-velocity or torque work when rotation is off.
+//! `NormalModel`, `TangentialModel`, `RollingModel` (`force::normal_model`,
+//! `force::tangential_model`, `force::rolling_model`) and the const `ROT` (rotation on) are
+//! compile-time parameters: every combination is its own monomorphised loop, with no
+//! per-contact branch for a disabled effect, no history for a model without one, and no
+//! angular-velocity or torque work when rotation is off.
 
 use super::history::HistoryCursors;
 use super::task_output::Out;
 use crate::contact::sub_contact::Sub;
-use crate::force::hertz::hertz_normal;
 use crate::force::mindlin::rotate_history;
 use crate::force::ms_rule::ms_scale;
+use crate::force::normal_model::NormalModel;
 use crate::force::reduced::reduced;
 use crate::force::rolling_model::{RollingCtx, RollingModel};
 use crate::force::tangential_model::TangentialModel;
@@ -20,7 +21,7 @@ use crate::world::world::World;
 /// Forces for the sub-contacts of one pair (particle a with particle b or a wall); b is seen at
 /// its periodic image `pos[b] + shift` (zero for walls and pairs inside the domain).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
+pub(crate) fn pair_forces<N: NormalModel, T: TangentialModel, R: RollingModel, const ROT: bool>(
     w: &World,
     old: &mut HistoryCursors<'_>,
     rolling: &R,
@@ -65,7 +66,7 @@ pub(crate) fn pair_forces<T: TangentialModel, R: RollingModel, const ROT: bool>(
             let v_rel = v_b - v_a;
             let n = g.normal;
             let v_n = v_rel.dot(&n);
-            let nf = hertz_normal(params, g.overlap, g.effective_radius(), m_eff, v_n);
+            let nf = N::force(params, g.overlap, g.effective_radius(), m_eff, v_n);
             let mut force = n * nf.magnitude;
             let mut spring = Vec3::zeros();
             if T::HISTORY {

@@ -12,7 +12,8 @@
 //!
 //! The estimate: each contact c acts on the relative velocity (or displacement) at its point
 //! with γ_n n nᵀ + γ_t (1 − n nᵀ) (damping) or S_n n nᵀ + k_t (1 − n nᵀ) (stiffness), the
-//! LIGGGHTS coefficients of `force::hertz` and `force::mindlin` at the contact's overlap.
+//! LIGGGHTS coefficients of the normal model (`force::normal_model`, the one the force kernel
+//! uses) and of `force::mindlin` at the contact's overlap.
 //! Summed over the contacts and mapped to the particles' six velocities, that is the damping
 //! operator C and the stiffness operator K of the linearised packing; the largest eigenvalues
 //! λ_C of M⁻¹C (1/s) and λ_K of M⁻¹K (ω², 1/s²) come from power iteration (their vectors are
@@ -25,9 +26,9 @@
 
 use super::narrow::is_ms;
 use crate::force::damping::damping;
-use crate::force::hertz::normal_stiffness;
 use crate::force::mindlin::tangential_stiffness;
 use crate::force::ms_rule::ms_scale;
+use crate::force::normal_model::{Hertz, NormalModel};
 use crate::force::reduced::reduced;
 use crate::math::Vec3;
 use crate::world::effects::Tangential;
@@ -64,7 +65,9 @@ type Gen = Vec<[Vec3; 2]>;
 const ITERATIONS: usize = 60;
 
 impl World {
-    fn stability_links(&self) -> Vec<Link> {
+    /// The contacts of the last force evaluation as links, with the coefficients of the normal
+    /// model `N` (the force kernel's, `pipeline/step.rs`).
+    fn stability_links<N: NormalModel>(&self) -> Vec<Link> {
         let p = &self.particles;
         let tangential = !matches!(self.effects.tangential, Tangential::None);
         let recs: Vec<_> = self.contacts.iter().collect();
@@ -96,14 +99,14 @@ impl World {
                     .params(p.material[i] as usize, mat_b as usize);
                 let m_eff = reduced(p.mass[i], m_b);
                 let sqrt_rd = (g.effective_radius() * g.overlap.max(0.0)).sqrt();
-                // The force laws' own stiffnesses (Hertz's incremental one) and damping.
-                let k_n = normal_stiffness(params, sqrt_rd);
+                // The force laws' own stiffnesses (the normal model's incremental one) and damping.
+                let k_n = N::stiffness(params, sqrt_rd);
                 let k_t = if tangential {
                     tangential_stiffness(params, sqrt_rd)
                 } else {
                     0.0
                 };
-                let c_n = damping(params.beta, k_n, m_eff);
+                let c_n = N::damping(params, k_n, m_eff);
                 let c_t = damping(params.beta, k_t, m_eff);
                 let rj = match j {
                     Some(j) => {
@@ -224,7 +227,7 @@ impl World {
 
     /// The stability limit of the time step at the contacts of the last force evaluation.
     pub fn stability_limit(&self) -> StabilityLimit {
-        let links = self.stability_links();
+        let links = self.stability_links::<Hertz>();
         if links.is_empty() {
             return StabilityLimit {
                 damping_rate: 0.0,

@@ -4,6 +4,7 @@
 //! the thread count.
 
 use crate::error::{DemError, DemResult};
+use crate::force::normal_model::Hertz;
 use crate::force::rolling_model::{CdtRolling, EpsdRolling, NoRolling};
 use crate::force::tangential_model::{NoTangential, SpringTangential, ViscousTangential};
 use crate::world::effects::{Rolling, Tangential};
@@ -87,12 +88,13 @@ impl World {
             return rayon::scope(|_| self.evaluate_forces(spring_dt, keep));
         }
         self.spring_dt = spring_dt;
+        // Hertz is the one normal model: a type parameter, with no branch to choose it.
         macro_rules! with_rot {
             ($t:ty, $r:expr) => {
                 if self.effects.rotation {
-                    self.compute_forces_with::<$t, _, true>(&$r, keep)
+                    self.compute_forces_with::<Hertz, $t, _, true>(&$r, keep)
                 } else {
-                    self.compute_forces_with::<$t, _, false>(&$r, keep)
+                    self.compute_forces_with::<Hertz, $t, _, false>(&$r, keep)
                 }
             };
         }
