@@ -11,6 +11,7 @@ from .errors import (
     DemShapesError,
     InvalidParameterError,
     NumericalError,
+    OverlapWarning,
     TimeStepWarning,
     UnknownIndexError,
 )
@@ -24,6 +25,7 @@ __all__ = [
     "InvalidParameterError",
     "MultiSphere",
     "NumericalError",
+    "OverlapWarning",
     "Region",
     "SweepResult",
     "Sphere",

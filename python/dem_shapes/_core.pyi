@@ -270,6 +270,20 @@ class World:
         seed: int = 0,
         max_attempts: int = 1000,
     ) -> NDArray[np.int64]: ...
+    def initial_overlaps(self, first: int = 0, fraction: float = 0.05) -> dict[str, NDArray[Any]]:
+        """Overlaps of the particles from ``first`` on (with each other, the particles before
+        them and the active walls) above ``fraction`` × the smaller equivalent radius: arrays
+        ``i``, ``j`` (−1 for a wall), ``wall`` (−1 for a pair), ``overlap`` (m), ``ratio``."""
+    def candidate_overlaps(
+        self,
+        shape: int,
+        material: int,
+        positions: F64,
+        quaternions: F64 | None = None,
+        fraction: float = 0.05,
+    ) -> dict[str, NDArray[Any]]:
+        """``initial_overlaps`` of particles at these poses as if added now, without adding
+        them (the world is left as it was)."""
     def remove_in_region(self, region: Region, inside: bool = True) -> int: ...
     def remove_particles(self, ids: NDArray[np.int64]) -> int: ...
     def add_removal_rule(self, region: Region, inside: bool = True, every: int = 1) -> int: ...

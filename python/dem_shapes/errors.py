@@ -100,6 +100,12 @@ class TimeStepWarning(UserWarning):
     """The time step exceeds the stable fraction of the Rayleigh time; the message suggests one."""
 
 
+class OverlapWarning(UserWarning):
+    """Particles added deep inside one another or inside a wall (``World.add_particles``): at the
+    first step the overlap's elastic energy throws them apart. The message names how many, the
+    worst pair and the fix."""
+
+
 __all__ = [
     "parameter_of",
     "DemShapesError",
@@ -109,4 +115,5 @@ __all__ = [
     "CheckpointError",
     "CasesFailedError",
     "TimeStepWarning",
+    "OverlapWarning",
 ]

@@ -5,14 +5,14 @@ from __future__ import annotations
 import re
 import warnings
 from collections.abc import Sequence
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._core import MultiSphere, Sphere, Superquadric
-from .errors import InvalidParameterError, TimeStepWarning
+from .errors import InvalidParameterError, OverlapWarning, TimeStepWarning
 
 Tangential = Literal["history", "no_history", "none"]
 RollingModel = Literal["none", "cdt", "epsd"]
@@ -71,6 +71,35 @@ def _opt_rows(name: str, a: ArrayLike | None, n: int, width: int = 3) -> NDArray
 
 def _ids(ids: ArrayLike) -> NDArray[np.int64]:
     return np.ascontiguousarray(np.atleast_1d(np.asarray(ids, dtype=np.int64)))
+
+
+def _overlap_message(found: dict[str, NDArray[Any]], first: int, fraction: float) -> str | None:
+    """What ``candidate_overlaps`` found, for ``add_particles``' warning or refusal: how many
+    overlaps, the deepest and the fix (None when there are none). An added particle is named
+    by its row of ``positions``, one already there by its index."""
+    i, j, wall, ratio = found["i"], found["j"], found["wall"], found["ratio"]
+    if i.size == 0:
+        return None
+
+    def name(k: int) -> str:
+        return f"positions[{k - first}]" if k >= first else f"particle {k}"
+
+    n_walls = int(np.count_nonzero(wall >= 0))
+    n_pairs = int(i.size) - n_walls
+    counts = " and ".join(
+        f"{c} {what}{'s' if c > 1 else ''}"
+        for c, what in ((n_pairs, "pair"), (n_walls, "particle-wall contact"))
+        if c
+    )
+    w = int(np.argmax(ratio))
+    other = f"wall {int(wall[w])}" if wall[w] >= 0 else name(int(j[w]))
+    return (
+        f"positions: {counts} overlap by more than {fraction:.0%} of the smaller equivalent "
+        f"radius; the deepest, {name(int(i[w]))} and {other}, by {float(ratio[w]):.1%} of it "
+        f"({float(found['overlap'][w]):.3e} m). At the first step such an overlap throws the "
+        "particles apart: place them apart (centres at least a bounding diameter apart, as a "
+        "lattice of that pitch or World.insert_random places them) and clear of the walls"
+    )
 
 
 class World(_core.World):
@@ -153,6 +182,10 @@ class World(_core.World):
             raise InvalidParameterError(msg)
         warnings.warn(msg, TimeStepWarning, stacklevel=3)
 
+    OVERLAP_FRACTION = 0.05
+    """``add_particles`` warns of (or refuses) an added particle whose overlap with another or
+    with a wall exceeds this fraction of the smaller equivalent radius."""
+
     def add_particles(  # type: ignore[override]
         self,
         shape: int,
@@ -165,19 +198,45 @@ class World(_core.World):
         """Add particles of shape id ``shape`` (``add_shape``) and material id ``material``
         (``add_material``) at ``positions`` (n, 3), optionally with ``quaternions`` (n, 4)
         [w, x, y, z], ``velocities`` and ``angular_velocities`` (n, 3). Returns their
-        indices."""
+        indices.
+
+        Initial overlaps: the new particles are checked, as the contact detector sees them,
+        against each other, the particles already there and the active walls
+        (``candidate_overlaps``). An overlap above ``OVERLAP_FRACTION`` (5 %) of the smaller
+        equivalent radius gives an ``OverlapWarning`` naming how many there are, the deepest
+        and the fix; a world that refuses unstable time steps (``time_step == "refuse"``,
+        ``refuse_unstable_dt``) refuses them instead (``InvalidParameterError``, parameter
+        ``positions``) and adds nothing. Why 5 %: the contacts of the study's packings at rest
+        under gravity overlap by about 1e-3 of the radius, so touching placements and settled
+        states pass; a particle placed deeper stores an elastic energy that throws the pair
+        apart at the first step (90 % overlapped spheres at 10 m/s, coincident cubes at 9 m/s,
+        an MS(27) pair at 3 km/s). The check runs before anything is added, on the candidate
+        poses, so a refused call leaves the world exactly as it was (its particle ids too)
+        and no removal has to undo it."""
         pos = _rows("positions", positions, None)
         n = pos.shape[0]
         quats = _opt_rows("quaternions", quaternions, n, 4)
         vel = _opt_rows("velocities", velocities, n)
         omega = _opt_rows("angular_velocities", angular_velocities, n)
+        first = self.n_particles
         try:
-            return super().add_particles(shape, material, pos, quats, vel, omega)
+            found = self.candidate_overlaps(shape, material, pos, quats, self.OVERLAP_FRACTION)
+            msg = _overlap_message(found, first, self.OVERLAP_FRACTION)
+            refuse = getattr(self, "time_step", "warn") == "refuse" or self.refuse_unstable_dt
+            if msg is not None and refuse:
+                raise InvalidParameterError(
+                    f"{msg}; refused (this world refuses unstable starts): nothing was added",
+                    "positions",
+                )
+            ids = super().add_particles(shape, material, pos, quats, vel, omega)
         except InvalidParameterError as e:
             value = {"shape": shape, "material": material}.get(e.parameter or "")
             if value is None:
                 raise
             raise _clearer_id_error(e, value) from None
+        if msg is not None:
+            warnings.warn(msg, OverlapWarning, stacklevel=2)
+        return ids
 
     def add_shape(self, shape: Sphere | Superquadric | MultiSphere) -> int:  # type: ignore[override]
         """Register ``shape`` for particles to use; returns its shape id (0, 1, … in the order

@@ -4,22 +4,21 @@
 //! A candidate is accepted when its bounding sphere lies inside the region, and it touches no
 //! particle and no active wall *as the contact detector sees it*: bounding spheres first (a cell
 //! grid of the particles placed so far, periodic-aware), then the engine's own narrow phase
-//! (`pair_geometry`: midway solve for SQs, sub-spheres for MSs; `wall_geometry`), so blocky
-//! shapes pack tighter than bounding spheres allow and the first force evaluation finds no
-//! contact. The random stream is ChaCha8 seeded with `seed` (a fixed, portable algorithm); the
+//! (`pair_geometry`: midway solve for SQs, sub-spheres for MSs; `wall_geometry`), both through
+//! `contact_probe.rs`, so blocky shapes pack tighter than bounding spheres allow and the first
+//! force evaluation finds no contact. The random stream is ChaCha8 seeded with `seed` (a fixed, portable algorithm); the
 //! procedure is sequential, so the result does not depend on the thread count.
 
+use super::contact_probe::{for_each_wall_contact, ProbeCells};
 use super::region::Region;
+use crate::contact::sub_contact::Sub;
 use crate::error::{DemError, DemResult};
 use crate::math::{Quat, Vec3};
-use crate::pipeline::grid::{Cell, Grid};
-use crate::pipeline::history::Cursor;
-use crate::pipeline::narrow::{pair_geometry, wall_geometry};
 use crate::world::settings::StepStats;
 use crate::world::world::World;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::collections::HashMap;
+use std::ops::ControlFlow;
 
 /// Uniform in [0, 1) from the top 53 bits (independent of any distribution crate's version).
 #[inline]
@@ -87,10 +86,9 @@ impl World {
         }
         let r = self.shapes[shape].bounding_radius;
         let rmax = self.cutoff().0.max(r);
-        let grid = Grid::new(2.0 * rmax, &self.periodic);
-        let mut cells: HashMap<Cell, Vec<u32>> = HashMap::new();
-        for (k, x) in self.particles.pos.iter().enumerate() {
-            cells.entry(grid.cell(x)).or_default().push(k as u32);
+        let mut cells = ProbeCells::new(self, rmax);
+        for k in 0..self.particles.len() {
+            cells.insert(self, k);
         }
         let (n0, id0) = (self.particles.len(), self.next_id);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -114,57 +112,17 @@ impl World {
                 let Some(x) = x else { continue };
                 let q = random_quat(&mut rng);
                 let m = self.add_particle(shape, material, x, q, Vec3::zeros(), Vec3::zeros())?;
-                let xm = self.particles.pos[m];
-                let (block, nb) = grid.block(&grid.cell(&xm));
-                let mut clash = false;
-                'cells: for key in &block[..nb] {
-                    let Some(list) = cells.get(key) else { continue };
-                    for &k in list {
-                        let k = k as usize;
-                        let rk = self.shapes[self.particles.shape[k] as usize].bounding_radius;
-                        let mut d = xm - self.particles.pos[k];
-                        let shift = self.periodic.shift(&d);
-                        d += shift;
-                        if d.norm() >= r + rk {
-                            continue;
-                        }
-                        subs.clear();
-                        pair_geometry(
-                            self,
-                            &mut Cursor::new(&[]),
-                            // A lookup per pair (the pairs come in no key order).
-                            &mut Cursor::shared(&self.separations),
-                            k,
-                            m,
-                            &shift,
-                            &mut subs,
-                            &mut stats,
-                            None,
-                        );
-                        if !subs.is_empty() {
-                            clash = true;
-                            break 'cells;
-                        }
-                    }
-                }
-                if !clash {
-                    for wi in 0..self.walls.len() {
-                        if self.walls[wi].may_touch(&xm, r) {
-                            subs.clear();
-                            wall_geometry(self, m, wi, &mut subs);
-                            if !subs.is_empty() {
-                                clash = true;
-                                break;
-                            }
-                        }
-                    }
-                }
+                let any = |_: usize, _: &[Sub]| ControlFlow::Break(());
+                let clash = cells
+                    .for_each_contact(self, m, &mut subs, &mut stats, any)
+                    .is_break()
+                    || for_each_wall_contact(self, m, &mut subs, any).is_break();
                 if clash {
                     self.particles.truncate(m);
                     self.next_id -= 1;
                     continue 'attempts;
                 }
-                cells.entry(grid.cell(&xm)).or_default().push(m as u32);
+                cells.insert(self, m);
                 ok = true;
                 break;
             }

@@ -1,9 +1,10 @@
-//! Bindings for periodic boundaries, regions, random insertion and particle removal.
+//! Bindings for periodic boundaries, regions, random insertion, the check of initial overlaps
+//! and particle removal.
 
-use super::convert::{vec3_arg, vec3_array};
+use super::convert::{quats, rows3, vec3_arg, vec3_array};
 use super::errors::{detach, to_py_err};
 use super::world::PyWorld;
-use crate::apparatus::{Region, RemovalRule};
+use crate::apparatus::{InitialOverlap, Partner, Region, RemovalRule};
 use crate::error::DemError;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
@@ -76,8 +77,74 @@ impl PyRegion {
     }
 }
 
+/// Overlaps as a dict of numpy arrays: `i` (the particle; the smaller index of a pair), `j`
+/// (the other particle, −1 for a wall), `wall` (the wall, −1 for a pair), `overlap` (m) and
+/// `ratio` (overlap / the smaller equivalent radius).
+fn overlaps_dict<'py>(py: Python<'py>, found: &[InitialOverlap]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let i: Vec<i64> = found.iter().map(|o| o.i as i64).collect();
+    let (j, wall): (Vec<i64>, Vec<i64>) = found
+        .iter()
+        .map(|o| match o.with {
+            Partner::Particle(j) => (j as i64, -1),
+            Partner::Wall(w) => (-1, w as i64),
+        })
+        .unzip();
+    let ov: Vec<f64> = found.iter().map(|o| o.overlap).collect();
+    let ratio: Vec<f64> = found.iter().map(|o| o.ratio).collect();
+    d.set_item("i", i.to_pyarray(py))?;
+    d.set_item("j", j.to_pyarray(py))?;
+    d.set_item("wall", wall.to_pyarray(py))?;
+    d.set_item("overlap", ov.to_pyarray(py))?;
+    d.set_item("ratio", ratio.to_pyarray(py))?;
+    Ok(d)
+}
+
 #[pymethods]
 impl PyWorld {
+    /// The overlaps of the particles from index `first` on, with each other, with the particles
+    /// before them and with the active walls, above `fraction` × the smaller equivalent radius
+    /// (as the contact detector sees them: SQ midway solve, MS sub-spheres, periodic images).
+    /// Returns a dict of arrays `i`, `j` (−1 for a wall), `wall` (−1 for a pair), `overlap` (m)
+    /// and `ratio` (overlap / the smaller equivalent radius), sorted by `i`.
+    #[pyo3(signature = (first = 0, fraction = 0.05))]
+    fn initial_overlaps<'py>(
+        &self,
+        py: Python<'py>,
+        first: usize,
+        fraction: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let w = &self.w;
+        let found = detach(py, move || w.initial_overlaps(first, fraction))?;
+        overlaps_dict(py, &found)
+    }
+
+    /// `initial_overlaps` of particles of `shape` / `material` at `positions` (n, 3) with
+    /// `quaternions` (n, 4, [w, x, y, z]; default identity) as if added now (indices from
+    /// `n_particles` on), without adding them: the world is left as it was.
+    #[pyo3(signature = (shape, material, positions, quaternions = None, fraction = 0.05))]
+    fn candidate_overlaps<'py>(
+        &mut self,
+        py: Python<'py>,
+        shape: usize,
+        material: usize,
+        positions: PyReadonlyArray2<'py, f64>,
+        quaternions: Option<PyReadonlyArray2<'py, f64>>,
+        fraction: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let pos = rows3("positions", &positions, None)?;
+        let q = match quaternions {
+            Some(a) => quats("quaternions", &a, pos.len())?,
+            None => vec![crate::math::Quat::identity(); pos.len()],
+        };
+        let poses: Vec<_> = pos.into_iter().zip(q).collect();
+        let w = &mut self.w;
+        let found = detach(py, move || {
+            w.candidate_overlaps(shape, material, &poses, fraction)
+        })?;
+        overlaps_dict(py, &found)
+    }
+
     /// Make `axis` (0, 1, 2) periodic on [lo, hi).
     fn set_periodic(&mut self, axis: usize, lo: f64, hi: f64) -> PyResult<()> {
         self.w.set_periodic(axis, lo, hi).map_err(to_py_err)

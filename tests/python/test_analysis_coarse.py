@@ -277,7 +277,8 @@ def test_snapshot_from_engine_world(study_world):
     w, mp, mw = study_world()
     s = w.add_shape(ds.Sphere(1e-3))
     pos = [[0, 0, 0.9e-3], [1.9e-3, 0, 0.95e-3], [0.9e-3, 0.2e-3, 2.6e-3]]
-    w.add_particles(s, mp, pos)
+    with pytest.warns(ds.OverlapWarning, match="3 pairs"):  # 10 % deep, on purpose
+        w.add_particles(s, mp, pos)
     w.add_plane((0, 0, 0), (0, 0, 1), mw)
     w.compute_forces()
     snap = Snapshot.from_world(w)

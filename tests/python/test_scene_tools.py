@@ -33,7 +33,8 @@ def test_pair_across_the_boundary_feels_the_force_of_the_pair_inside(study_world
     def forces(x0, periodic):
         w, mp, _ = study_world()
         s = w.add_shape(ds.Superquadric.cube(1e-3, 4))
-        w.add_particles(s, mp, [[x0, 5e-3, 5e-3], [x0 + 1.9e-3, 5.2e-3, 5e-3]])
+        with pytest.warns(ds.OverlapWarning, match="1 pair"):  # 9 % deep, on purpose
+            w.add_particles(s, mp, [[x0, 5e-3, 5e-3], [x0 + 1.9e-3, 5.2e-3, 5e-3]])
         if periodic:
             w.set_periodic(0, 0.0, 10e-3)
         w.compute_forces()
