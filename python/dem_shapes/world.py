@@ -174,9 +174,9 @@ class World(_core.World):
         against each other, the particles already there and the active walls
         (``candidate_overlaps``). An overlap above ``OVERLAP_FRACTION`` (5 %) of the smaller
         equivalent radius gives an ``OverlapWarning`` naming how many there are, the deepest
-        and the fix; a world that refuses unstable time steps (``time_step == "refuse"``,
-        ``refuse_unstable_dt``) refuses them instead (``InvalidParameterError``, parameter
-        ``positions``) and adds nothing. Why 5 %: the contacts of the study's packings at rest
+        and the fix; a world that refuses unstable time steps (``time_step == "refuse"``)
+        refuses them instead (``InvalidParameterError``, parameter ``positions``) and adds
+        nothing. Why 5 %: the contacts of the study's packings at rest
         under gravity overlap by about 1e-3 of the radius, so touching placements and settled
         states pass; a particle placed deeper stores an elastic energy that throws the pair
         apart at the first step (90 % overlapped spheres at 10 m/s, coincident cubes at 9 m/s,
@@ -192,8 +192,7 @@ class World(_core.World):
         try:
             found = self.candidate_overlaps(shape, material, pos, quats, self.OVERLAP_FRACTION)
             msg = _overlap_message(found, first, self.OVERLAP_FRACTION)
-            refuse = getattr(self, "time_step", "warn") == "refuse" or self.refuse_unstable_dt
-            if msg is not None and refuse:
+            if msg is not None and self.time_step == "refuse":
                 raise InvalidParameterError(
                     f"{msg}; refused (this world refuses unstable starts): nothing was added",
                     "positions",

@@ -55,17 +55,12 @@ def test_deep_pairs_warn_with_the_worst_pair_and_the_fix(study_world, case):
 
 
 @pytest.mark.parametrize("case", _deep_cases(), ids=lambda c: c[0])
-@pytest.mark.parametrize("how", ["refuse_unstable_dt", "time_step"])
-def test_deep_pairs_are_refused_and_the_world_is_unchanged(study_world, case, how):
+def test_deep_pairs_are_refused_and_the_world_is_unchanged(study_world, case):
     _, shape, pos, _, _ = case
     w, mp, mw = study_world()
     sid = w.add_shape(shape)
     w.add_particles(sid, mp, [[0, 0, 50e-3]])
-    if how == "refuse_unstable_dt":
-        w.refuse_unstable_dt = True
-    else:
-        # The policy the world will expose; read through getattr until it exists.
-        w.time_step = "refuse"
+    w.time_step = "refuse"
     before = (w.positions.copy(), w.ids.copy(), w.n_particles)
     with warnings.catch_warnings():
         warnings.simplefilter("error", OverlapWarning)
@@ -107,7 +102,7 @@ def test_a_particle_deep_in_a_wall_warns_and_is_refused(study_world):
     assert found["i"].tolist() == [1] and found["wall"].tolist() == [wall]
     assert found["j"].tolist() == [-1]
     assert found["overlap"][0] == pytest.approx(0.6 * R, rel=1e-12)
-    w.refuse_unstable_dt = True
+    w.time_step = "refuse"
     with pytest.raises(InvalidParameterError, match="wall"):
         w.add_particles(sid, mp, [[5e-3, 0, 0.1 * R]])
     assert w.n_particles == 2
