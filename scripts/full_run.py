@@ -7,7 +7,7 @@
 
 Writes DIR/SCENE.json and DIR/SCENE.png (and the scenes' field files), keeps engine checkpoints
 in DIR/checkpoints (every 10 000 steps) so that `--resume` continues a stopped run, and prints
-the scene's table. dt is the scenes' automatic step: min(1e-5 s, 0.9 × the stable limit).
+the scene's table. The study preset's step: adaptive (World time_step), at most 1e-5 s.
 One process; set RAYON_NUM_THREADS for the threads it uses.
 """
 
@@ -36,7 +36,6 @@ a.out.mkdir(parents=True, exist_ok=True)
 scene = getattr(importlib.import_module(f"dem_shapes.scenes.{a.scene}"), a.scene)
 kw: dict = {
     "labels": [a.label],
-    "dt": 0.0,
     "processes": 1,
     "progress": True,
     "checkpoint_dir": a.out / "checkpoints",

@@ -40,12 +40,19 @@ from ..output import write_json
 from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
 from ..shapes import EDGE, study_shape
+from ..world import TimeStepPolicy
 
 R = EDGE / 2
 TOLERANCES = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
 DTS = [8e-6, 4e-6, 2e-6, 1e-6, 5e-7]
 DT_REF = 1.25e-7
-BULK_DTS = [2e-6, 4e-6, 0.0, 1e-5]  # 0.0: the scenes' automatic step
+# (dt, World.time_step): fixed steps, and the scenes' adaptive one (dt its largest step)
+BULK_DTS: list[tuple[float, TimeStepPolicy]] = [
+    (2e-6, "fixed"),
+    (4e-6, "fixed"),
+    (1e-5, "adaptive"),
+    (1e-5, "fixed"),
+]
 BULK_LABEL = "MS(8)"
 SQ_NS = [2, 4, 6, 8, 10, 14, 20]
 MS_KS = [2, 3, 4, 5]
@@ -213,15 +220,19 @@ def bulk_time_step(quick: bool = False) -> dict[str, Any]:
     """Rest of a consolidated packing against dt (skipped in the quick report: minutes)."""
     if quick:
         return {"skipped": "quick report"}
-    from ..scenes.jenike import consolidated_rest
+    from dataclasses import replace
+
+    from ..scenes.jenike import JenikeConfig, consolidated_rest
 
     rows = []
-    for dt in BULK_DTS:
-        r = consolidated_rest(BULK_LABEL, dt=dt)
+    for dt, policy in BULK_DTS:
+        cfg = replace(JenikeConfig.quick(), dt=dt, time_step=policy)
+        r = consolidated_rest(BULK_LABEL, cfg)
         rows.append(
             {
                 "dt": r.dt,
-                "automatic": dt == 0.0,
+                "time_step": policy,
+                "automatic": policy == "adaptive",
                 "mean_speed_max": r.mean_speed_max,
                 "lid_creep": r.lid_creep,
                 "wall_s_per_simulated_s": r.wall_seconds_per_simulated_second,
@@ -311,7 +322,7 @@ def table(result: dict[str, Any]) -> str:
                 f"{r['dt']:>8.2e}{mark}{r['mean_speed_max']:>12.2e}m/s{r['lid_creep']:>9.2e}m"
                 f"{r['wall_s_per_simulated_s']:>14.3f}"
             )
-        lines.append("(* the scenes' automatic step)")
+        lines.append("(* the scenes' adaptive step, at the end)")
     lines.append("\nRepresentation (errors vs the ideal cube; impact at dt = 2e-6)")
     lines.append(
         f"{'shape':<10}{'volume':>10}{'wall mean/r':>12}{'wall max/r':>11}{'|e-0.5|':>9}"
@@ -408,7 +419,7 @@ def plot(result: dict[str, Any], path: Path) -> None:
         ax[3].loglog(x, [max(r["mean_speed_max"], 1e-12) for r in bt], "d-", label="mean |v| max")
         ax[3].loglog(x, [max(r["lid_creep"], 1e-12) for r in bt], "^--", label="lid creep [m]")
         for r, xx in zip(bt, x, strict=True):
-            tag = f"{r['dt']:.1e}" + (" (auto)" if r["automatic"] else "")
+            tag = f"{r['dt']:.1e}" + (" (adaptive)" if r["automatic"] else "")
             ax[3].annotate(tag, (xx, max(r["mean_speed_max"], 1e-12)), fontsize=7)
         ax[3].set_xlabel("wall seconds per simulated second")
         ax[3].set_ylabel("motion left under the lid")

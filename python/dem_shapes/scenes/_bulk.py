@@ -25,16 +25,36 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import CheckpointError, InvalidParameterError
 from ..quaternions import random as random_quaternions
-from ..world import World
+from ..world import TimeStepPolicy, World
 
 F64 = NDArray[np.float64]
+
+DT = 1e-5
+"""The bulk scenes' time step (s), with their adaptive policy the largest one: the engine starts
+at min(dt, 0.9 x 20 % of the Rayleigh time) (1.25e-5 s for the study's 1 mm particles, so dt
+here) and lowers it where the contacts' stability limit falls (``World`` time_step)."""
+
+
+def check_time_step(dt: float, time_step: str) -> None:
+    """A bulk scene config's step: ``dt`` > 0 (with the adaptive policy the largest step) and
+    ``time_step`` one of the ``World`` policies (``InvalidParameterError`` naming the field)."""
+    if not dt > 0:
+        raise InvalidParameterError(
+            f"dt = {dt}: must be > 0 (the time step; with time_step = 'adaptive' the largest)",
+            parameter="dt",
+        )
+    if time_step not in get_args(TimeStepPolicy):
+        raise InvalidParameterError(
+            f"time_step = {time_step!r}: must be one of {get_args(TimeStepPolicy)}",
+            parameter="time_step",
+        )
 
 
 def lattice_fill(
@@ -162,12 +182,6 @@ def restore_world(w: World, path: Path, state: dict[str, Any]) -> None:
         )
 
 
-def default_dt(w: World, dt: float) -> None:
-    """A config ``dt`` of 0 means: 0.9 × the stable time step, at most 1e-5 s."""
-    if not dt:
-        w.dt = min(1e-5, 0.9 * w.suggested_dt())
-
-
 def residual_speeds(w: World, ids: NDArray[np.int64] | None = None) -> tuple[float, float]:
     """Mean translational (m/s) and angular (rad/s) speed of the particles ``ids``."""
     v = w.velocities
@@ -199,23 +213,16 @@ class StageRunner:
     the scene restores its records from ``state``. ``wall_seconds`` counts the wall-clock time
     of this run and of every earlier one it resumes.
 
-    With ``adapt_dt`` (a scene's automatic time step), after each chunk that passes a multiple
-    of ``ADAPT_EVERY`` world steps, the time step is compared with the stability limit of the
-    packing as it is then (``World.check_stability_limit``): above ``ADAPT_ABOVE`` × the limit
-    it is lowered to ``ADAPT_TO`` × the limit, never raised (``dt_changes`` lists (time, dt)).
-    A ``run_for`` stage keeps its simulated duration (it takes more steps), a ``run`` stage its
-    step count. The Rayleigh time the automatic step starts from does not see damping; a loaded
-    cluster packing's limit fell to a seventh of it (ARCHITECTURE.md).
-
-    ``limit_ratio_max`` is the largest dt / limit of every check during the run (the runner's,
-    and with a fixed step ``World.step``'s own, every ``LIMIT_CHECK_EVERY`` steps), before any
-    lowering; NaN if none ran. Below 1 at every check, no mode of the packing grew when checked;
-    an adapted run shows how far above the limit it got between two checks. It covers the
-    checks from world step ``limit_ratio_since`` on: 0 for a run from the start."""
-
-    ADAPT_ABOVE = 0.9
-    ADAPT_TO = 0.7
-    ADAPT_EVERY = 1000
+    The time step is the world's policy (``World.time_step``; the bulk scenes run "adaptive":
+    the engine lowers dt where the stability limit of the packing falls, at every multiple of
+    1000 world steps, so a resumed run lowers it at the same steps). A ``run_for`` stage keeps
+    its simulated duration (it takes more steps when dt falls), a ``run`` stage its step count.
+    The runner reports and checkpoints the record of the world's checks
+    (``World.time_step_record``) merged with the one a resumed run saved: ``dt_changes``
+    (time, new dt) of every lowering, and ``limit_ratio_max``, the largest dt / limit of every
+    check (before any lowering; NaN if none ran). Below 1 at every check, no mode of the packing
+    grew when checked; an adaptive run shows how far above the limit it got between two checks.
+    It covers the checks from world step ``limit_ratio_since`` on: 0 for a run from the start."""
 
     def __init__(
         self,
@@ -225,7 +232,6 @@ class StageRunner:
         progress: bool | str = False,
         extra: Callable[[], dict[str, Any]] | None = None,
         state: dict[str, Any] | None = None,
-        adapt_dt: bool = False,
     ) -> None:
         import time
 
@@ -237,11 +243,10 @@ class StageRunner:
         self.extra = extra or dict
         self.done: dict[str, int] = {}
         self.time_done: dict[str, float] = {}  # simulated seconds of the run_for stages
-        self.adapt_dt = adapt_dt
-        self.dt_changes: list[tuple[float, float]] = []
-        self.limit_ratio_max = float("nan")
+        # The record a resumed run saved (the world's own starts afresh at the loaded step).
+        self._saved_changes: list[tuple[float, float]] = []
+        self._saved_ratio_max = float("nan")
         self.limit_ratio_since = 0
-        self._limit_seen: tuple[int, float, float] | None = None
         self._prior_seconds = 0.0
         self.steps_run = 0
         if state is not None:
@@ -257,12 +262,23 @@ class StageRunner:
             self.done = dict(zip(names, counts, strict=True))
             times = [float(t) for t in state["stage_time"]]
             self.time_done = {k: t for k, t in zip(names, times, strict=True) if t >= 0}
-            self.dt_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
-            self.limit_ratio_max = float(state["limit_ratio_max"])
+            self._saved_changes = [(float(a), float(b)) for a, b in state["dt_changes"]]
+            self._saved_ratio_max = float(state["limit_ratio_max"])
             self.limit_ratio_since = int(state["limit_ratio_since"])
             self._prior_seconds = float(state["wall_seconds"])
         self._t0 = self._clock()
         self._since_save = 0
+
+    @property
+    def dt_changes(self) -> list[tuple[float, float]]:
+        """(time, new dt) of every lowering of dt, in this run and the ones it resumes."""
+        rec = self.w.time_step_record()["changes"]
+        return self._saved_changes + [(float(a), float(b)) for a, b in rec]
+
+    @property
+    def limit_ratio_max(self) -> float:
+        """The largest dt / stability limit of the checks from ``limit_ratio_since`` on."""
+        return float(np.fmax(self._saved_ratio_max, self.w.time_step_record()["ratio_max"]))
 
     @property
     def wall_seconds(self) -> float:
@@ -339,25 +355,12 @@ class StageRunner:
         return tqdm(total=total, initial=initial, desc=f"{prefix} {stage}".strip(), unit="step")
 
     def _ran(self, stage: str, m: int, k: int, on_chunk: Callable[[], None] | None) -> None:
-        """Book a chunk of ``m`` steps that brought ``stage`` to ``k``, call ``on_chunk``, and
-        with ``adapt_dt`` adapt the step where the chunk passed a multiple of ``ADAPT_EVERY``
-        world steps (counted on the world's steps, so a resume decides the same)."""
+        """Book a chunk of ``m`` steps that brought ``stage`` to ``k`` and call ``on_chunk``."""
         self.steps_run += m
         self._since_save += m
         self.done[stage] = k
         if on_chunk is not None:
             on_chunk()
-        w = self.w
-        if self.adapt_dt and w.steps // self.ADAPT_EVERY != (w.steps - m) // self.ADAPT_EVERY:
-            self._adapt()
-        self._note_limit()
-
-    def _note_limit(self) -> None:
-        """Fold the world's last stability check, if new, into ``limit_ratio_max``."""
-        c = self.w.last_limit_check
-        if c is not None and c != self._limit_seen:
-            self._limit_seen = c
-            self.limit_ratio_max = float(np.fmax(self.limit_ratio_max, c[1] / c[2]))
 
     def _tick(self, bar: Any, m: int, total: int | None = None) -> None:
         """After a chunk of ``m`` steps: the bar forward (its total reset where given) and the
@@ -369,12 +372,6 @@ class StageRunner:
         if self.every > 0 and self._since_save >= self.every:
             self.save()
 
-    def _adapt(self) -> None:
-        limit = self.w.check_stability_limit()  # World.step's own check then skips; _ran notes it
-        if self.w.dt > self.ADAPT_ABOVE * limit:
-            self.w.dt = self.ADAPT_TO * limit
-            self.dt_changes.append((self.w.time, self.w.dt))
-
     def run_for(
         self,
         stage: str,
@@ -384,7 +381,7 @@ class StageRunner:
         until: Callable[[], bool] | None = None,
     ) -> int:
         """Run ``stage`` for ``duration`` simulated seconds in chunks of ``chunk`` steps (the
-        last one shortened), adapting the time step after each chunk with ``adapt_dt``; with
+        last one shortened; a chunk's time is the world's, whose policy may lower dt in it); with
         ``until``, stop early where it returns True after a chunk (as in ``run``: the stage
         then counts as finished). Returns the steps the stage ran, in this run and the ones it
         resumes."""
@@ -399,11 +396,12 @@ class StageRunner:
         try:
             while duration - t > 0.5 * w.dt:
                 m = max(1, min(chunk, round((duration - t) / w.dt)))
+                before = w.time
                 w.step(m)
-                t += m * w.dt
+                t += w.time - before
                 k += m
                 self.time_done[stage] = t
-                self._ran(stage, m, k, on_chunk)  # adapts dt (the limit costs 6-30 steps)
+                self._ran(stage, m, k, on_chunk)
                 self._tick(bar, m, k + max(0, round((duration - t) / w.dt)))
                 if until is not None and until():
                     self.done[f"{stage}:ran"] = k  # time_done keeps the time it ran

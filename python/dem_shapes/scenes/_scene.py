@@ -7,7 +7,7 @@
 - A run function (``impact``, …, ``silo``): ``scene(config=None, *, quick=False, processes=…,
   progress=True, **overrides)``, the bulk scenes also ``checkpoint_dir`` and ``resume``.
   Without ``config`` it runs ``Config.quick()`` or ``Config.study()``; ``overrides`` replace
-  config fields by name (``labels=["SQ(N4)"]``, ``dt=0.0``).
+  config fields by name (``labels=["SQ(N4)"]``, ``dt=2e-6``).
 - A result dataclass derived from :class:`SceneResult`: ``cases``, ``config`` (the typed config),
   ``wall_seconds``, ``sources`` (the saved runs a combined result was merged from), and
   ``table()``, ``plot(path=None)``, ``save(out_dir)`` (``DIR/SCENE.json`` and ``DIR/SCENE.png``)

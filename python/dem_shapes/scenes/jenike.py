@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
@@ -43,11 +43,12 @@ from ..errors import CheckpointError, InvalidParameterError
 from ..output import arr, finish, num, subplots
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
-from ..world import World
+from ..world import TimeStepPolicy, World
 from ._bulk import (
+    DT,
     StageRunner,
+    check_time_step,
     checkpoint,
-    default_dt,
     lattice_fill,
     particle_volumes,
     restore_world,
@@ -80,9 +81,11 @@ class JenikeConfig(SceneConfig):
     fill_fraction: float = 0.65  # lattice sites = fill_fraction x cell volume / particle volume
     settle_time: float = 0.4
     consolidation_time: float = 0.2
-    # 0: auto, min(1e-5, 0.9 x 0.2 Rayleigh times) and lowered as the packing's stability
-    # limit falls (StageRunner adapt_dt; to 0.14 of it for MS(64) in the half-size cell)
-    dt: float = materials.TABLE1.dt
+    # The step; with the adaptive policy the largest: it starts at min(dt, 0.9 x 0.2 Rayleigh
+    # times) and is lowered as the packing's stability limit falls (to 0.14 of it for MS(64)
+    # in the half-size cell)
+    dt: float = DT
+    time_step: TimeStepPolicy = "adaptive"  # World.time_step
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
@@ -119,7 +122,7 @@ class JenikeConfig(SceneConfig):
     @classmethod
     def quick(cls) -> JenikeConfig:
         """Spheres in a 16 mm cell, base and ring 5 mm, the ring at 20 mm/s for D = 2 mm (the
-        study's σ_v = 10 kPa), the automatic dt (min(1e-5 s, 0.9 x the stable limit))."""
+        study's σ_v = 10 kPa)."""
         return cls(
             variant="quick",
             labels=tuple(QUICK_LABELS),
@@ -130,7 +133,6 @@ class JenikeConfig(SceneConfig):
             shear_displacement=2e-3,
             settle_time=0.12,
             consolidation_time=0.08,
-            dt=0.0,
             sample_every=200,
             checkpoint_every=0,
         )
@@ -139,8 +141,8 @@ class JenikeConfig(SceneConfig):
     def half(cls) -> JenikeConfig:
         """A cell of half the study's size (30 mm, 7.5 + 7.5 mm: an eighth of the particles)
         with the ring at 20 mm/s, still quasi-static (inertial number about 5e-3 with the shear
-        band ~5 mm thick), to the study's D = 6 mm, at the automatic dt: the study's trends
-        across shapes and packings in minutes per case instead of hours."""
+        band ~5 mm thick), to the study's D = 6 mm: the study's trends across shapes and
+        packings in minutes per case instead of hours."""
         return cls(
             variant="half",
             diameter=30e-3,
@@ -150,7 +152,6 @@ class JenikeConfig(SceneConfig):
             shear_displacement=6e-3,
             settle_time=0.2,
             consolidation_time=0.1,
-            dt=0.0,
             sample_every=250,
             checkpoint_every=0,
         )
@@ -162,6 +163,7 @@ class JenikeConfig(SceneConfig):
 
     def validate(self) -> None:
         super().validate()
+        check_time_step(self.dt, self.time_step)
         if not self.packings or any(p not in PACKINGS for p in self.packings):
             raise InvalidParameterError(
                 f"packings = {self.packings}: each must be one of {PACKINGS}"
@@ -209,7 +211,7 @@ class JenikeCase:
     wall_seconds: float
     steps: int
     dt: float  # at the end
-    dt_initial: float = math.nan  # at the start (differs with the automatic dt, cfg.dt = 0)
+    dt_initial: float = math.nan  # at the start (the adaptive policy's start: at most cfg.dt)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
 
@@ -218,7 +220,7 @@ def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[An
     """The filled cell before settling: world, wall and material
     ids, the shapes by id."""
     cfg.validate()
-    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    w = World(dt=cfg.dt, gravity=(0.0, 0.0, -9.81), time_step=cfg.time_step)
     mp, mw = materials.setup(w)
     w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw)
     if label.endswith(" adv"):
@@ -258,7 +260,7 @@ def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[An
     flange = annulus(r_cell, outer, cfg.base_height)
     base_flange = w.add_mesh(*flange, mw)
     ring_flange = w.add_mesh(*flange, mw)
-    default_dt(w, cfg.dt)
+    w.step(0)  # the engine's start rule: the adaptive step starts below the Rayleigh bound
     ids = {
         "base": base,
         "ring": ring,
@@ -331,7 +333,6 @@ class RestCheck:
 def consolidated_rest(
     label: str,
     cfg: JenikeConfig | None = None,
-    dt: float = 0.0,
     hold: float = 0.1,
     window: float = 0.1,
     samples: int = 10,
@@ -340,10 +341,10 @@ def consolidated_rest(
     hold σ_v for ``hold`` seconds, then measure over ``window`` seconds how much the packing
     still moves. A packing under a constant load with e < 1 must come to rest: a lid that keeps
     creeping or particles that keep moving are energy from nowhere (a time step too large for
-    the contacts). ``cfg``: the cell, default ``JenikeConfig.quick()``; ``dt`` 0: the
-    scene's automatic step."""
+    the contacts). ``cfg``: the cell and its step (``dt``, ``time_step``), default
+    ``JenikeConfig.quick()``."""
     cfg = cfg if cfg is not None else JenikeConfig.quick()
-    w, ids, shapes = build(label, replace(cfg, dt=dt))
+    w, ids, shapes = build(label, cfg)
     mp, mw = ids["particle_material"], ids["wall_material"]
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
     t0 = time.perf_counter()
@@ -410,7 +411,6 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         f"{label} {packing}" if progress else False,
         extra=lambda: rec,
         state=state,
-        adapt_dt=not cfg.dt,
     )
     build_seconds = time.perf_counter() - t0
     n_settle = runner.run_for("settle", cfg.settle_time, cfg.chunk)

@@ -34,11 +34,12 @@ from ..errors import InvalidParameterError
 from ..output import arr, finish, num, subplots
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
-from ..world import World
+from ..world import TimeStepPolicy, World
 from ._bulk import (
+    DT,
     StageRunner,
+    check_time_step,
     checkpoint,
-    default_dt,
     lattice_fill,
     residual_speeds,
     restore_world,
@@ -83,7 +84,8 @@ class ReposeConfig(SceneConfig):
     drain_time: float = 0.0
     drain_fraction: float = 0.005
     drain_rest_speed: float = 0.01
-    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit of the shape)
+    dt: float = DT  # the step; with the adaptive policy the largest (``_bulk.DT``)
+    time_step: TimeStepPolicy = "adaptive"  # World.time_step
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
@@ -101,8 +103,8 @@ class ReposeConfig(SceneConfig):
     @classmethod
     def quick(cls) -> ReposeConfig:
         """Sphere and MS(8), 300 particles in a funnel of top radius 16 mm, outlet radius 7 mm,
-        height 12 mm, outlet 16 mm above the floor, 8 discs, the automatic dt (min(1e-5 s,
-        0.9 x the stable limit of the shape)), 0.12 s settling and 0.4 s discharge. A heap of
+        height 12 mm, outlet 16 mm above the floor, 8 discs, 0.12 s settling and 0.4 s
+        discharge. A heap of
         300 particles is only ~4 d high, and discs thinner than about half a particle fall
         between its particle layers (their hulls shrink and the profile zig-zags), so it uses
         8 discs instead of 20 (disc height ~H / 4.5)."""
@@ -117,7 +119,6 @@ class ReposeConfig(SceneConfig):
             floor_radius=60e-3,
             settle_time=0.12,
             discharge_time=0.4,
-            dt=0.0,
             n_discs=8,
             checkpoint_every=0,
         )
@@ -129,6 +130,7 @@ class ReposeConfig(SceneConfig):
 
     def validate(self) -> None:
         super().validate()
+        check_time_step(self.dt, self.time_step)
         for name in ("funnel_top_radius", "outlet_radius", "funnel_height", "outlet_height"):
             if getattr(self, name) <= 0:
                 raise InvalidParameterError(f"{name} = {getattr(self, name)}: must be > 0")
@@ -177,7 +179,7 @@ class ReposeCase:
     steps: int
     discharge_seconds: float = 0.0  # discharge + drain, s
     drained: bool = False  # the drain stage stopped on its condition (funnel empty, heap at rest)
-    dt: float = math.nan  # at the end (the automatic step may have been lowered)
+    dt: float = math.nan  # at the end (the adaptive step may have been lowered)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
     angle_undefined: str = ""  # why angle_deg is NaN (empty where it is defined)
@@ -195,7 +197,7 @@ def _funnel_radius(cfg: ReposeConfig, z: NDArray[np.float64]) -> NDArray[np.floa
 def build(label: str, cfg: ReposeConfig) -> tuple[World, int, float]:
     """The world with its particles in place (not run); returns (world, closure wall, fill top)."""
     cfg.validate()
-    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    w = World(dt=cfg.dt, gravity=(0.0, 0.0, -9.81), time_step=cfg.time_step)
     mp, mw = materials.setup(w)
     w.set_effects(tangential="history", rolling=cfg.rolling)
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp, cfg.rolling_friction)
@@ -259,7 +261,7 @@ def build(label: str, cfg: ReposeConfig) -> tuple[World, int, float]:
             mw,
         )
     closure = w.add_plane((0, 0, cfg.outlet_height), (0, 0, 1), mw)
-    default_dt(w, cfg.dt)
+    w.step(0)  # the engine's start rule: the adaptive step starts below the Rayleigh bound
     return w, closure, fill_top
 
 
@@ -281,10 +283,9 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         f"{label}" if progress else False,
         extra=lambda: {"settle_speeds": speeds},
         state=state,
-        adapt_dt=not cfg.dt,
     )
-    # The stages are simulated durations: with the automatic step (cfg.dt = 0) the runner
-    # lowers dt where the packing's stability limit falls below it (StageRunner).
+    # The stages are simulated durations: with the adaptive policy the world lowers dt where the
+    # packing's stability limit falls below it (StageRunner).
     n_settle = runner.run_for("settle", cfg.settle_time, cfg.chunk)
     if not np.isfinite(speeds).all():
         speeds[:] = residual_speeds(w)

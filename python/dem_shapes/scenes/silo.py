@@ -45,11 +45,12 @@ from ..errors import CheckpointError, InvalidParameterError
 from ..output import arr, figure, finish, num, subplots
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
-from ..world import World
+from ..world import TimeStepPolicy, World
 from ._bulk import (
+    DT,
     StageRunner,
+    check_time_step,
     checkpoint,
-    default_dt,
     lattice_fill,
     restore_world,
     slug,
@@ -90,7 +91,8 @@ class SiloConfig(SceneConfig):
     max_discharge_time: float = 5.0
     stop_fraction: float = 0.95  # stop once this share of the bed has left
     catch_depth: float = 2 * EDGE
-    dt: float = materials.TABLE1.dt  # 0: auto, min(1e-5, 0.9 x the stable limit)
+    dt: float = DT  # the step; with the adaptive policy the largest (``_bulk.DT``)
+    time_step: TimeStepPolicy = "adaptive"  # World.time_step
     edge: float = EDGE
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
@@ -107,8 +109,7 @@ class SiloConfig(SceneConfig):
 
     @classmethod
     def quick(cls) -> SiloConfig:
-        """Spheres, box 20 x 5 mm (periodic in y), slot 8 mm, 520 filled, truncated at 36 mm,
-        the automatic dt."""
+        """Spheres, box 20 x 5 mm (periodic in y), slot 8 mm, 520 filled, truncated at 36 mm."""
         return cls(
             variant="quick",
             labels=tuple(QUICK_LABELS),
@@ -121,7 +122,6 @@ class SiloConfig(SceneConfig):
             after_truncation_time=0.03,
             max_discharge_time=1.0,
             stop_fraction=0.9,
-            dt=0.0,
             sample_every=200,
             checkpoint_every=0,
         )
@@ -138,6 +138,7 @@ class SiloConfig(SceneConfig):
 
     def validate(self) -> None:
         super().validate()
+        check_time_step(self.dt, self.time_step)
         for d in self.orifice_widths:
             if not 0 < d < self.width:
                 raise InvalidParameterError(
@@ -174,7 +175,7 @@ class SiloCase:
     orifice_width: float
     wall_seconds: float
     steps: int
-    dt: float  # at the end (the automatic step may have been lowered)
+    dt: float  # at the end (the adaptive step may have been lowered)
     struck_off_mass: float = 0.0  # removed at the strike-off (> 0: the bed stood above it)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
@@ -227,7 +228,7 @@ def fill_count(cfg: SiloConfig, volume: float) -> int:
 def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
     """The filled box before settling: world, wall ids, the shape's bounding radius."""
     cfg.validate()
-    w = World(dt=cfg.dt or 1e-5, gravity=(0.0, 0.0, -9.81))
+    w = World(dt=cfg.dt, gravity=(0.0, 0.0, -9.81), time_step=cfg.time_step)
     rho = cfg.ms8_density if label.removesuffix(" adv") == "MS(8)" else None
     mp, mw = materials.setup(w, density=rho)
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
@@ -272,7 +273,7 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
         np.vstack([v1, v2]), np.vstack([np.array(t1), np.array(t2) + 4]), mw
     )
     w.set_wall_active(ids["slotted_floor"], False)
-    default_dt(w, cfg.dt)
+    w.step(0)  # the engine's start rule: the adaptive step starts below the Rayleigh bound
     return w, ids, rb
 
 
@@ -305,8 +306,8 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
                 "again without resume"
             )
         rec.update({k: state[k] for k in rec})
-    # With the automatic step (cfg.dt = 0) the runner lowers dt where the bed's stability limit
-    # falls below it; the settling stages are simulated durations (StageRunner).
+    # With the adaptive policy the world lowers dt where the bed's stability limit falls below
+    # it; the settling stages are simulated durations (StageRunner).
     runner = StageRunner(
         w,
         path,
@@ -314,7 +315,6 @@ def silo_case(args: tuple[str, SiloConfig, bool | str, str | None, bool]) -> Sil
         label if progress else False,
         extra=lambda: rec,
         state=state,
-        adapt_dt=not cfg.dt,
     )
     build_seconds = time.perf_counter() - t0
     runner.run_for("settle", cfg.settle_time, 1000)
