@@ -323,11 +323,19 @@ class RestCheck:
     """How still a consolidated packing is under the lid (``consolidated_rest``)."""
 
     label: str
-    dt: float
+    dt: float  # at the end (the adaptive step may have been lowered)
     mean_speed_max: float  # m/s, the largest mean |v| over the window's samples
     lid_creep: float  # m, how far the lid moved over the window
     lid_load_error: float  # |lid load / target − 1| at the end
     wall_seconds_per_simulated_second: float
+    dt_initial: float = math.nan  # at the start (the adaptive policy's start: at most cfg.dt)
+
+
+def _advance(w: World, duration: float, chunk: int = 1000) -> None:
+    """Step ``w`` for ``duration`` simulated seconds, in chunks (its policy may lower dt)."""
+    end = w.time + duration
+    while (n := round((end - w.time) / w.dt)) > 0:
+        w.step(min(n, chunk))
 
 
 def consolidated_rest(
@@ -345,16 +353,17 @@ def consolidated_rest(
     ``JenikeConfig.quick()``."""
     cfg = cfg if cfg is not None else JenikeConfig.quick()
     w, ids, shapes = build(label, cfg)
+    dt_initial = w.dt
     mp, mw = ids["particle_material"], ids["wall_material"]
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
     t0 = time.perf_counter()
-    w.step(round(cfg.settle_time / w.dt))
+    _advance(w, cfg.settle_time)
     lid, _ = strike_off_and_load(w, cfg, shapes[0].bounding_radius, mw)
-    w.step(round(hold / w.dt))
+    _advance(w, hold)
     z0 = float(w.wall_positions[lid, 2])
     speeds = []
     for _ in range(samples):
-        w.step(round(window / samples / w.dt))
+        _advance(w, window / samples)
         speeds.append(float(np.linalg.norm(w.velocities, axis=1).mean()))
     wall = time.perf_counter() - t0
     return RestCheck(
@@ -364,6 +373,7 @@ def consolidated_rest(
         lid_creep=abs(float(w.wall_positions[lid, 2]) - z0),
         lid_load_error=abs(float(w.wall_forces[lid, 2]) / cfg.lid_force - 1.0),
         wall_seconds_per_simulated_second=wall / w.time,
+        dt_initial=dt_initial,
     )
 
 
