@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -61,33 +62,73 @@ def test_stage_runner_resume_is_bit_identical(tmp_path, sq_pile):
     assert len(list(tmp_path.glob("ck.*.ckpt"))) == 1  # older engine files are cleaned up
 
 
-def test_stage_runner_lowers_an_unstable_step_in_a_step_count_stage(tmp_path):
+def test_stage_runner_reports_the_worlds_lowering_of_an_unstable_step(tmp_path):
     """A step above the contacts' stability limit (0.9 x the Rayleigh suggestion) grows a mode
-    of the resting cluster; the adapting runner lowers it to 0.7 x the limit at its check and
-    the cluster comes back to rest. A ``run`` stage keeps its step count; ``limit_ratio_max`` is
-    dt / limit of the settled state, measured here on an independent copy, and is checkpointed.
-    ``run_for`` with ``until`` stops early and then counts as finished."""
+    of the resting cluster; the world's adaptive policy lowers it to 0.7 x the limit at its
+    check (world step 20 000, before the first step) and the cluster stays at rest. A ``run``
+    stage keeps its step count; the runner reports and checkpoints the world's record:
+    ``limit_ratio_max`` is dt / limit of the settled state, measured here on an independent
+    copy; a resumed runner merges the saved record with its world's. ``run_for`` with
+    ``until`` stops early and then counts as finished."""
     probe = loaded_cluster(2e-7)
     limit = probe.dt_limit()
     dt = 0.9 * probe.suggested_dt()
     assert dt > 1.2 * limit  # the premise: Rayleigh passes, the limit does not
     w = loaded_cluster(dt)
-    r = _bulk.StageRunner(w, tmp_path / "ck", adapt_dt=True)
-    with pytest.warns(ds.TimeStepWarning, match="stability limit"):  # World.step's own check
+    w.time_step = "adaptive"
+    path = tmp_path / "ck"
+    r = _bulk.StageRunner(w, path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # lowered, not warned about
         r.run("hold", 6000, 250)
     assert r.done["hold"] == 6000 and w.steps == 26_000
-    assert len(r.dt_changes) == 1 and w.dt < 0.71 * limit  # lowered once, at the first check
+    assert len(r.dt_changes) == 1 and w.dt == pytest.approx(0.7 * limit, rel=1e-9)
+    assert r.dt_changes[0] == (pytest.approx(20_000 * 2e-7, rel=1e-9), w.dt)
     assert r.limit_ratio_max == pytest.approx(dt / limit, rel=1e-9)
-    assert w.kinetic_energy() < 1e-20  # at rest again (unadapted it grows x1000 in 2000 steps)
-    state = _bulk.load_state(tmp_path / "ck")
+    assert w.kinetic_energy() < 1e-20  # at rest (unadapted it grows x1000 in 2000 steps)
+    state = _bulk.load_state(path)
     assert float(state["limit_ratio_max"]) == r.limit_ratio_max
-    assert _bulk.StageRunner(w, state=state).limit_ratio_since == 0  # the whole run
+    assert [tuple(c) for c in state["dt_changes"]] == r.dt_changes
     older = {k: v for k, v in state.items() if not k.startswith(("limit_ratio", "stage_time"))}
     with pytest.raises(ds.errors.CheckpointError, match="another layout"):
         _bulk.StageRunner(w, state=older)  # records of another layout are refused
-    n = r.run_for("rest", 0.05, 100, until=lambda: w.steps >= 26_500)
+    # Resumed on a rebuilt world: its own record starts at the loaded step, the runner's
+    # reports cover the whole run.
+    w2 = loaded_cluster(2e-7)
+    w2.time_step = "adaptive"
+    _bulk.restore_world(w2, path, state)
+    assert w2.dt == w.dt and w2.time_step == "adaptive"
+    assert w2.time_step_record()["ratio_since"] == 26_000
+    r2 = _bulk.StageRunner(w2, path, state=state)
+    assert r2.limit_ratio_since == 0  # the whole run
+    assert r2.dt_changes == r.dt_changes and r2.limit_ratio_max == r.limit_ratio_max
+    r2.run("hold2", 1000, 250)
+    r.run("hold2", 1000, 250)
+    assert r2.limit_ratio_max == r.limit_ratio_max and r2.dt_changes == r.dt_changes
+    np.testing.assert_array_equal(w2.positions, w.positions)
+    n = r.run_for("rest", 0.05, 100, until=lambda: w.steps >= 27_500)
     assert n == 500 and "rest:ran" in r.done and r.time_done["rest"] < 0.05
-    assert r.run_for("rest", 0.05, 100) == 500 and w.steps == 26_500  # finished: not run again
+    assert r.run_for("rest", 0.05, 100) == 500 and w.steps == 27_500  # finished: not run again
+
+
+def test_bulk_presets_step_adaptively_and_refuse_a_step_of_zero():
+    for cfg in (
+        ReposeConfig.quick(),
+        ReposeConfig.study(),
+        JenikeConfig.quick(),
+        JenikeConfig.half(),
+        JenikeConfig.study(),
+        SiloConfig.quick(),
+        SiloConfig.study(),
+    ):
+        assert (cfg.dt, cfg.time_step) == (1e-5, "adaptive"), cfg
+        for bad in (0.0, -1e-6):
+            with pytest.raises(ds.InvalidParameterError, match="dt") as e:
+                dataclasses.replace(cfg, dt=bad).validate()
+            assert e.value.parameter == "dt"
+        with pytest.raises(ds.InvalidParameterError) as e:
+            dataclasses.replace(cfg, time_step="auto").validate()
+        assert e.value.parameter == "time_step"
 
 
 def test_restore_refuses_a_mismatched_pair(tmp_path):
@@ -161,24 +202,26 @@ def test_repose_heap_angle_positive_and_profile_monotone(heap, tmp_path):
 
 
 def test_consolidated_cluster_packing_comes_to_rest_at_the_default_dt():
-    # MS(8) in the quick cell under the 10 kPa lid, at the scenes' automatic step. With the
+    # MS(8) in the quick cell under the 10 kPa lid, at the scenes' adaptive step. With the
     # Rayleigh time of the cluster's volume sphere (1e-5 s) this packing never settled: mean |v|
     # up to 6.8 mm/s and the lid moved 21 um over the window; with that of its sub-spheres
     # (6.2e-6 s) it is at rest within 0.03 s. A packing that goes on moving under a constant
     # load with e = 0.15 gains energy from nowhere.
+    # (The adaptive policy starts there and may go lower as the limit falls.)
     r = consolidated_rest("MS(8)")
-    assert r.dt == pytest.approx(0.9 * 0.2 * rayleigh_time(0.5e-3), rel=1e-9)
+    assert r.dt_initial == pytest.approx(0.9 * 0.2 * rayleigh_time(0.5e-3), rel=1e-9)
+    assert r.dt <= r.dt_initial
     assert r.mean_speed_max < 2e-5, r
     assert r.lid_creep < 2e-6, r
     assert r.lid_load_error < 0.02, r
 
 
 def test_jenike_ms64_keeps_its_lid_with_the_automatic_step():
-    # At the Rayleigh-based automatic step (6.2e-6 s) this loaded MS(64) packing
+    # At the Rayleigh-based start of the adaptive step (6.2e-6 s) this loaded MS(64) packing
     # stood at 1.9 x its stability limit (the damping of a face's 16 sub-sphere contacts in
     # parallel), a cluster spun up to 1000 rad/s, the lid lost every contact at D = 0.7 mm and
-    # sank through the sample: 162 of 184 clusters above it. The runner now lowers the step
-    # as the limit falls.
+    # sank through the sample: 162 of 184 clusters above it. The adaptive policy lowers the
+    # step as the limit falls.
     c = jenike_case(("MS(64)", "dense", JQ, False, None, False))
     assert c.escaped == 0
     assert c.dt < 0.5 * c.dt_initial

@@ -50,6 +50,32 @@ def test_resumed_run_is_bit_identical(tmp_path):
         assert np.array_equal(a, b)
 
 
+def test_loading_keeps_the_worlds_time_step_policy_and_restarts_its_record(tmp_path):
+    """The policy is how a world is driven, not saved state: a loaded world keeps its own, its
+    record of checks starts at the loaded step, and an adaptive run resumed from the file
+    checks at the same world steps as the one that never stopped."""
+    w = _scene()
+    w.time_step = "adaptive"
+    w.step(2000)
+    assert w.last_limit_check is not None and w.last_limit_check[0] == 1000
+    path = tmp_path / "run.ckpt"
+    w.save_checkpoint(path)
+    fixed = ds.World(dt=1e-3, time_step="fixed")
+    fixed.load_checkpoint(str(path))
+    assert fixed.time_step == "fixed" and fixed.dt == w.dt
+    rec = fixed.time_step_record()
+    assert rec["ratio_since"] == 2000 and np.isnan(rec["ratio_max"])
+    assert rec["changes"].shape == (0, 2) and rec["last_check"] is None
+    r = ds.World(dt=1e-3, time_step="adaptive")
+    r.load_checkpoint(str(path))
+    r.step(2000)
+    w.step(2000)
+    assert r.last_limit_check == w.last_limit_check and r.last_limit_check[0] == 3000
+    assert r.dt == w.dt
+    for a, b in zip(_state(r), _state(w), strict=True):
+        assert np.array_equal(a, b)
+
+
 def test_bad_checkpoints_raise_and_leave_the_world_alone(tmp_path):
     w = _scene()
     w.step(100)

@@ -1,5 +1,7 @@
-"""A time step above the stable limit (20 % of the Rayleigh time) is warned about with the
-suggested value, or refused on request; the study's 2e-6 s passes silently."""
+"""The time-step policy (``World.time_step``): a step above the stable limit (20 % of the
+Rayleigh time, or the contacts' stability limit) is warned about with the suggested value
+("warn"), refused ("refuse"), lowered ("adaptive") or taken as given ("fixed"); the study's
+2e-6 s passes silently."""
 
 import math
 import warnings
@@ -11,8 +13,14 @@ from rayleigh_reference import loaded_cluster, rayleigh_time
 import dem_shapes as ds
 
 
-def _world(dt):
-    w = ds.World(dt=dt)
+def _sci(x):
+    """``x`` as the engine's messages write it (Rust's ``{:.3e}``: 1.387e-5)."""
+    m, e = f"{x:.3e}".split("e")
+    return f"{m}e{int(e)}"
+
+
+def _world(dt, time_step="warn"):
+    w = ds.World(dt=dt, time_step=time_step)
     mp, mw = ds.materials.setup(w)
     sid = w.add_shape(ds.Superquadric.cube(1e-3, 8))
     w.add_particles(sid, mp, [[0, 0, 2e-3]])
@@ -31,17 +39,43 @@ def test_too_large_time_step_warns_with_the_rayleigh_suggestion():
     t_r = rayleigh_time(1e-3)  # a cube's half-edge
     assert _world(1e-6).rayleigh_time() == pytest.approx(t_r, rel=1e-12)
     w = _world(0.5 * t_r)
-    with pytest.warns(ds.TimeStepWarning, match=f"{0.2 * t_r:.3e}"):
+    with pytest.warns(ds.TimeStepWarning, match=_sci(0.2 * t_r)):
         w.step(1)
     assert w.check_time_step() == pytest.approx(0.2 * t_r, rel=1e-12)
 
 
 def test_too_large_time_step_can_be_refused():
-    w = _world(1e-3)
-    w.refuse_unstable_dt = True
-    with pytest.raises(ds.InvalidParameterError, match="dt"):
+    w = _world(1e-3, "refuse")
+    assert w.time_step == "refuse"
+    with pytest.raises(ds.InvalidParameterError, match="dt") as e:
         w.run(5)
+    assert e.value.parameter == "dt"
     assert w.steps == 0
+    w.time_step = "warn"  # the same world, warned instead
+    with pytest.warns(ds.TimeStepWarning, match="Rayleigh"):
+        w.step(1)
+    assert w.steps == 1
+
+
+def test_adaptive_step_starts_below_the_rayleigh_bound_and_fixed_takes_dt_as_given():
+    t_r = rayleigh_time(1e-3)
+    w = _world(1e-3, "adaptive")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w.step(0)
+    assert w.dt == pytest.approx(0.9 * 0.2 * t_r, rel=1e-12)
+    assert w.steps == 0
+    small = _world(1e-6, "adaptive")  # below the start: dt is the largest step, kept
+    small.step(0)
+    assert small.dt == 1e-6
+    fixed = _world(1e-3, "fixed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fixed.step(3)
+    assert fixed.dt == 1e-3 and fixed.steps == 3
+    assert fixed.last_limit_check is None  # nothing checked
+    with pytest.raises(ds.InvalidParameterError, match="time_step"):
+        ds.World(dt=1e-6, time_step="auto")
 
 
 def test_rayleigh_time_of_a_cluster_is_that_of_its_smallest_sphere():
@@ -74,18 +108,63 @@ def test_a_step_above_the_stability_limit_of_the_contacts_warns_though_rayleigh_
     assert w.check_time_step() is None
     with pytest.warns(ds.TimeStepWarning, match="stability limit"):
         w.step(1)
+    assert w.last_limit_check == (20_000, dt, pytest.approx(limit, rel=1e-12))
     ke0 = w.kinetic_energy()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         w.step(2000)
     assert not w.kinetic_energy() < 1e3 * max(ke0, 1e-18)  # energy from nowhere (or NaN)
     r = loaded_cluster(dt)
-    r.refuse_unstable_dt = True
+    r.time_step = "refuse"
     with pytest.raises(ds.InvalidParameterError, match="stability limit"):
         r.step(1)
+    assert r.steps == 20_000  # refused before the step
     # Below the limit: silent, and the cluster stays at rest.
     ok = loaded_cluster(0.8 * limit)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ok.step(2000)
     assert ok.kinetic_energy() < 1e-12
+
+
+def test_adaptive_step_lowers_dt_where_the_contacts_limit_binds():
+    """The loaded cluster of the test above at the same step, with the adaptive policy: the
+    check at world step 20 000 lowers dt to 0.7 x the limit, without a warning, once; the
+    cluster stays at rest (at the given step it gains energy x1000 in 2000 steps) and the
+    record holds the lowering and dt / limit before it."""
+    probe = loaded_cluster(2e-7)
+    limit = probe.dt_limit()
+    dt = 0.9 * probe.suggested_dt()
+    assert dt > 1.2 * limit
+    w = loaded_cluster(dt)
+    w.time_step = "adaptive"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w.step(2000)
+    assert w.dt == pytest.approx(0.7 * limit, rel=1e-12)
+    rec = w.time_step_record()
+    assert rec["changes"].shape == (1, 2)
+    assert rec["changes"][0, 0] == pytest.approx(20_000 * 2e-7, rel=1e-9)  # at the first check
+    assert rec["changes"][0, 1] == w.dt
+    assert rec["ratio_max"] == pytest.approx(dt / limit, rel=1e-9)
+    assert rec["last_check"][0] == 21_000  # the one at 22 000 comes before the next step
+    assert w.kinetic_energy() < 1e-12
+    w.reset_time_step_record(w.steps)
+    rec = w.time_step_record()
+    assert rec["ratio_since"] == 22_000 and rec["changes"].shape == (0, 2)
+    assert np.isnan(rec["ratio_max"])
+
+
+def test_fixed_step_above_the_contacts_limit_gives_no_warning():
+    probe = loaded_cluster(2e-7)
+    dt = 0.9 * probe.suggested_dt()
+    assert dt > 1.2 * probe.dt_limit()
+    w = loaded_cluster(dt)
+    w.time_step = "fixed"
+    checked = w.last_limit_check
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w.step(2000)
+    assert w.dt == dt
+    assert w.last_limit_check == checked  # no check made
+    assert w.time_step_record()["changes"].shape == (0, 2)
