@@ -82,12 +82,14 @@ def test_world_signature_and_docstrings_are_readable():
     import inspect
 
     sig = inspect.signature(ds.World)
-    assert list(sig.parameters) == ["dt", "gravity"]
+    assert list(sig.parameters) == ["dt", "gravity", "time_step"]
     assert sig.parameters["gravity"].default == (0.0, 0.0, 0.0)
+    assert sig.parameters["time_step"].default == "warn"
     assert "Ellipsis" not in str(sig) and "..." not in str(sig)
     w = ds.World(dt=1e-5, gravity=[0.0, 0.0, -9.81])
     assert w.gravity == [0.0, 0.0, -9.81] and w.dt == 1e-5
     assert ds.World(1e-5).gravity == [0.0, 0.0, 0.0]
+    assert ds.World(1e-5).time_step == "warn"
     for name in (
         "add_shape",
         "add_particles",
