@@ -49,12 +49,19 @@ from ..output import finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
 from ..shapes import EDGE, study_shape
+from ..world import TimeStepPolicy
 
 R = EDGE / 2
 TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
 DTS = (8e-6, 4e-6, 2e-6, 1e-6, 5e-7)
 DT_REF = 1.25e-7
-BULK_DTS = (2e-6, 4e-6, 0.0, 1e-5)  # 0.0: the scenes' automatic step
+# (dt, World.time_step): fixed steps, and the scenes' adaptive one (dt its largest step)
+BULK_DTS: tuple[tuple[float, TimeStepPolicy], ...] = (
+    (2e-6, "fixed"),
+    (4e-6, "fixed"),
+    (1e-5, "adaptive"),
+    (1e-5, "fixed"),
+)
 BULK_LABEL = "MS(8)"
 SQ_NS = (2, 4, 6, 8, 10, 14, 20)
 MS_KS = (2, 3, 4, 5)
@@ -413,15 +420,18 @@ def bulk_time_step(quick: bool = False) -> BulkTimeStepKnob:
     """Rest of a consolidated packing against dt (skipped in the quick report: minutes)."""
     if quick:
         return BulkTimeStepKnob(skipped="quick report")
-    from ..scenes.jenike import consolidated_rest
+    from dataclasses import replace
+
+    from ..scenes.jenike import JenikeConfig, consolidated_rest
 
     rows = []
-    for dt in BULK_DTS:
-        r = consolidated_rest(BULK_LABEL, dt=dt)
+    for dt, policy in BULK_DTS:
+        cfg = replace(JenikeConfig.quick(), dt=dt, time_step=policy)
+        r = consolidated_rest(BULK_LABEL, cfg)
         rows.append(
             BulkTimeStepRow(
                 dt=r.dt,
-                automatic=dt == 0.0,
+                automatic=policy == "adaptive",
                 mean_speed_max=r.mean_speed_max,
                 lid_creep=r.lid_creep,
                 wall_s_per_simulated_s=r.wall_seconds_per_simulated_second,
@@ -571,7 +581,7 @@ class AccuracyReport:
                     f"{b.dt:>8.2e}{mark}{b.mean_speed_max:>12.2e}m/s{b.lid_creep:>9.2e}m"
                     f"{b.wall_s_per_simulated_s:>14.3f}"
                 )
-            lines.append("(* the scenes' automatic step)")
+            lines.append("(* the scenes' adaptive step, at the end)")
         lines.append("\nRepresentation (errors vs the ideal cube; impact at dt = 2e-6)")
         lines.append(
             f"{'shape':<10}{'volume':>10}{'wall mean/r':>12}{'wall max/r':>11}{'|e-0.5|':>9}"
@@ -668,7 +678,7 @@ class AccuracyReport:
             ax[3].loglog(x, [max(b.mean_speed_max, 1e-12) for b in bt], "d-", label="mean |v| max")
             ax[3].loglog(x, [max(b.lid_creep, 1e-12) for b in bt], "^--", label="lid creep [m]")
             for b, xx in zip(bt, x, strict=True):
-                tag = f"{b.dt:.1e}" + (" (auto)" if b.automatic else "")
+                tag = f"{b.dt:.1e}" + (" (adaptive)" if b.automatic else "")
                 ax[3].annotate(tag, (xx, max(b.mean_speed_max, 1e-12)), fontsize=7)
             ax[3].set_xlabel("wall seconds per simulated second")
             ax[3].set_ylabel("motion left under the lid")
