@@ -496,6 +496,13 @@ def representations(quick: bool = False, repeats: int = 3) -> Representations:
     return Representations(tuple(sq_rows), tuple(ms_rows))
 
 
+def _policy(p: Any) -> TimeStepPolicy:
+    """A saved time-step policy name, checked."""
+    if p not in get_args(TimeStepPolicy):
+        raise TypeError(f"time_step = {p!r} is not one of {get_args(TimeStepPolicy)}")
+    return p  # type: ignore[no-any-return]
+
+
 @dataclass(frozen=True)
 class AccuracyConfig:
     """What the report ran: ``quick`` (the small report the tests run: fewer cases and steps, no
@@ -506,7 +513,7 @@ class AccuracyConfig:
     tolerances: tuple[float, ...] = TOLERANCES
     dts: tuple[float, ...] = DTS
     dt_ref: float = DT_REF
-    bulk_dts: tuple[float, ...] = BULK_DTS
+    bulk_dts: tuple[tuple[float, TimeStepPolicy], ...] = BULK_DTS
 
     @property
     def variant(self) -> Literal["quick", "full"]:
@@ -532,7 +539,7 @@ class AccuracyConfig:
             tolerances=tuple(_float(x) for x in d["tolerances"]),
             dts=tuple(_float(x) for x in d["dts"]),
             dt_ref=_float(d["dt_ref"]),
-            bulk_dts=tuple(_float(x) for x in d["bulk_dts"]),
+            bulk_dts=tuple((_float(x), _policy(p)) for x, p in d["bulk_dts"]),
         )
 
 
