@@ -14,6 +14,17 @@ from typing import Any
 import numpy as np
 
 
+def fields_dict(config: Any) -> dict[str, Any]:
+    """A config dataclass's fields by name, tuples (nested too) as lists: the ``config`` entry of
+    a saved JSON."""
+    from dataclasses import fields
+
+    def jsonable(v: Any) -> Any:
+        return [jsonable(x) for x in v] if isinstance(v, tuple) else v
+
+    return {f.name: jsonable(getattr(config, f.name)) for f in fields(config)}
+
+
 def _clean(x: Any) -> Any:
     if isinstance(x, dict):
         return {str(k): _clean(v) for k, v in x.items()}

@@ -45,7 +45,7 @@ from typing import Any, ClassVar, Literal, TypeVar, get_args
 import numpy as np
 
 from .. import _core
-from ..output import finish, num, read_scene, reading, subplots, write_json
+from ..output import fields_dict, finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
 from ..shapes import EDGE, study_shape
@@ -522,11 +522,7 @@ class AccuracyConfig:
 
     def to_dict(self) -> dict[str, Any]:
         """The fields by name, tuples as lists (the ``config`` of the saved JSON)."""
-        return {
-            f.name: list(v) if isinstance(v, tuple) else v
-            for f in fields(self)
-            for v in [getattr(self, f.name)]
-        }
+        return fields_dict(self)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> AccuracyConfig:

@@ -30,7 +30,7 @@ import numpy as np
 
 from .._core import Sphere
 from ..errors import InvalidParameterError
-from ..output import finish, num, read_scene, reading, subplots, write_json
+from ..output import fields_dict, finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, parse_label, study_shape
 from ..world import World
@@ -132,11 +132,7 @@ class CostConfig:
 
     def to_dict(self) -> dict[str, Any]:
         """The fields by name, tuples as lists (the ``config`` of the saved JSON)."""
-        return {
-            f.name: list(v) if isinstance(v, tuple) else v
-            for f in fields(self)
-            for v in [getattr(self, f.name)]
-        }
+        return fields_dict(self)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CostConfig:

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any, ClassVar, Literal, TypeVar
 
 from ..errors import InvalidParameterError
-from ..output import load_npz, read_scene, reading, write_json
+from ..output import fields_dict, load_npz, read_scene, reading, write_json
 
 Variant = Literal["quick", "half", "study"]
 """The presets of a scene config: ``quick`` (small, minutes: what the tests run), ``half``
@@ -39,12 +39,6 @@ LAYOUT = 2
 
 C = TypeVar("C", bound="SceneConfig")
 R = TypeVar("R", bound="SceneResult")
-
-
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, tuple):
-        return [_jsonable(x) for x in v]
-    return v
 
 
 def _from_json_value(v: Any) -> Any:
@@ -135,7 +129,7 @@ class SceneConfig:
 
     def to_dict(self) -> dict[str, Any]:
         """The fields by name, tuples as lists (the ``config`` of the saved JSON)."""
-        return {f.name: _jsonable(getattr(self, f.name)) for f in fields(self)}
+        return fields_dict(self)
 
     @classmethod
     def from_dict(cls: type[C], d: Mapping[str, Any]) -> C:
