@@ -318,7 +318,7 @@ mod tests {
 
     #[test]
     fn adaptive_starts_below_the_rayleigh_bound_lowers_to_the_fraction_and_never_raises() {
-        let (mut t, mut dt) = (TimeStep::default(), 1e-5);
+        let (mut t, mut dt) = (TimeStep::default(), 1e-4);
         t.set_policy(TimeStepPolicy::Adaptive(Adaptive::default()))
             .unwrap();
         t.check_rayleigh(&mut dt, 1e-4, 10).unwrap();
