@@ -112,9 +112,19 @@ fn scaled_abs(p: &Vec3, inv_half: &Vec3) -> Vec3 {
     )
 }
 
+/// The ellipsoid (n1 = n2 = 2): the gauge is the Euclidean norm of u = (x/a, y/b, z/c), in
+/// closed form.
+#[inline]
+fn is_ellipsoid(l1: &Level, l2: &Level) -> bool {
+    l1.n == 2.0 && l2.n == 2.0
+}
+
 /// Value only (cheap path for line searches).
 #[inline]
 pub(crate) fn gauge_value(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> f64 {
+    if is_ellipsoid(l1, l2) {
+        return p.component_mul(inv_half).norm() - 1.0;
+    }
     if l1.n == l2.n {
         return norm3(&scaled_abs(p, inv_half), l1).0 - 1.0;
     }
@@ -128,6 +138,14 @@ pub(crate) fn gauge_value(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> 
 /// Value and gradient.
 #[inline]
 pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (f64, Vec3) {
+    if is_ellipsoid(l1, l2) {
+        let u = p.component_mul(inv_half);
+        let h = u.norm();
+        if h <= 0.0 {
+            return (-1.0, Vec3::zeros());
+        }
+        return (h - 1.0, (u / h).component_mul(inv_half));
+    }
     if l1.n == l2.n {
         let (h, d, _) = norm3(&scaled_abs(p, inv_half), l1);
         let grad = Vec3::new(
@@ -157,6 +175,25 @@ pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (
 /// for n1 = n2: a single-level Hessian (equal to round-off) left some flat-face-on-flat-face N8
 /// solves of the hard-case corpus unconverged, the nested one converges them all.
 pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> GaugeEval {
+    if is_ellipsoid(l1, l2) {
+        // ∇h = D n and ∇²h = D (I − n nᵀ) D / h, with n = u / h and D = diag(1/a, 1/b, 1/c).
+        let u = p.component_mul(inv_half);
+        let h = u.norm();
+        if h <= 0.0 {
+            return GaugeEval {
+                value: -1.0,
+                grad: Vec3::zeros(),
+                hess: Mat3::zeros(),
+            };
+        }
+        let n = u / h;
+        let d = Mat3::from_diagonal(inv_half);
+        return GaugeEval {
+            value: h - 1.0,
+            grad: n.component_mul(inv_half),
+            hess: d * (Mat3::identity() - n * n.transpose()) * d / h,
+        };
+    }
     let mut u = p.x.abs() * inv_half.x;
     let mut v = p.y.abs() * inv_half.y;
     let w = p.z.abs() * inv_half.z;
