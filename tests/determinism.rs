@@ -50,19 +50,22 @@ fn one_and_two_threads_and_reruns_are_bit_identical() {
     assert_eq!(b, c, "rerun");
 }
 
-/// The separating-axis cache (with its drift budgets) only skips solves of SQ pairs it proves
+/// The separating-axis cache (with its odometer budgets) only skips solves of SQ pairs it proves
 /// apart: the mixed bed evolves bit for bit the same with and without it, with fewer midway
-/// solves.
+/// solves; and the budgets hold across neighbour-list rebuilds (skips in rebuilding steps).
 #[test]
 fn separation_cache_changes_no_result_and_saves_solves() {
     let run = |cache: bool| {
         let mut w = bed();
         w.settings.separation_cache = cache;
-        let (mut solves, mut skips) = (0, 0);
+        let (mut solves, mut skips, mut skips_rebuilding) = (0, 0, 0);
         for _ in 0..1500 {
             w.step(1).unwrap();
             solves += w.stats.newton_solves;
             skips += w.stats.separation_budget_skips;
+            if w.stats.neighbour_rebuild {
+                skips_rebuilding += w.stats.separation_budget_skips;
+            }
         }
         (
             w.particles.pos.clone(),
@@ -70,9 +73,11 @@ fn separation_cache_changes_no_result_and_saves_solves() {
             w.contacts.len(),
             solves,
             skips,
+            skips_rebuilding,
         )
     };
     let (with, without) = (run(true), run(false));
+    assert!(with.5 > 0, "no budget skip in a rebuilding step");
     assert!(with.2 > 20, "{} contacts", with.2);
     // The budgets (contact/separation.rs) were used, and skipped no contact (the runs are equal).
     assert!(with.4 > 100, "{} budget skips", with.4);

@@ -20,7 +20,7 @@ use super::separation::{axis_from_solve, gap_along, SepOut};
 use super::sub_contact::{ball_sub, Sub};
 use crate::apparatus::wall::{Wall, WallKind};
 use crate::math::{Mat3, Vec3};
-use crate::shape::{obb_overlap, Obb, Shape};
+use crate::shape::{obb_separation, Obb, Shape};
 use crate::world::settings::{ContactSettings, StepStats};
 
 /// What the dispatcher asks of the caller about a pair's last evaluation.
@@ -30,7 +30,8 @@ pub(crate) trait PairHistory {
     /// The separating axis cached for the SQ–SQ pair `key`, with its budget where the budgets
     /// hold (see `separation.rs`).
     fn separation(&mut self, key: &ContactKey) -> Option<(Vec3, Option<f64>)>;
-    /// The sum of the two particles' drifts (see `separation.rs`); ∞ without drifts.
+    /// The sum of the two particles' odometer readings (see `separation.rs`); ∞ without
+    /// odometers.
     fn drift(&self) -> f64;
 }
 
@@ -141,34 +142,52 @@ pub(crate) fn pair_contacts<'a>(
             // below only prove pairs apart, and a touching pair of the last step almost never
             // is (the solve finds it if so).
             let warm = old.warm(&k);
-            if warm.is_none() && !obb_overlap(&sq_obb(a), &sq_obb(b)) {
-                return;
-            }
             let cache = settings.separation_cache;
-            // The two drifts (see separation.rs), when this evaluation has them.
+            // The two odometer readings (see separation.rs), when this evaluation has them.
             let drift = old.drift();
-            let budget = |gap: f64| gap - drift; // −∞ without drifts
+            let budget = |gap: f64| {
+                if drift.is_finite() {
+                    gap + drift
+                } else {
+                    f64::NEG_INFINITY
+                }
+            };
             let mut seps = seps;
-            if cache && warm.is_none() {
-                if let Some((u, budget_kept)) = old.separation(&k) {
-                    if let Some(bud) = budget_kept {
-                        if bud - drift
-                            > 1e-12 * (a.shape.bounding_radius() + b.shape.bounding_radius())
-                        {
-                            if let Some(s) = seps {
-                                s.push(k, u, bud);
-                            }
-                            st.separation_budget_skips += 1;
-                            return;
-                        }
+            // Cheapest first: a budget that still holds (a few flops), then the OBB test, the
+            // cached axis and the line of centres (support values). Each is a proof, so the
+            // contacts found do not depend on the order; the axis each proof finds is kept.
+            let cached = if cache && warm.is_none() {
+                old.separation(&k)
+            } else {
+                None
+            };
+            if let Some((u, Some(bud))) = cached {
+                // The margin covers the rounding of sums of long odometer readings.
+                let margin =
+                    1e-12 * (a.shape.bounding_radius() + b.shape.bounding_radius()) + 1e-14 * drift;
+                if bud - drift > margin {
+                    if let Some(s) = seps {
+                        s.push(k, u, bud);
                     }
-                    st.separation_support_tests += 1;
-                    if let Some(g) = gap_along(a, b, &u) {
-                        if let Some(s) = seps {
-                            s.push(k, u, budget(g));
-                        }
-                        return;
+                    st.separation_budget_skips += 1;
+                    return;
+                }
+            }
+            if warm.is_none() {
+                if let Some((u, g)) = obb_separation(&sq_obb(a), &sq_obb(b)) {
+                    if let (true, Some(s)) = (cache && g.is_finite(), seps.as_deref_mut()) {
+                        s.push(k, u, budget(g));
                     }
+                    return;
+                }
+            }
+            if let Some((u, _)) = cached {
+                st.separation_support_tests += 1;
+                if let Some(g) = gap_along(a, b, &u) {
+                    if let Some(s) = seps {
+                        s.push(k, u, budget(g));
+                    }
+                    return;
                 }
             }
             if warm.is_none() {

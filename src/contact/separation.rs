@@ -13,11 +13,11 @@
 //! for every pair near but apart. The gap along a fixed axis u can only shrink as fast as the
 //! bodies move: by at most |Δc_A| + |Δc_B| + r_A θ_A + r_B θ_B (Δc the centre's displacement, θ
 //! the rotation angle, r the bounding radius: the support function is r-Lipschitz in the
-//! direction). With each particle's drift D = |c − c_ref| + r θ_ref measured from the neighbour
-//! list's reference configuration (its last build), the gap at any later time is at least
-//! g_0 − D_A(t_0) − D_A(t) − D_B(t_0) − D_B(t): the entry keeps the budget g_0 − D_A(t_0) − D_B(t_0)
-//! and the pair stays proven apart while budget − D_A − D_B > 0, without any support evaluation.
-//! A neighbour-list rebuild moves the reference, so budgets from before it are not used.
+//! direction). Each particle's odometer O (`pipeline/odometer.rs`) sums exactly these moves over
+//! the evaluations, so the gap at a later time t is at least g_0 − (O_A(t) − O_A(t_0)) −
+//! (O_B(t) − O_B(t_0)): the entry keeps the budget g_0 + O_A(t_0) + O_B(t_0) and the pair stays
+//! proven apart while budget − O_A − O_B > 0, without any support evaluation. The odometers
+//! never reset while the particles stay the same, so budgets outlive neighbour-list rebuilds.
 
 use super::contact_convex_convex::WarmStart;
 use super::convex::{ConvexGauge, SqPose};
@@ -25,8 +25,8 @@ use super::key::ContactKey;
 use crate::math::Vec3;
 
 /// The separations an evaluation proves, for the next one: per SQ–SQ pair apart, its axis and
-/// its *budget* (a lower bound on the gap along the axis, less the two particles' drifts at the
-/// time it was proven; −∞ when there were no drifts).
+/// its *budget* (a lower bound on the gap along the axis plus the two particles' odometer
+/// readings at the time it was proven; −∞ when there were no odometers).
 #[derive(Default)]
 pub(crate) struct SepOut {
     pub axes: Vec<(ContactKey, Vec3)>,

@@ -44,18 +44,23 @@ impl World {
         let rebuilt = nl.update(self);
         let fresh_walls = nl.fresh_wall_pairs(self);
         let rebuilt = rebuilt || nl.builds != builds;
-        // Drifts only serve the SQ–SQ separation budgets: no pass over the particles without SQs.
+        // The odometers only serve the SQ–SQ separation budgets: no pass over the particles
+        // without SQs.
         let has_sq = self
             .shapes
             .iter()
             .any(|s| matches!(s.shape, Shape::Superquadric(_)));
-        self.drift = if self.settings.separation_cache && has_sq {
-            nl.drifts(self)
+        let mut odometer = std::mem::take(&mut self.odometer);
+        let running = if self.settings.separation_cache && has_sq {
+            let radii: Vec<f64> = self.shapes.iter().map(|s| s.bounding_radius).collect();
+            odometer.advance(&self.particles, &self.periodic, &radii)
         } else {
-            Vec::new()
+            odometer = Default::default();
+            false
         };
-        self.budgets_valid = !rebuilt
-            && !self.drift.is_empty()
+        self.odometer = odometer;
+        self.budgets_valid = running
+            && !self.odometer.reading.is_empty()
             && self.separation_budgets.len() == self.separations.len();
         let pairs: &[(u32, u32)] = &nl.pairs;
         let wpairs: &[(u32, u32)] = fresh_walls.as_deref().unwrap_or(nl.cached_wall_pairs());

@@ -9,7 +9,8 @@
 //!   handed to the dispatcher and the force kernel; `pair_forces.rs`: the force kernel;
 //!   `task_output.rs`: what one task of the pass produces.
 //! - `neighbour_list.rs`, `neighbours.rs`: the Verlet neighbour list and its update;
-//!   `broadphase.rs`: the cell-grid broad phase; `grid.rs`: the cell grid.
+//!   `broadphase.rs`: the cell-grid broad phase; `grid.rs`: the cell grid; `odometer.rs`: how
+//!   far each particle has travelled (for the separation budgets).
 //! - `history.rs`: the contact history between evaluations; `reduce.rs`: the deterministic
 //!   reduction; `block_starts.rs`: where each task's run of a sorted list starts.
 //! - `buffers.rs`, `capacity.rs`, `task_size.rs`: the buffers kept between evaluations, their
@@ -27,6 +28,7 @@ pub(crate) mod integration;
 pub(crate) mod narrow;
 pub(crate) mod neighbour_list;
 pub(crate) mod neighbours;
+pub(crate) mod odometer;
 pub(crate) mod pair_forces;
 pub(crate) mod reduce;
 pub(crate) mod stability;

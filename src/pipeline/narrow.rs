@@ -97,7 +97,8 @@ impl PairHistory for PassHistory<'_, '_, '_> {
     }
     #[inline(always)]
     fn drift(&self) -> f64 {
-        match (self.w.drift.get(self.i), self.w.drift.get(self.j)) {
+        let odo = &self.w.odometer.reading;
+        match (odo.get(self.i), odo.get(self.j)) {
             (Some(di), Some(dj)) => di + dj,
             _ => f64::INFINITY,
         }

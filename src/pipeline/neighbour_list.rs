@@ -3,7 +3,7 @@
 //! or particles were added (the update: `neighbours.rs`). Contact history is keyed by particle
 //! ids, so it survives rebuilds.
 
-use crate::math::{Quat, Vec3};
+use crate::math::Vec3;
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
@@ -13,10 +13,6 @@ pub struct NeighbourList {
     pub(crate) walls: Vec<(u32, u32)>,
     pub(crate) wall_state: Vec<bool>,
     pub(crate) ref_pos: Vec<Vec3>,
-    /// Orientations at the build, for the drifts of the separation budgets (`contact/separation.rs`);
-    /// not checkpointed (a resumed run has no drifts until the next build).
-    #[serde(skip)]
-    pub(crate) ref_quat: Vec<Quat>,
     pub(crate) skin: f64,
     /// How many times the list was built.
     pub builds: u64,
@@ -58,7 +54,6 @@ impl NeighbourList {
             a != u32::MAX
         });
         keep_mapped(&mut self.ref_pos, map);
-        keep_mapped(&mut self.ref_quat, map);
     }
 
     /// The cached particle–wall candidates (see `fresh_wall_pairs`).

@@ -1,5 +1,5 @@
 //! The neighbour list's update: the staleness check, the rebuild from the broad phase, the
-//! particle–wall candidates, and each particle's drift since the build.
+//! particle–wall candidates.
 
 use super::broadphase::{candidate_pairs, wall_candidates};
 use super::neighbour_list::NeighbourList;
@@ -33,7 +33,6 @@ impl NeighbourList {
             self.walls = wall_candidates(w, skin);
         }
         self.ref_pos = w.unwrapped_positions();
-        self.ref_quat = w.particles.quat.clone();
         self.skin = skin;
         self.builds += 1;
         true
@@ -57,33 +56,5 @@ impl NeighbourList {
             self.wall_state = state;
         }
         None
-    }
-
-    /// Each particle's drift from the reference configuration, an upper bound on how far any
-    /// point of it has moved since the build: |c − c_ref| + r θ (r the bounding radius, θ the
-    /// rotation angle, bounded above by 2 |v| / |w| of the relative quaternion (w, v), since
-    /// tan x ≥ x, or by π). Empty when the list has no reference orientations.
-    pub(crate) fn drifts(&self, w: &World) -> Vec<f64> {
-        let p = &w.particles;
-        if self.ref_quat.len() != p.len() || self.ref_pos.len() != p.len() {
-            return Vec::new();
-        }
-        let per = &w.periodic;
-        (&p.pos, &p.image, &p.quat, &p.shape)
-            .into_par_iter()
-            .zip(self.ref_pos.par_iter().zip(&self.ref_quat))
-            .with_min_len(PARTICLES_PER_TASK)
-            .map(|((x, im, q, s), (x0, q0))| {
-                let r = q0.inverse() * q;
-                let (wq, v) = (r.scalar().abs(), r.imag().norm());
-                let theta = if wq > 0.5 {
-                    (2.0 * v / wq).min(std::f64::consts::PI)
-                } else {
-                    std::f64::consts::PI
-                };
-                let rb = w.shapes[*s as usize].bounding_radius;
-                (per.unwrap(x, im) - x0).norm() + rb * theta
-            })
-            .collect()
     }
 }

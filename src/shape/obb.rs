@@ -12,17 +12,29 @@ pub struct Obb {
 
 /// Separating-axis test (15 axes). Returns `true` when the boxes overlap (no separating axis).
 pub fn obb_overlap(a: &Obb, b: &Obb) -> bool {
+    obb_separation(a, b).is_none()
+}
+
+/// The separating-axis test, returning the first separating axis found — a world unit vector u
+/// with u · (c_B − c_A) > 0 — and a lower bound of the boxes' gap along it; `None` when the
+/// boxes overlap. For a cross axis a_i × b_j the gap is its projected gap divided by its length.
+pub fn obb_separation(a: &Obb, b: &Obb) -> Option<(Vec3, f64)> {
     // Express B in A's frame.
     let r = a.rot.transpose() * b.rot;
     let t = a.rot.transpose() * (b.centre - a.centre);
     let eps = 1e-12;
     let abs_r = r.map(|x| x.abs() + eps);
     let (ea, eb) = (a.half, b.half);
+    // A body-frame axis of A (not unit for the cross axes: `len`) to the world, towards B.
+    let found = |axis: Vec3, proj: f64, reach: f64, len: f64| {
+        let u = a.rot * axis * (proj.signum() / len);
+        (u, (proj.abs() - reach) / len)
+    };
     for i in 0..3 {
         let ra = ea[i];
         let rb = eb[0] * abs_r[(i, 0)] + eb[1] * abs_r[(i, 1)] + eb[2] * abs_r[(i, 2)];
         if t[i].abs() > ra + rb {
-            return false;
+            return Some(found(Vec3::ith(i, 1.0), t[i], ra + rb, 1.0));
         }
     }
     for j in 0..3 {
@@ -30,7 +42,7 @@ pub fn obb_overlap(a: &Obb, b: &Obb) -> bool {
         let rb = eb[j];
         let tj = t[0] * r[(0, j)] + t[1] * r[(1, j)] + t[2] * r[(2, j)];
         if tj.abs() > ra + rb {
-            return false;
+            return Some(found(r.column(j).into_owned(), tj, ra + rb, 1.0));
         }
     }
     for i in 0..3 {
@@ -41,11 +53,18 @@ pub fn obb_overlap(a: &Obb, b: &Obb) -> bool {
             let rb = eb[j1] * abs_r[(i, j2)] + eb[j2] * abs_r[(i, j1)];
             let tl = t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)];
             if tl.abs() > ra + rb {
-                return false;
+                // The axis e_i × (column j of r) in A's frame.
+                let axis = Vec3::ith(i, 1.0).cross(&r.column(j).into_owned());
+                let len = axis.norm();
+                if len > 1e-6 {
+                    return Some(found(axis, tl, ra + rb, len));
+                }
+                // Nearly parallel edges: a valid test, but no usable axis to keep.
+                return Some((Vec3::zeros(), f64::NEG_INFINITY));
             }
         }
     }
-    true
+    None
 }
 
 #[cfg(test)]

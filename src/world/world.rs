@@ -17,6 +17,7 @@ use crate::math::{Quat, Vec3};
 use crate::pipeline::buffers::StepBuffers;
 use crate::pipeline::history::HistoryStore;
 use crate::pipeline::neighbour_list::NeighbourList;
+use crate::pipeline::odometer::Odometer;
 use crate::shape::Shape;
 
 /// A shape registered in a world, with what the loops need precomputed.
@@ -56,13 +57,13 @@ pub struct World {
     /// resumed run tests every cached axis exactly once (the same contacts either way).
     #[serde(skip)]
     pub(crate) separation_budgets: Vec<f64>,
-    /// Whether this evaluation may use `separation_budgets` (no neighbour rebuild since).
+    /// Whether this evaluation may use `separation_budgets` (kept against the odometers'
+    /// readings since they last started).
     #[serde(skip)]
     pub(crate) budgets_valid: bool,
-    /// Each particle's drift from the neighbour list's reference configuration in this
-    /// evaluation (empty: no budgets).
+    /// Each particle's odometer (empty: no budgets).
     #[serde(skip)]
-    pub(crate) drift: Vec<f64>,
+    pub(crate) odometer: Odometer,
     /// Last evaluation's lists, kept for the next one to fill (see `StepBuffers`).
     #[serde(skip)]
     pub(crate) spare: StepBuffers,
@@ -110,7 +111,7 @@ impl World {
             separations: Vec::new(),
             separation_budgets: Vec::new(),
             budgets_valid: false,
-            drift: Vec::new(),
+            odometer: Odometer::default(),
             spare: Default::default(),
             stats: StepStats::default(),
             neighbours: Default::default(),
