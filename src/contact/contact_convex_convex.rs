@@ -4,8 +4,13 @@
 use super::convex::ConvexGauge;
 use super::curvature::CurvatureRule;
 use super::geometry::ContactGeometry;
-use super::line_surface::{line_surface_distance, line_surface_distance_from};
-use super::midway::{lambda_guess, solve_midway, MidwaySettings};
+use super::line_surface::{
+    line_surface_distance, line_surface_distance_from, line_surface_newton2,
+};
+use super::midway::{
+    lambda_guess, solve_midway, solve_tracked, ContactMethod, MidwaySettings, MidwaySolution,
+    TrackedSolution,
+};
 use super::midway_dual::dual_start;
 use crate::math::{Mat3, Vec3};
 
@@ -58,10 +63,26 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     };
     // A persisting contact starts from last step's midway point (carried along with A); the
     // sphere-like guess on the line of centres is the fallback, and the first guess of a new pair.
-    let warm_start = warm
+    let mut warm_start = warm
         .map(|w| (pa + ra * w.x_body_a, w.lambda))
         .filter(|(x, lam)| x.iter().all(|v| v.is_finite()) && *lam > 0.0);
     let mut total_it = 0;
+    if let (Some((x, lam)), ContactMethod::Tracked { tolerance }) = (warm_start, settings.method) {
+        match solve_tracked(a, b, x, lam, tolerance) {
+            Ok(t) => {
+                if let Some(c) = tracked_contact(a, b, frame_a, &t, rule, r_eq_a, r_eq_b) {
+                    return c;
+                }
+                // Degenerate gradients: the full method below decides.
+                total_it += t.sol.iterations;
+            }
+            Err((x1, lam1)) => {
+                // Not accepted: the full solve goes on from the corrected point.
+                total_it += 1;
+                warm_start = Some((x1, lam1));
+            }
+        }
+    }
     let mut sol = match warm_start {
         Some((x, lam)) => solve_midway(a, b, x, lam, settings),
         None => {
@@ -88,10 +109,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             }
         }
     }
-    let warm_out = WarmStart {
-        x_body_a: ra.tr_mul(&(sol.x - pa)),
-        lambda: sol.lambda,
-    };
+    let warm_out = warm_of(&sol, frame_a);
     let f = sol.f_a.max(sol.f_b);
     let mut out = ConvexContact {
         geometry: None,
@@ -136,4 +154,65 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         out.fallback = true;
     }
     out
+}
+
+fn warm_of(sol: &MidwaySolution, frame_a: (&Vec3, &Mat3)) -> WarmStart {
+    let (pa, ra) = frame_a;
+    WarmStart {
+        x_body_a: ra.tr_mul(&(sol.x - pa)),
+        lambda: sol.lambda,
+    }
+}
+
+/// The contact of an accepted tracked correction ([`ContactMethod::Tracked`]): the normal
+/// ∇F_A at the corrected point, the overlap by two Newton steps along it into each body, and
+/// each radius of curvature from the gauge's Hessian at last step's point, where the level set
+/// F = f through it is the body scaled by 1 + f (homogeneous gauges): its curvatures times
+/// 1 + f are exactly the surface's at the radial projection of that point. `None` when the
+/// gradients are degenerate (the caller then runs the full method).
+#[allow(clippy::too_many_arguments)]
+fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    frame_a: (&Vec3, &Mat3),
+    t: &TrackedSolution,
+    rule: &CurvatureRule,
+    r_eq_a: f64,
+    r_eq_b: f64,
+) -> Option<ConvexContact> {
+    let sol = &t.sol;
+    let mut out = ConvexContact {
+        geometry: None,
+        iterations: sol.iterations,
+        converged: true,
+        fallback: false,
+        warm: warm_of(sol, frame_a),
+    };
+    let f = sol.f_a.max(sol.f_b);
+    if f >= 0.0 {
+        return Some(out);
+    }
+    let n = sol.grad_a.try_normalize(0.0)?;
+    if !n.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let ta = line_surface_newton2(a, &sol.x, &n, sol.f_a, &sol.grad_a);
+    let tb = line_surface_newton2(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
+    let xa = sol.x + n * ta;
+    let xb = sol.x - n * tb;
+    let s0 = &t.at_start;
+    let geom = ContactGeometry {
+        point: 0.5 * (xa + xb),
+        normal: n,
+        overlap: ta + tb,
+        radius_a: a.contact_radius_near(&s0.grad_a, &s0.hess_a, s0.f_a, rule, r_eq_a),
+        radius_b: b.contact_radius_near(&s0.grad_b, &s0.hess_b, s0.f_b, rule, r_eq_b),
+    };
+    if !geom.is_finite() {
+        return None;
+    }
+    if geom.overlap > 0.0 {
+        out.geometry = Some(geom);
+    }
+    Some(out)
 }

@@ -20,6 +20,20 @@ pub trait ConvexGauge {
         let (k1, k2) = self.principal_curvatures(x);
         rule.radius(k1, k2, r_eq)
     }
+    /// The radius of curvature at the radial projection onto the surface of a point on the
+    /// level set F = `level`, from the gradient and Hessian there (any frame): the level set is
+    /// the body scaled by 1 + level about its centre, so the surface's Hessian at the
+    /// projection is (1 + level) × `hess`, its gradient `grad`.
+    fn contact_radius_near(
+        &self,
+        grad: &Vec3,
+        hess: &Mat3,
+        level: f64,
+        rule: &CurvatureRule,
+        r_eq: f64,
+    ) -> f64 {
+        rule.radius_from_gauge(grad, &(hess * (1.0 + level)), r_eq)
+    }
 }
 
 /// A superquadric at a pose: `rot` maps body to world.
@@ -123,6 +137,16 @@ impl ConvexGauge for BallPose {
         (1.0 / self.radius, 1.0 / self.radius)
     }
     fn contact_radius(&self, _x: &Vec3, _rule: &CurvatureRule, _r_eq: f64) -> f64 {
+        self.radius
+    }
+    fn contact_radius_near(
+        &self,
+        _grad: &Vec3,
+        _hess: &Mat3,
+        _level: f64,
+        _rule: &CurvatureRule,
+        _r_eq: f64,
+    ) -> f64 {
         self.radius
     }
 }

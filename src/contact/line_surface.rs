@@ -58,3 +58,35 @@ pub fn line_surface_distance_from<B: ConvexGauge + ?Sized>(
     }
     (t, it)
 }
+
+/// Two Newton steps from the interior point `x0` along the unit direction `d` towards the root of
+/// F (the tracked contact method's overlap): F along the line is convex, so the first step lands
+/// beyond the root and the second between it and the first. The error after the second step is
+/// about κ s² for a second step of length s and curvature κ ~ 1 / L: it is accepted when
+/// s ≤ 1e-5 L (an error ≲ 1e-10 L; a bed's overlaps of ~1e-3 L give s ~ 1e-6 L). Deeper
+/// overlaps, a slope that is not positive or a step that leaves that bracket go on to
+/// [`line_surface_distance_from`].
+pub fn line_surface_newton2<B: ConvexGauge + ?Sized>(
+    body: &B,
+    x0: &Vec3,
+    d: &Vec3,
+    f0: f64,
+    g0: &Vec3,
+) -> f64 {
+    if f0 >= 0.0 {
+        return 0.0;
+    }
+    let s0 = g0.dot(d);
+    if s0 > 0.0 {
+        let t0 = -f0 / s0;
+        let (f1, g1) = body.value_grad(&(x0 + d * t0));
+        let s1 = g1.dot(d);
+        if s1 > 0.0 {
+            let t1 = t0 - f1 / s1;
+            if t1 >= 0.0 && t1 <= t0 * (1.0 + 1e-9) && t0 - t1 <= 1e-5 * body.length_scale() {
+                return t1;
+            }
+        }
+    }
+    line_surface_distance_from(body, x0, d, f0, g0).0
+}

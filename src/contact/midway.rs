@@ -13,6 +13,7 @@
 //! Marquardt (Tikhonov-regularised) step with growing damping. The iteration count is bounded.
 
 use super::convex::ConvexGauge;
+use crate::error::{check_range, DemError, DemResult};
 use crate::math::{solve4, Mat3, Matrix4, Vec3, Vector4};
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -22,6 +23,10 @@ pub struct MidwaySettings {
     /// the two normals, in radians) need only be ≤ √tol.
     pub tolerance: f64,
     pub max_iterations: u32,
+    /// How a contact that persists from the last step is solved. How the world is driven, not
+    /// part of its saved state: not checkpointed (a loaded world takes the default).
+    #[serde(skip)]
+    pub method: ContactMethod,
 }
 
 impl Default for MidwaySettings {
@@ -29,6 +34,56 @@ impl Default for MidwaySettings {
         MidwaySettings {
             tolerance: 1e-10,
             max_iterations: 60,
+            method: ContactMethod::default(),
+        }
+    }
+}
+
+/// The contact method of a persisting contact (one that has last step's midway point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ContactMethod {
+    /// The full solve to `MidwaySettings::tolerance` from last step's point, the overlap by
+    /// line–surface roots to round-off and the curvature at the two surface points.
+    Midway,
+    /// One Newton correction of last step's point (none if its residual already passes),
+    /// accepted when the scaled residual at the corrected point is ≤ `tolerance` (else the full
+    /// solve goes on from it); the overlap by two Newton steps along the normal per body; the
+    /// curvature from the Hessians at last step's point (see `contact_convex_convex`).
+    Tracked { tolerance: f64 },
+}
+
+/// The tracked method's residual tolerance by default: the normal's error is at most about the
+/// residual (here 1e-7 rad), the overlap's error second order in it.
+pub const TRACKED_TOLERANCE: f64 = 1e-7;
+
+impl ContactMethod {
+    /// "midway" or "tracked" (with the tracked method's residual `tolerance`).
+    pub fn from_name(name: &str, tolerance: f64) -> DemResult<Self> {
+        match name {
+            "midway" => Ok(ContactMethod::Midway),
+            "tracked" => {
+                check_range("tolerance", tolerance, 1e-15, 1e-3)?;
+                Ok(ContactMethod::Tracked { tolerance })
+            }
+            _ => Err(DemError::invalid(
+                "method",
+                name,
+                "must be 'midway' or 'tracked'",
+            )),
+        }
+    }
+    pub fn name(&self) -> &'static str {
+        match self {
+            ContactMethod::Midway => "midway",
+            ContactMethod::Tracked { .. } => "tracked",
+        }
+    }
+}
+
+impl Default for ContactMethod {
+    fn default() -> Self {
+        ContactMethod::Tracked {
+            tolerance: TRACKED_TOLERANCE,
         }
     }
 }
@@ -147,18 +202,7 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             break;
         }
         it += 1;
-        // Jacobian in the scaled unknowns (X / L, λ).
-        let h = (e.ha + e.hb * lam) * (l * l);
-        let gbl = e.gb * l;
-        let dg = (e.ga - e.gb) * l;
-        let mut j = Matrix4::zeros();
-        for r in 0..3 {
-            for c in 0..3 {
-                j[(r, c)] = h[(r, c)];
-            }
-            j[(r, 3)] = gbl[r];
-            j[(3, r)] = dg[r];
-        }
+        let j = jacobian(&e, lam, l);
         let rhs = -e.r;
         let mut accepted = false;
         if let Some(step) = solve4(&j, &rhs) {
@@ -218,6 +262,120 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         grad_a: e.ga,
         grad_b: e.gb,
     }
+}
+
+/// The tracked correction of [`ContactMethod::Tracked`] from last step's point `(x0, λ0)`:
+/// the gauges with Hessians at x0; if their residual is ≤ `tol` the point stands, else one
+/// Newton step (at most a tenth of the length scale, λ kept positive) and values and gradients
+/// at the new point, accepted if its residual is ≤ `tol`. `None` when the correction is not
+/// accepted: the caller then runs the full solve (from the corrected point, `Err` carries it).
+/// The solution's `hessians` are those at x0, with the values and gradients there.
+pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
+    a: &A,
+    b: &B,
+    x0: Vec3,
+    lambda0: f64,
+    tol: f64,
+) -> Result<TrackedSolution, (Vec3, f64)> {
+    let l = a.length_scale().min(b.length_scale());
+    let lam = lambda0.max(1e-8);
+    let e = evaluate(a, b, &x0, lam, l);
+    let at_start = AtStart {
+        f_a: e.fa,
+        f_b: e.fb,
+        grad_a: e.ga,
+        grad_b: e.gb,
+        hess_a: e.ha,
+        hess_b: e.hb,
+    };
+    let solution = |x: Vec3, lambda: f64, it: u32, r: f64, fa: f64, fb: f64, ga: Vec3, gb: Vec3| {
+        TrackedSolution {
+            sol: MidwaySolution {
+                x,
+                lambda,
+                iterations: it,
+                converged: true,
+                residual: r,
+                f_a: fa,
+                f_b: fb,
+                grad_a: ga,
+                grad_b: gb,
+            },
+            at_start,
+        }
+    };
+    let r0 = e.r.amax();
+    if r0 <= tol {
+        return Ok(solution(x0, lam, 0, r0, e.fa, e.fb, e.ga, e.gb));
+    }
+    let j = jacobian(&e, lam, l);
+    let Some(step) = solve4(&j, &(-e.r)) else {
+        return Err((x0, lam));
+    };
+    // The Newton step, then (if its residual does not pass) one chord step: the same Jacobian
+    // with the new residual, which gains about the factor |Δx| / L (≈ 1e-4 a step in a bed)
+    // for one linear solve and two gradients, where a second Newton step would need both
+    // Hessians again.
+    let (mut x, mut lam1, mut step) = (x0, lam, step);
+    for it in 1..=2 {
+        let dx = Vec3::new(step[0], step[1], step[2]);
+        let lam_next = lam1 + step[3];
+        if !(dx.norm() <= 0.1 && lam_next > 0.0) {
+            return Err((x, lam1));
+        }
+        x += dx * l;
+        lam1 = lam_next;
+        let (fa, ga) = a.value_grad(&x);
+        let (fb, gb) = b.value_grad(&x);
+        let r1 = (ga + gb * lam1) * l;
+        let res = Vector4::new(r1.x, r1.y, r1.z, fa - fb);
+        let r = res.amax();
+        if r <= tol {
+            return Ok(solution(x, lam1, it, r, fa, fb, ga, gb));
+        }
+        if it == 2 || !r.is_finite() {
+            break;
+        }
+        let Some(chord) = solve4(&j, &(-res)) else {
+            break;
+        };
+        step = chord;
+    }
+    Err((x, lam1))
+}
+
+/// The gauges at the tracked method's start point (for the curvature).
+#[derive(Clone, Copy, Debug)]
+pub struct AtStart {
+    pub f_a: f64,
+    pub f_b: f64,
+    pub grad_a: Vec3,
+    pub grad_b: Vec3,
+    pub hess_a: Mat3,
+    pub hess_b: Mat3,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct TrackedSolution {
+    pub sol: MidwaySolution,
+    pub at_start: AtStart,
+}
+
+/// The Newton system's Jacobian in the scaled unknowns (X / L, λ).
+#[inline]
+fn jacobian(e: &Eval, lam: f64, l: f64) -> Matrix4<f64> {
+    let h = (e.ha + e.hb * lam) * (l * l);
+    let gbl = e.gb * l;
+    let dg = (e.ga - e.gb) * l;
+    let mut j = Matrix4::zeros();
+    for r in 0..3 {
+        for c in 0..3 {
+            j[(r, c)] = h[(r, c)];
+        }
+        j[(r, 3)] = gbl[r];
+        j[(3, r)] = dg[r];
+    }
+    j
 }
 
 /// Probe the merit along ± the tangential (to ∇F_B) part of the residual's gradient part.

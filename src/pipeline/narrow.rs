@@ -9,6 +9,7 @@ use crate::contact::body::Posed;
 use crate::contact::contact_convex_convex::WarmStart;
 use crate::contact::dispatch::{pair_contacts, wall_contacts, PairHistory};
 use crate::contact::key::{ContactKey, WALL_FLAG};
+use crate::contact::midway::ContactMethod;
 use crate::contact::separation::SepOut;
 use crate::contact::sub_contact::Sub;
 use crate::force::normal_model::NormalModel;
@@ -77,12 +78,31 @@ struct PassHistory<'c, 'x, 'y> {
     cached: &'c mut Cursor<'y, Vec3>,
     i: usize,
     j: usize,
+    /// B is seen at its image `pos[j] + shift`.
+    shift: Vec3,
 }
 
 impl PairHistory for PassHistory<'_, '_, '_> {
     #[inline(always)]
     fn warm(&mut self, key: &ContactKey) -> Option<WarmStart> {
-        self.warm.find(key)
+        let mut ws = self.warm.find(key)?;
+        if let ContactMethod::Tracked { .. } = self.w.settings.midway.method {
+            // Last step's point rides with A; the midway point of two bodies moves with about
+            // half of B's motion relative to A. At the force evaluation the velocities are the
+            // half-step ones that made this step's drift, so that motion is v_rel(x) dt.
+            let p = &self.w.particles;
+            let (i, j) = (self.i, self.j);
+            let (pa, ra) = (p.pos[i], Particle { w: self.w, i }.rot());
+            let x = pa + ra * ws.x_body_a;
+            let pb = p.pos[j] + self.shift;
+            let v_rel =
+                p.vel[j] + p.omega[j].cross(&(x - pb)) - p.vel[i] - p.omega[i].cross(&(x - pa));
+            let shifted = ws.x_body_a + ra.tr_mul(&(v_rel * (0.5 * self.w.dt())));
+            if shifted.iter().all(|v| v.is_finite()) {
+                ws.x_body_a = shifted;
+            }
+        }
+        Some(ws)
     }
     #[inline(always)]
     fn separation(&mut self, key: &ContactKey) -> Option<(Vec3, Option<f64>)> {
@@ -125,6 +145,7 @@ pub(crate) fn pair_geometry(
         cached,
         i,
         j,
+        shift: *shift,
     };
     let (a, b) = (Particle { w, i }, Particle { w, i: j });
     let ids = (i as u32, j as u32);

@@ -5,7 +5,8 @@ use super::convert::vec3_arg;
 use super::errors::to_py_err;
 use super::shapes::PySuperquadric;
 use crate::contact::{
-    contact_convex_convex, contact_sq_plane, CurvatureRule, MidwaySettings, SqPose, WarmStart,
+    contact_convex_convex, contact_sq_plane, ContactMethod, CurvatureRule, MidwaySettings, SqPose,
+    WarmStart,
 };
 use crate::error::{check_positive, DemError};
 use crate::math::{Mat3, Vec3};
@@ -38,10 +39,12 @@ fn r_eq(sq: &crate::shape::Superquadric) -> f64 {
 /// Returns None when apart, else a dict: point, normal (A → B), overlap, radius_a, radius_b,
 /// iterations, converged, fallback, midway (the solved X0), seconds (mean time of one contact
 /// query over `repeat` repetitions). `warm_point`/`warm_lambda` give a warm start (X0 in A's body
-/// frame, as the world stores it).
+/// frame, as the world stores it). `method` ("tracked" or "midway") and `tracked_tolerance` are
+/// the world's contact method (`World.set_contact_method`); it only acts with a warm start.
 #[pyfunction]
 #[pyo3(signature = (shape_a, pos_a, quat_a, shape_b, pos_b, quat_b, tolerance=1e-10,
-    max_iterations=60, repeat=1, warm_point=None, warm_lambda=1.0))]
+    max_iterations=60, repeat=1, warm_point=None, warm_lambda=1.0, method="tracked",
+    tracked_tolerance=crate::contact::TRACKED_TOLERANCE))]
 #[allow(clippy::too_many_arguments)]
 pub fn sq_contact<'py>(
     py: Python<'py>,
@@ -56,7 +59,10 @@ pub fn sq_contact<'py>(
     repeat: u32,
     warm_point: Option<[f64; 3]>,
     warm_lambda: f64,
+    method: &str,
+    tracked_tolerance: f64,
 ) -> PyResult<Option<Bound<'py, PyDict>>> {
+    let method = ContactMethod::from_name(method, tracked_tolerance).map_err(to_py_err)?;
     check_positive("tolerance", tolerance).map_err(to_py_err)?;
     if max_iterations == 0 || max_iterations > 10_000 {
         return Err(to_py_err(DemError::invalid(
@@ -88,6 +94,7 @@ pub fn sq_contact<'py>(
     let settings = MidwaySettings {
         tolerance,
         max_iterations,
+        method,
     };
     let rule = CurvatureRule::default();
     let (ra, rb) = (r_eq(a.shape), r_eq(b.shape));

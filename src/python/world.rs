@@ -466,6 +466,18 @@ impl PyWorld {
         Ok(())
     }
 
+    /// How a contact that persists from the last step is solved: "tracked" (the default: last
+    /// step's midway point corrected by one Newton step, accepted when the scaled residual is
+    /// ≤ `tolerance`, else the full solve) or "midway" (the full solve to the Newton tolerance
+    /// every step, the reference). Not part of a checkpoint: `load_checkpoint` keeps this
+    /// world's method.
+    #[pyo3(signature = (method, tolerance = crate::contact::TRACKED_TOLERANCE))]
+    fn set_contact_method(&mut self, method: &str, tolerance: f64) -> PyResult<()> {
+        self.w.settings.midway.method =
+            crate::contact::ContactMethod::from_name(method, tolerance).map_err(to_py_err)?;
+        Ok(())
+    }
+
     /// The effective configuration of the contact model, for run records.
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -483,6 +495,10 @@ impl PyWorld {
         d.set_item("curvature_limit_factor", s.curvature.limit_factor)?;
         d.set_item("newton_tolerance", s.midway.tolerance)?;
         d.set_item("newton_max_iterations", s.midway.max_iterations)?;
+        d.set_item("contact_method", s.midway.method.name())?;
+        if let crate::contact::ContactMethod::Tracked { tolerance } = s.midway.method {
+            d.set_item("tracked_tolerance", tolerance)?;
+        }
         Ok(d)
     }
 
@@ -603,6 +619,7 @@ impl PyWorld {
         // The policy is how this world is driven, not part of the saved state: it stays, and
         // the record of checks starts afresh at the loaded step.
         let policy = self.w.time_step().policy();
+        loaded.settings.midway.method = self.w.settings.midway.method;
         let steps = loaded.steps;
         let ts = loaded.time_step_mut();
         ts.set_policy(policy).map_err(to_py_err)?;

@@ -182,11 +182,12 @@ def engine_contact(c: Case, **kw: object) -> dict | None:
     )
 
 
-def evaluate(c: Case, spec_gap: bool = False) -> dict:
+def evaluate(c: Case, spec_gap: bool = False, **engine_kw: object) -> dict:
     """Engine vs reference for one case: errors (overlap in units of r, normal in rad) and the
-    status 'ok' (converged and within tolerance), 'fallback' (flagged, safe) or 'FAIL'."""
+    status 'ok' (converged and within tolerance), 'fallback' (flagged, safe) or 'FAIL'.
+    ``engine_kw`` go to the engine's query (a warm start and contact method, say)."""
     ref = rc.contact(c.a, c.b)
-    eng = engine_contact(c)
+    eng = engine_contact(c, **engine_kw)
     out: dict = {"region": c.region, "seed": c.seed, "depth": c.depth}
     ref_ov = ref.overlap if ref is not None else 0.0
     if c.analytic_overlap is not None:
@@ -256,3 +257,36 @@ def summarise(rows: list[dict]) -> str:
             f"{max(r['spec_angle_gap'] for r in gaps):.2e} rad over {len(gaps)} cases"
         )
     return "\n".join(lines)
+
+
+# One step of a bed: B moves by up to 1e-3 r and turns by up to 1e-3 rad relative to A (a
+# particle at 0.1 m/s with dt = 1e-5 s moves 1e-6 m, a thousandth of a 1 mm particle).
+STEP_MOVE = 1e-3
+STEP_TURN = 1e-3
+
+
+def stepped(c: Case, rng: np.random.Generator) -> Case:
+    """The case a step later: B moved and turned by one step's worth (random direction)."""
+    d = rng.normal(size=3)
+    d *= rng.uniform(0, STEP_MOVE) * c.r / np.linalg.norm(d)
+    q = q_mul(q_axis(rng.normal(size=3), rng.uniform(0, STEP_TURN)), np.asarray(c.b.quat))
+    b = rc.Body(c.b.half, c.b.n1, c.b.n2, tuple(c.b.p + d), tuple(q))
+    return Case(c.region, c.seed, c.a, b, c.depth)
+
+
+def evaluate_tracked(c: Case, rng: np.random.Generator) -> dict | None:
+    """The tracked contact method on the case a step after `c`: the engine's solution at `c`
+    (cold, full solve) is the warm start, as a world would carry it (the midway point in A's body
+    frame, and λ), and the result at the stepped pose is compared with the reference there.
+    None when the start pose has no converged contact to carry."""
+    e0 = engine_contact(c)
+    if e0 is None or not e0["converged"]:
+        return None
+    warm = c.a.R.T @ (np.asarray(e0["midway"]) - c.a.p)
+    out = evaluate(
+        stepped(c, rng),
+        warm_point=list(warm),
+        warm_lambda=e0["lambda"],
+        method="tracked",
+    )
+    return out

@@ -12,6 +12,8 @@ from dem_shapes.bench.accuracy import (
     AccuracyReport,
     BulkTimeStepKnob,
     BulkTimeStepRow,
+    ContactMethodKnob,
+    ContactMethodRow,
     NewtonKnob,
     NewtonRow,
     R,
@@ -46,6 +48,15 @@ def test_bench_accuracy_quick_writes_the_report(tmp_path):
     # tightening the tolerance never makes the overlap worse; 1e-12 reaches ~1e-10 r
     assert rows[-1]["overlap_error_max_r"] <= rows[0]["overlap_error_max_r"] + 1e-15
     assert rows[-1]["overlap_error_max_r"] < 1e-8
+    # The contact method a step later: the full solve is exact to its tolerance; the tracked
+    # method's overlap error is second order in its residual tolerance, the normal's first order
+    # (both within the contact corpus's 1e-6), and at 1e-7 it takes at most the two corrections.
+    cm = {(r["method"], r["tracked_tolerance"]): r for r in res["contact_method"]["rows"]}
+    assert cm["midway", 0.0]["overlap_error_max_r"] < 1e-9
+    tracked = cm["tracked", 1e-7]
+    assert tracked["overlap_error_max_r"] < 1e-9 and tracked["angle_error_max"] < 1e-6
+    assert tracked["iterations_median"] <= 2
+    assert cm["tracked", 1e-5]["angle_error_max"] < 1e-4
     # SQ: the volume and the wall-contact deviation from the cube shrink as N grows
     sq = res["representations"]["sq"]
     assert sq[0]["volume_error"] > sq[-1]["volume_error"]
@@ -74,6 +85,13 @@ def _full_report():
     return AccuracyReport(
         newton=NewtonKnob(
             "engine at tolerance 1e-14", 2, (NewtonRow(1e-8, 2e-12, 1e-12, 3e-6, 4.5),)
+        ),
+        contact_method=ContactMethodKnob(
+            2,
+            (
+                ContactMethodRow("midway", 0.0, 1e-12, 1e-13, 1e-10, 3e-6, 2.0),
+                ContactMethodRow("tracked", 1e-7, 1e-11, 1e-12, 1e-8, 1.5e-6, 1.0),
+            ),
         ),
         time_step=TimeStepKnob(
             "impact SQ(N6)", 1.25e-7, 0.4999, (TimeStepRow(2e-6, 0.5001, 2e-4, 18.0),)

@@ -33,6 +33,21 @@ def test_every_corpus_case_converges_accurately_or_falls_back_safely(quick_rows)
             assert r["analytic_err"] < 1e-12
 
 
+def test_tracked_method_a_step_later_matches_the_reference():
+    """The tracked contact method (one Newton correction of last step's point) keeps the
+    corpus's tolerances against the independent reference, a step's motion after every quick
+    case, and takes its short path (at most two corrections) for most of them: a test that the
+    fallback to the full solve alone could not pass. (Flat face-on-face and edge-on-face
+    contacts are the exception: turning one body moves their midway point far along the face,
+    and the full solve takes over.)"""
+    rng = np.random.default_rng(7)
+    rows = [r for c in corpus.cases(QUICK_SEEDS) if (r := corpus.evaluate_tracked(c, rng))]
+    bad = [r for r in rows if r["status"] == "FAIL"]
+    assert not bad, bad
+    short = [r for r in rows if r["status"] == "ok" and r["iterations"] <= 2]
+    assert len(rows) >= 30 and len(short) >= 0.7 * len(rows), (len(rows), len(short))
+
+
 @seed(20240601)
 @settings(max_examples=15, deadline=None)
 @given(

@@ -8,6 +8,10 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
   (``reference``: a callable given by the caller, e.g. the tests' independent high-precision
   solver; by default the engine at tolerance 1e-14, and the JSON says which) vs the time of one
   cold contact query.
+- contact method (midway; tracked at residual tolerances 1e-5 … 1e-9): the overlap and normal
+  errors of SQ–SQ contacts a step after they were solved (B moved by up to 1e-3 r and turned by
+  up to 1e-3 rad), warm-started as a world carries them, against the full solve at tolerance
+  1e-14 at the stepped pose, vs the time of one warm-started query.
 - time step: the impact rebound ratio (SQ(N6), face first) against a converged small-dt answer
   vs the wall time per simulated second.
 - time step in bulk (full report only): how still an MS(8) packing is under the Jenike lid at
@@ -25,7 +29,8 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
   callable there adds its rows to the table.
 
 ``accuracy()`` returns an :class:`AccuracyReport`, typed as the scenes' results are: one frozen
-dataclass per knob (``newton``: :class:`NewtonKnob` of :class:`NewtonRow`, ``time_step``:
+dataclass per knob (``newton``: :class:`NewtonKnob` of :class:`NewtonRow`,
+``contact_method``: :class:`ContactMethodKnob` of :class:`ContactMethodRow`, ``time_step``:
 :class:`TimeStepKnob`, ``bulk_time_step``: :class:`BulkTimeStepKnob`, ``representations``:
 :class:`Representations` of :class:`RepresentationRow`, ``scene_errors``: :class:`SceneError`
 by hook and label), ``config`` (:class:`AccuracyConfig`), ``wall_seconds``, and ``table()``,
@@ -44,7 +49,7 @@ from typing import Any, ClassVar, Literal, TypeVar, get_args
 
 import numpy as np
 
-from .. import _core
+from .. import _core, quaternions
 from ..output import fields_dict, finish, num, read_scene, reading, subplots, write_json
 from ..quaternions import random as random_quaternions
 from ..scenes.impact import impact_case
@@ -240,6 +245,39 @@ class NewtonKnob:
 
 
 @dataclass(frozen=True)
+class ContactMethodRow(_Row):
+    """One contact method for a persisting contact (``World.set_contact_method``): the overlap
+    error (max and median over the cases, / r) and the normal's largest angle error [rad] a
+    step after each case against the reference there, the median time of one warm-started
+    contact query and the median iteration count."""
+
+    method: str
+    tracked_tolerance: float
+    overlap_error_max_r: float
+    overlap_error_median_r: float
+    angle_error_max: float
+    seconds_per_contact: float
+    iterations_median: float
+
+
+@dataclass(frozen=True)
+class ContactMethodKnob:
+    """The contact methods, over ``cases`` random SQ–SQ contacts each carried one step (B moved
+    by up to ``STEP_MOVE`` r and turned by up to ``STEP_TURN`` rad), against the engine's full
+    solve at tolerance 1e-14 at the stepped pose."""
+
+    cases: int
+    rows: tuple[ContactMethodRow, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"cases": self.cases, "rows": [r.to_dict() for r in self.rows]}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> ContactMethodKnob:
+        return cls(int(d["cases"]), tuple(ContactMethodRow.from_dict(r) for r in d["rows"]))
+
+
+@dataclass(frozen=True)
 class TimeStepRow(_Row):
     """One time step of the impact: its rebound ratio, the error against the small-dt rebound
     and the wall seconds per simulated second."""
@@ -397,6 +435,77 @@ def newton_tolerance(
     )
 
 
+STEP_MOVE = 1e-3
+STEP_TURN = 1e-3
+# (method, tracked tolerance); the midway row's tolerance is unused
+CONTACT_METHODS: tuple[tuple[Literal["tracked", "midway"], float], ...] = (
+    ("midway", 0.0),
+    ("tracked", 1e-5),
+    ("tracked", 1e-6),
+    ("tracked", 1e-7),
+    ("tracked", 1e-9),
+)
+
+
+def _angle(a: Any, b: Any) -> float:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    c = float(a @ b) / float(np.linalg.norm(a) * np.linalg.norm(b))
+    return float(np.arccos(min(1.0, max(-1.0, c))))
+
+
+def contact_method(quick: bool = False, repeats: int = 5) -> ContactMethodKnob:
+    """The error and the cost of each contact method on SQ–SQ contacts a step after they were
+    solved: each case is solved in full, B moved and turned by one step's worth, and the contact
+    there queried warm-started from the first solution, as a world carries it."""
+    rng = np.random.default_rng(11)
+    cases = []
+    for c in _contact_cases(4 if quick else 12):
+        sq = _core.Superquadric.cube(R, c["n"])
+        e0 = _core.sq_contact(sq, [0, 0, 0], c["qa"], sq, c["pos_b"], c["qb"])
+        assert e0 is not None
+        ra = quaternions.matrices(c["qa"])
+        d = rng.normal(size=3)
+        d *= rng.uniform(0, STEP_MOVE) * R / np.linalg.norm(d)
+        axis = rng.normal(size=3)
+        half = 0.5 * rng.uniform(0, STEP_TURN)
+        turn = np.array([np.cos(half), *(np.sin(half) * axis / np.linalg.norm(axis))])
+        qb = list(quaternions.multiply(turn, c["qb"]))
+        pos_b = list(np.asarray(c["pos_b"]) + d)
+        ref = _core.sq_contact(sq, [0, 0, 0], c["qa"], sq, pos_b, qb, tolerance=1e-14)
+        assert ref is not None
+        warm = list(ra.T @ np.asarray(e0["midway"]))
+        cases.append((sq, c["qa"], pos_b, qb, warm, e0["lambda"], ref))
+    rows = []
+    for method, tol in CONTACT_METHODS:
+        errs, angles, times, its = [], [], [], []
+        for sq, qa, pos_b, qb, warm, lam, ref in cases:
+            kw: dict[str, Any] = {"method": method, "warm_point": warm, "warm_lambda": lam}
+            if method == "tracked":
+                kw["tracked_tolerance"] = tol
+            res = [
+                _core.sq_contact(sq, [0, 0, 0], qa, sq, pos_b, qb, repeat=50, **kw)
+                for _ in range(repeats)
+            ]
+            first = res[0]
+            assert first is not None
+            times.append(statistics.median(r["seconds"] for r in res if r is not None))
+            errs.append(abs(first["overlap"] - ref["overlap"]) / R)
+            angles.append(_angle(first["normal"], ref["normal"]))
+            its.append(first["iterations"])
+        rows.append(
+            ContactMethodRow(
+                method=method,
+                tracked_tolerance=tol,
+                overlap_error_max_r=max(errs),
+                overlap_error_median_r=statistics.median(errs),
+                angle_error_max=max(angles),
+                seconds_per_contact=statistics.median(times),
+                iterations_median=statistics.median(its),
+            )
+        )
+    return ContactMethodKnob(cases=len(cases), rows=tuple(rows))
+
+
 def _impact_cost(label: str, dt: float, repeats: int) -> tuple[float, float]:
     """(rebound ratio, median wall seconds per simulated second) of the impact scene."""
     cases = [impact_case(label, dt=dt) for _ in range(repeats)]
@@ -547,6 +656,7 @@ class AccuracyReport:
     report); ``pending_hooks``: those without a scene yet, with the reason."""
 
     newton: NewtonKnob
+    contact_method: ContactMethodKnob
     time_step: TimeStepKnob
     bulk_time_step: BulkTimeStepKnob
     representations: Representations
@@ -565,6 +675,21 @@ class AccuracyReport:
                 f"{r.tolerance:>8.0e}{r.overlap_error_max_r:>12.2e}"
                 f"{r.overlap_error_median_r:>12.2e}{r.seconds_per_contact * 1e6:>12.2f}"
                 f"{r.iterations_median:>5.0f}"
+            )
+        cm = self.contact_method
+        lines.append(
+            f"\nContact method (a step after {cm.cases} contacts, vs the full solve at 1e-14)"
+        )
+        lines.append(
+            f"{'method':<9}{'tol':>8}{'max err/r':>12}{'med err/r':>12}{'angle':>10}"
+            f"{'µs/contact':>12}{'it':>5}"
+        )
+        for m in cm.rows:
+            tol = f"{m.tracked_tolerance:>8.0e}" if m.method == "tracked" else f"{'':>8}"
+            lines.append(
+                f"{m.method:<9}{tol}{m.overlap_error_max_r:>12.2e}"
+                f"{m.overlap_error_median_r:>12.2e}{m.angle_error_max:>10.1e}"
+                f"{m.seconds_per_contact * 1e6:>12.2f}{m.iterations_median:>5.0f}"
             )
         ts = self.time_step
         lines.append(f"\nTime step ({ts.scene}, rebound vs dt = {ts.reference_dt:.2e})")
@@ -631,7 +756,18 @@ class AccuracyReport:
                 (r.seconds_per_contact * 1e6, max(r.overlap_error_max_r, 1e-17)),
                 fontsize=7,
             )
-        ax[0].set_xlabel("time per SQ–SQ contact query [µs]")
+        for m in self.contact_method.rows:
+            tag = m.method if m.method == "midway" else f"tracked {m.tracked_tolerance:.0e}"
+            ax[0].loglog(
+                [m.seconds_per_contact * 1e6],
+                [max(m.overlap_error_max_r, 1e-17)],
+                "^" if m.method == "tracked" else "v",
+                color="C3",
+            )
+            ax[0].annotate(
+                tag, (m.seconds_per_contact * 1e6, max(m.overlap_error_max_r, 1e-17)), fontsize=7
+            )
+        ax[0].set_xlabel("time per SQ–SQ contact query [µs] (o cold; ^ v a step later, warm)")
         ax[0].set_ylabel("max overlap error / r")
         ax[0].set_title("Newton tolerance")
         tr = self.time_step.rows
@@ -694,6 +830,7 @@ class AccuracyReport:
     def _results_json(self) -> dict[str, Any]:
         results: dict[str, Any] = {
             "newton": self.newton.to_dict(),
+            "contact_method": self.contact_method.to_dict(),
             "time_step": self.time_step.to_dict(),
             "bulk_time_step": self.bulk_time_step.to_dict(),
             "representations": self.representations.to_dict(),
@@ -741,6 +878,7 @@ class AccuracyReport:
             }
             return cls(
                 newton=NewtonKnob.from_dict(res["newton"]),
+                contact_method=ContactMethodKnob.from_dict(res["contact_method"]),
                 time_step=TimeStepKnob.from_dict(res["time_step"]),
                 bulk_time_step=BulkTimeStepKnob.from_dict(res["bulk_time_step"]),
                 representations=Representations.from_dict(res["representations"]),
@@ -764,6 +902,7 @@ def accuracy(
     t0 = time.perf_counter()
     reps = 2 if quick else 5
     newton = newton_tolerance(quick, reps, reference, reference_name)
+    method = contact_method(quick, reps)
     steps = time_step(quick, 1 if quick else 3)
     bulk = bulk_time_step(quick)
     reps_ = representations(quick, 1 if quick else 3)
@@ -773,6 +912,7 @@ def accuracy(
             errors[name] = {lab: hook(lab) for lab in HOOK_LABELS}
     report = AccuracyReport(
         newton=newton,
+        contact_method=method,
         time_step=steps,
         bulk_time_step=bulk,
         representations=reps_,
