@@ -327,11 +327,15 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         why = f"only {int(heap.sum())} particles reached the floor and came to rest: no heap"
     else:
         prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
-        try:
-            fit = angle_of_repose(prof)
-            angle, used = fit.angle_deg, fit.used
-        except InvalidParameterError as e:
-            why = _why_no_angle(pos[heap], study_shape(label, cfg.edge), str(e))
+        shape = study_shape(label, cfg.edge)
+        # A monolayer has no slope, even where a line can be fitted to its centres.
+        why = _monolayer(pos[heap], shape)
+        if not why:
+            try:
+                fit = angle_of_repose(prof)
+                angle, used = fit.angle_deg, fit.used
+            except InvalidParameterError as e:
+                why = f"no line could be fitted to the heap profile ({e})"
     wall = runner.wall_seconds + build_seconds
     return ReposeCase(
         label=label,
@@ -358,9 +362,10 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
     )
 
 
-def _why_no_angle(heap: NDArray[np.float64], shape: Any, error: str) -> str:
-    """Why no angle could be fitted to the heap's centres ``heap``: a monolayer (the particles
-    spread over the floor, no heap stands) or the fit's own reason."""
+def _monolayer(heap: NDArray[np.float64], shape: Any) -> str:
+    """Why the heap's centres ``heap`` have no angle if they lie in a monolayer (the particles
+    spread over the floor, no heap stands: their heights span less than one particle size),
+    else ""."""
     height = float(np.ptp(heap[:, 2])) if heap.shape[0] else 0.0
     d = 2 * shape.bounding_radius
     if height < d:
@@ -369,7 +374,7 @@ def _why_no_angle(heap: NDArray[np.float64], shape: Any, error: str) -> str:
             f"within {height * 1e3:.2f} mm of height, under one particle size {d * 1e3:.2f} mm): "
             "no heap stands, so there is no slope (spheres without rolling resistance roll flat)"
         )
-    return f"no line could be fitted to the heap profile ({error})"
+    return ""
 
 
 @dataclass
