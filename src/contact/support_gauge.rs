@@ -18,12 +18,21 @@ pub trait SupportGauge: ConvexGauge {
         let c = self.centre();
         c + (x - c) / (self.value(x) + 1.0)
     }
+    /// An upper bound of the body's reach max (x − c)·d along the unit direction `d` (its
+    /// support value about the centre), cheaper than the support point.
+    fn reach_bound(&self, _d: &Vec3) -> f64 {
+        self.bounding_radius()
+    }
 }
 
 impl SupportGauge for SqPose<'_> {
     #[inline]
     fn support(&self, d: &Vec3) -> Vec3 {
         self.pos + self.rot * self.shape.support_point(&self.rot.tr_mul(d))
+    }
+    #[inline]
+    fn reach_bound(&self, d: &Vec3) -> f64 {
+        self.shape.support_value_bound(&self.rot.tr_mul(d))
     }
 }
 
@@ -32,6 +41,10 @@ impl SupportGauge for BallPose {
     fn support(&self, d: &Vec3) -> Vec3 {
         self.centre + d.normalize() * self.radius
     }
+    #[inline]
+    fn reach_bound(&self, _d: &Vec3) -> f64 {
+        self.radius
+    }
     fn radial_point(&self, x: &Vec3) -> Vec3 {
         self.centre + (x - self.centre).normalize() * self.radius
     }
@@ -39,6 +52,8 @@ impl SupportGauge for BallPose {
 
 /// A body against the plane through `p0` with unit normal `n` pointing towards the body: the
 /// deepest point is the support point in −n. Body B = the wall (normal from the body into it).
+/// A body whose reach bound along −n does not get to the plane is apart without its support
+/// point (most of a bed's wall candidates: the support point takes fractional powers).
 pub fn support_plane_contact<B: SupportGauge + ?Sized>(
     b: &B,
     p0: &Vec3,
@@ -46,6 +61,9 @@ pub fn support_plane_contact<B: SupportGauge + ?Sized>(
     rule: &CurvatureRule,
     r_eq: f64,
 ) -> Option<ContactGeometry> {
+    if (p0 - b.centre()).dot(n) + b.reach_bound(&(-n)) <= 0.0 {
+        return None;
+    }
     let s = b.support(&(-n));
     let overlap = (p0 - s).dot(n);
     if overlap.is_nan() || overlap <= 0.0 {
