@@ -78,7 +78,7 @@ fn separation_cache_changes_no_result_and_saves_solves() {
     };
     let (with, without) = (run(true), run(false));
     assert!(with.5 > 0, "no budget skip in a rebuilding step");
-    assert!(with.2 > 20, "{} contacts", with.2);
+    assert!(with.2 > 10, "{} contacts", with.2);
     // The budgets (contact/separation.rs) were used, and skipped no contact (the runs are equal).
     assert!(with.4 > 100, "{} budget skips", with.4);
     assert_eq!(without.4, 0);

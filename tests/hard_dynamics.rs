@@ -120,7 +120,7 @@ fn sq_n10_cube_rests_on_another_for_one_second() {
 }
 
 /// Five SQ(N8) cubes stacked for 1 s. dt = 1e-5 (0.14 of the Rayleigh time, 6.9e-5 s) keeps the
-/// test fast (13 s; at 2e-6 it would take ~65 s); the two-cube case above runs at the study's
+/// test fast (about 1.3 s; at 2e-6 five times that); the two-cube case above runs at the study's
 /// 2e-6. Measured at 1e-5: the stack rocks at |ω| ~ 0.4 rad/s and gains ~2e-5 m g r of energy
 /// over 0.9 s, so the energy bound here is 1e-4 m g r (the two-cube case at 2e-6 holds 1e-6).
 #[test]

@@ -40,13 +40,19 @@ pub fn rotation_quat(v: &Vec3) -> Quat {
     Unit::new_unchecked(Quaternion::new(c, s * v.x, s * v.y, s * v.z))
 }
 
+/// Whether the principal moments are equal (to 1e-12): a sphere, a cube-like SQ or MS. Then
+/// L = I ω in any frame, and ω is constant between kicks.
+#[inline]
+pub fn is_isotropic(inertia: &Vec3) -> bool {
+    (inertia.x - inertia.y).abs() <= 1e-12 * inertia.x
+        && (inertia.y - inertia.z).abs() <= 1e-12 * inertia.x
+}
+
 /// Advance the orientation `q` (body→world) of a free rigid body with body-frame principal
 /// moments `inertia` and world angular momentum `l_world` over `h`. Returns the new
 /// orientation; `l_world` is unchanged by construction.
 pub fn free_rotation(q: &Quat, inertia: &Vec3, l_world: &Vec3, h: f64) -> Quat {
-    let iso = (inertia.x - inertia.y).abs() <= 1e-12 * inertia.x
-        && (inertia.y - inertia.z).abs() <= 1e-12 * inertia.x;
-    if iso {
+    if is_isotropic(inertia) {
         // Isotropic body: ω = L / I is constant; exact rotation.
         let w = l_world / inertia.x;
         return rotation_quat(&(w * h)) * q;

@@ -2,7 +2,7 @@
 //! end of one step and the start of the next in one pass over the particle arrays (the same
 //! arithmetic in the same order as two passes: bit-identical).
 
-use super::rotation::{free_rotation, DofLocks};
+use super::rotation::{free_rotation, is_isotropic, rotation_quat, DofLocks};
 use crate::math::{Quat, Vec3};
 
 /// One particle's state and what drives it, borrowed from the particle arrays.
@@ -50,6 +50,10 @@ impl VerletBody<'_> {
                 if self.w.norm_squared() > 0.0 {
                     *self.q = Quat::from_scaled_axis(*self.w * dt) * *self.q;
                 }
+            } else if is_isotropic(self.inertia) {
+                // L = I ω: the half kick and the exact turn at constant ω, with no frame change.
+                *self.w += self.torque * (0.5 * dt / self.inertia.x);
+                *self.q = rotation_quat(&(*self.w * dt)) * *self.q;
             } else {
                 let l = angular_momentum(self.q, self.inertia, self.w) + self.torque * (0.5 * dt);
                 *self.q = free_rotation(self.q, self.inertia, &l, dt);
@@ -64,8 +68,12 @@ impl VerletBody<'_> {
     pub fn kick<const ROT: bool>(&mut self, g: &Vec3, dt: f64) -> bool {
         self.kick_translation(g, dt);
         if ROT && !self.locks.rotation() {
-            let l = angular_momentum(self.q, self.inertia, self.w) + self.torque * (0.5 * dt);
-            *self.w = omega_from_l(self.q, self.inertia, &l);
+            if is_isotropic(self.inertia) {
+                *self.w += self.torque * (0.5 * dt / self.inertia.x);
+            } else {
+                let l = angular_momentum(self.q, self.inertia, self.w) + self.torque * (0.5 * dt);
+                *self.w = omega_from_l(self.q, self.inertia, &l);
+            }
         }
         self.x.iter().all(|c| c.is_finite())
             && self.v.iter().all(|c| c.is_finite())
