@@ -41,47 +41,85 @@ pub fn cbrt(x: f64) -> f64 {
     (y - (y * y * y - a) / (3.0 * y * y)).copysign(x)
 }
 
-/// Solves `m x = b` for a 4×4 system by Gaussian elimination with partial pivoting (what
-/// `m.lu().solve(b)` does, without the decomposition's generic bookkeeping: the midway solve
-/// does one a Newton iteration). `None` when a pivot is exactly zero or not finite.
+/// A 4×4 matrix factorised by Gaussian elimination with partial pivoting (what `m.lu()` does,
+/// without the decomposition's generic bookkeeping: the midway solve does one a Newton
+/// iteration, and the tracked method solves twice with one factorisation). Rows are stored
+/// permuted; below the diagonal the multipliers, on it the pivots' reciprocals (one division
+/// per pivot: per row they were a tenth of an SQ bed's step).
+#[derive(Clone, Copy, Debug)]
+pub struct Lu4 {
+    a: [[f64; 4]; 4],
+    perm: [usize; 4],
+}
+
+impl Lu4 {
+    /// `None` when a pivot is exactly zero or not finite.
+    #[inline]
+    #[allow(clippy::needless_range_loop)] // constant index ranges: the loops unroll
+    pub fn new(m: &Matrix4<f64>) -> Option<Self> {
+        let mut a = [[0.0f64; 4]; 4];
+        for (r, row) in a.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = m[(r, c)];
+            }
+        }
+        let mut perm = [0, 1, 2, 3];
+        for k in 0..4 {
+            let mut p = k;
+            for r in k + 1..4 {
+                if a[r][k].abs() > a[p][k].abs() {
+                    p = r;
+                }
+            }
+            a.swap(k, p);
+            perm.swap(k, p);
+            let piv = a[k][k];
+            if piv == 0.0 || !piv.is_finite() {
+                return None;
+            }
+            let inv = 1.0 / piv;
+            a[k][k] = inv;
+            for r in k + 1..4 {
+                let f = a[r][k] * inv;
+                a[r][k] = f;
+                for c in k + 1..4 {
+                    a[r][c] -= f * a[k][c];
+                }
+            }
+        }
+        Some(Lu4 { a, perm })
+    }
+
+    /// x with m x = b.
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    pub fn solve(&self, b: &Vector4<f64>) -> Vector4<f64> {
+        let a = &self.a;
+        let mut y = [0.0f64; 4];
+        for k in 0..4 {
+            let mut s = b[self.perm[k]];
+            for c in 0..k {
+                s -= a[k][c] * y[c];
+            }
+            y[k] = s;
+        }
+        let mut x = Vector4::zeros();
+        for k in (0..4).rev() {
+            let mut s = y[k];
+            for c in k + 1..4 {
+                s -= a[k][c] * x[c];
+            }
+            x[k] = s * a[k][k];
+        }
+        x
+    }
+}
+
+/// Solves `m x = b` for a 4×4 system ([`Lu4`]). `None` when a pivot is exactly zero or not
+/// finite.
 #[inline]
-#[allow(clippy::needless_range_loop)] // constant index ranges: the loops unroll
 pub fn solve4(m: &Matrix4<f64>, b: &Vector4<f64>) -> Option<Vector4<f64>> {
-    let mut a = [[0.0f64; 5]; 4];
-    for (r, row) in a.iter_mut().enumerate() {
-        for (c, v) in row.iter_mut().take(4).enumerate() {
-            *v = m[(r, c)];
-        }
-        row[4] = b[r];
-    }
-    for k in 0..4 {
-        let mut p = k;
-        for r in k + 1..4 {
-            if a[r][k].abs() > a[p][k].abs() {
-                p = r;
-            }
-        }
-        a.swap(k, p);
-        let piv = a[k][k];
-        if piv == 0.0 || !piv.is_finite() {
-            return None;
-        }
-        for r in k + 1..4 {
-            let f = a[r][k] / piv;
-            for c in k + 1..5 {
-                a[r][c] -= f * a[k][c];
-            }
-        }
-    }
-    let mut x = Vector4::zeros();
-    for k in (0..4).rev() {
-        let mut s = a[k][4];
-        for c in k + 1..4 {
-            s -= a[k][c] * x[c];
-        }
-        x[k] = s / a[k][k];
-    }
-    Some(x)
+    Lu4::new(m).map(|lu| lu.solve(b))
 }
 
 /// `t^k` for an integer `k`: the small exponents unrolled in exactly the order of

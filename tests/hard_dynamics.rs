@@ -104,7 +104,10 @@ fn check_column(n_cubes: usize, n: f64, dt: f64, energy_tol: f64) {
     assert!(e1 - e0 <= energy_tol * mgr, "energy gain {:e}", e1 - e0);
     assert!(drift < 1e-3 * R, "drift {drift:e}");
     assert!(tilt < 1e-3, "tilt {tilt:e}");
-    assert!(v < 1e-4 && om < 1.0, "residual speeds {v:e} {om:e}");
+    // Resting means at rest: a contact point that wanders over the flat faces keeps a cube
+    // jittering (two SQ(N10) cubes: |ω| ≈ 1.5e-2 rad/s with the tracked method at 1e-8, 1e-5
+    // at its default 1e-10, 2e-5 with the full solve).
+    assert!(v < 1e-4 && om < 1e-3, "residual speeds {v:e} {om:e}");
     // Still standing: each cube above the one below by about one edge.
     for k in 1..n_cubes {
         let dz = w.particles.pos[k].z - w.particles.pos[k - 1].z;

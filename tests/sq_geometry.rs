@@ -85,6 +85,38 @@ proptest! {
         }
     }
 
+    /// The same for the equal-exponent cubes of the study at their integer blockiness, where
+    /// the ellipsoid (N = 2) is closed form and `eval_near` is the single-level Hessian.
+    #[test]
+    fn integer_n_gauges_match_finite_differences(
+        x in -1.2f64..1.2, y in -1.2f64..1.2, z in -1.2f64..1.2,
+        k in 0usize..7,
+    ) {
+        let n = [2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 20.0][k];
+        let p = Vec3::new(x, y, z);
+        prop_assume!(p.x.abs() > 0.05 && p.y.abs() > 0.05 && p.z.abs() > 0.05);
+        let s = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n, n).unwrap();
+        let h = 1e-6;
+        for e in [s.eval(&p), s.eval_near(&p)] {
+            prop_assert!((e.value - s.value(&p)).abs() < 1e-14);
+            for k in 0..3 {
+                let mut dp = Vec3::zeros();
+                dp[k] = h;
+                let gfd = (s.value(&(p + dp)) - s.value(&(p - dp))) / (2.0 * h);
+                prop_assert!((gfd - e.grad[k]).abs() < 1e-6 * (1.0 + e.grad[k].abs()));
+                let (_, gp) = s.value_grad(&(p + dp));
+                let (_, gm) = s.value_grad(&(p - dp));
+                for l in 0..3 {
+                    let hfd = (gp[l] - gm[l]) / (2.0 * h);
+                    prop_assert!(
+                        (hfd - e.hess[(l, k)]).abs() < 1e-4 * (1.0 + e.hess[(l, k)].abs()),
+                        "N{n} H[{l},{k}] fd {hfd} analytic {}", e.hess[(l, k)]
+                    );
+                }
+            }
+        }
+    }
+
     /// The closed-form support point beats every sampled surface point in its direction.
     #[test]
     fn support_point_is_the_farthest(

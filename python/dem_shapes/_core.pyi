@@ -248,7 +248,7 @@ class World:
     def set_curvature(self, mode: Literal["mean", "gaussian"], limit_factor: float) -> None: ...
     def set_newton(self, tolerance: float, max_iterations: int = 60) -> None: ...
     def set_contact_method(
-        self, method: Literal["tracked", "midway"], tolerance: float = 1e-7
+        self, method: Literal["tracked", "midway"], tolerance: float = 1e-10
     ) -> None: ...
     def config(self) -> dict[str, Any]: ...
     def contacts(self) -> dict[str, NDArray[Any]]: ...
@@ -343,7 +343,7 @@ def sq_contact(
     warm_point: list[float] | tuple[float, float, float] | None = None,
     warm_lambda: float = 1.0,
     method: Literal["tracked", "midway"] = "tracked",
-    tracked_tolerance: float = 1e-7,
+    tracked_tolerance: float = 1e-10,
 ) -> dict[str, Any] | None:
     """The engine's SQ–SQ contact (normal A → B): point, normal, overlap, radius_a, radius_b,
     iterations, converged, fallback, midway, lambda, seconds (mean per query over ``repeat``).

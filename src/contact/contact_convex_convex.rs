@@ -109,6 +109,19 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             }
         }
     }
+    if let (ContactMethod::Tracked { .. }, true) = (settings.method, sol.converged) {
+        // The tracked method builds every contact's geometry one way, whichever solve found
+        // its point: a contact that alternates between the short path and the full solve
+        // would otherwise see its overlap and radius jump by the two constructions' difference.
+        let t = TrackedSolution {
+            sol,
+            at_start: sol.at_solution(),
+        };
+        if let Some(mut c) = tracked_contact(a, b, frame_a, &t, rule, r_eq_a, r_eq_b) {
+            c.iterations = total_it;
+            return c;
+        }
+    }
     let warm_out = warm_of(&sol, frame_a);
     let f = sol.f_a.max(sol.f_b);
     let mut out = ConvexContact {
@@ -196,11 +209,11 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     if !n.iter().all(|v| v.is_finite()) {
         return None;
     }
+    let s0 = &t.at_start;
     let ta = line_surface_newton2(a, &sol.x, &n, sol.f_a, &sol.grad_a);
     let tb = line_surface_newton2(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
     let xa = sol.x + n * ta;
     let xb = sol.x - n * tb;
-    let s0 = &t.at_start;
     let geom = ContactGeometry {
         point: 0.5 * (xa + xb),
         normal: n,

@@ -13,6 +13,11 @@ pub trait ConvexGauge {
     fn value(&self, x: &Vec3) -> f64;
     fn value_grad(&self, x: &Vec3) -> (f64, Vec3);
     fn eval(&self, x: &Vec3) -> (f64, Vec3, Mat3);
+    /// [`Self::eval`] at a point near the solution of a contact (the tracked method's start):
+    /// a cheaper form where the body has one that agrees to round-off there.
+    fn eval_near(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
+        self.eval(x)
+    }
     /// Principal curvatures at a world-frame surface point.
     fn principal_curvatures(&self, x: &Vec3) -> (f64, f64);
     /// The radius of curvature the force law uses at a surface point.
@@ -73,6 +78,15 @@ impl ConvexGauge for SqPose<'_> {
     #[inline]
     fn eval(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
         let e = self.shape.eval(&self.to_body(x));
+        (
+            e.value,
+            self.rot * e.grad,
+            self.rot * e.hess * self.rot.transpose(),
+        )
+    }
+    #[inline]
+    fn eval_near(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
+        let e = self.shape.eval_near(&self.to_body(x));
         (
             e.value,
             self.rot * e.grad,

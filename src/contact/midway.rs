@@ -14,7 +14,7 @@
 
 use super::convex::ConvexGauge;
 use crate::error::{check_range, DemError, DemResult};
-use crate::math::{solve4, Mat3, Matrix4, Vec3, Vector4};
+use crate::math::{solve4, Lu4, Mat3, Matrix4, Vec3, Vector4};
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MidwaySettings {
@@ -52,9 +52,12 @@ pub enum ContactMethod {
     Tracked { tolerance: f64 },
 }
 
-/// The tracked method's residual tolerance by default: the normal's error is at most about the
-/// residual (here 1e-7 rad), the overlap's error second order in it.
-pub const TRACKED_TOLERANCE: f64 = 1e-7;
+/// The tracked method's residual tolerance by default, the full solve's own: an SQ(N10) cube
+/// resting on another keeps jittering at |ω| ≈ 1.5e-2 rad/s with 1e-8, 8e-3 with 1e-9 and
+/// 1e-5 with 1e-10 (the full solve: 2e-5; tests/hard_dynamics.rs), where on parallel flat
+/// faces the residual hardly pins the point. 1e-10 costs the SQ(N4) cost bed 14 % more
+/// instructions than 1e-8.
+pub const TRACKED_TOLERANCE: f64 = 1e-10;
 
 impl ContactMethod {
     /// "midway" or "tracked" (with the tracked method's residual `tolerance`).
@@ -102,6 +105,25 @@ pub struct MidwaySolution {
     /// ∇F_A(x) and ∇F_B(x) (the contact normal comes from them: not evaluated again).
     pub grad_a: Vec3,
     pub grad_b: Vec3,
+    /// ∇²F_A(x) and ∇²F_B(x) where they were evaluated at `x` (the full solve), else zero.
+    pub hess_a: Mat3,
+    pub hess_b: Mat3,
+}
+
+impl MidwaySolution {
+    /// The gauges at the solution, as [`AtStart`] (the full solve evaluates the Hessians at its
+    /// last point).
+    pub fn at_solution(&self) -> AtStart {
+        AtStart {
+            x: self.x,
+            f_a: self.f_a,
+            f_b: self.f_b,
+            grad_a: self.grad_a,
+            grad_b: self.grad_b,
+            hess_a: self.hess_a,
+            hess_b: self.hess_b,
+        }
+    }
 }
 
 struct Eval {
@@ -125,8 +147,13 @@ fn evaluate<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     lam: f64,
     l: f64,
 ) -> Eval {
-    let (fa, ga, ha) = a.eval(x);
-    let (fb, gb, hb) = b.eval(x);
+    eval_from(a.eval(x), b.eval(x), lam, l)
+}
+
+#[inline]
+fn eval_from(ea: (f64, Vec3, Mat3), eb: (f64, Vec3, Mat3), lam: f64, l: f64) -> Eval {
+    let (fa, ga, ha) = ea;
+    let (fb, gb, hb) = eb;
     let r1 = (ga + gb * lam) * l;
     let r = Vector4::new(r1.x, r1.y, r1.z, fa - fb);
     Eval {
@@ -261,13 +288,15 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         f_b: e.fb,
         grad_a: e.ga,
         grad_b: e.gb,
+        hess_a: e.ha,
+        hess_b: e.hb,
     }
 }
 
 /// The tracked correction of [`ContactMethod::Tracked`] from last step's point `(x0, λ0)`:
-/// the gauges with Hessians at x0; if their residual is ≤ `tol` the point stands, else one
-/// Newton step (at most a tenth of the length scale, λ kept positive) and values and gradients
-/// at the new point, accepted if its residual is ≤ `tol`. `None` when the correction is not
+/// the gauges with Hessians at x0, one Newton step (at most a tenth of the length scale, λ kept
+/// positive) and values and gradients at the new point, accepted if its residual is ≤ `tol`
+/// (else one chord step the same way). `None` when the correction is not
 /// accepted: the caller then runs the full solve (from the corrected point, `Err` carries it).
 /// The solution's `hessians` are those at x0, with the values and gradients there.
 pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
@@ -279,8 +308,9 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
 ) -> Result<TrackedSolution, (Vec3, f64)> {
     let l = a.length_scale().min(b.length_scale());
     let lam = lambda0.max(1e-8);
-    let e = evaluate(a, b, &x0, lam, l);
+    let e = eval_from(a.eval_near(&x0), b.eval_near(&x0), lam, l);
     let at_start = AtStart {
+        x: x0,
         f_a: e.fa,
         f_b: e.fb,
         grad_a: e.ga,
@@ -300,18 +330,21 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
                 f_b: fb,
                 grad_a: ga,
                 grad_b: gb,
+                hess_a: Mat3::zeros(),
+                hess_b: Mat3::zeros(),
             },
             at_start,
         }
     };
-    let r0 = e.r.amax();
-    if r0 <= tol {
-        return Ok(solution(x0, lam, 0, r0, e.fa, e.fb, e.ga, e.gb));
-    }
+    // Always one step, even where the start's residual already passes: on parallel flat faces
+    // (blocky SQs at rest) the residual hardly depends on where along the faces the point
+    // sits, and a point carried without correction drifts there, moving the force's line of
+    // action (an SQ(N10) cube resting on another tilted by 0.1 rad within 1 s).
     let j = jacobian(&e, lam, l);
-    let Some(step) = solve4(&j, &(-e.r)) else {
+    let Some(lu) = Lu4::new(&j) else {
         return Err((x0, lam));
     };
+    let step = lu.solve(&(-e.r));
     // The Newton step, then (if its residual does not pass) one chord step: the same Jacobian
     // with the new residual, which gains about the factor |Δx| / L (≈ 1e-4 a step in a bed)
     // for one linear solve and two gradients, where a second Newton step would need both
@@ -336,10 +369,7 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         if it == 2 || !r.is_finite() {
             break;
         }
-        let Some(chord) = solve4(&j, &(-res)) else {
-            break;
-        };
-        step = chord;
+        step = lu.solve(&(-res));
     }
     Err((x, lam1))
 }
@@ -347,6 +377,7 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
 /// The gauges at the tracked method's start point (for the curvature).
 #[derive(Clone, Copy, Debug)]
 pub struct AtStart {
+    pub x: Vec3,
     pub f_a: f64,
     pub f_b: f64,
     pub grad_a: Vec3,

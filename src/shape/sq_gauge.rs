@@ -171,6 +171,37 @@ pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (
     (ng.h - 1.0, grad)
 }
 
+/// Value, gradient and Hessian of the n1 = n2 gauge from the single-level norm (one root, where
+/// the nested form takes two): h = ‖t‖_n, ∂h/∂t_i = d_i, ∂²h/∂t_i∂t_j = (n − 1)(δ_ij e_i − d_i d_j)/h.
+/// Equal to [`gauge_full`] to round-off; used where the point is already near the solution (the
+/// tracked contact method), not by the full solve (see [`gauge_full`]).
+pub(crate) fn gauge_full_single(p: &Vec3, inv_half: &Vec3, l: &Level) -> GaugeEval {
+    let (h, d, e) = norm3(&scaled_abs(p, inv_half), l);
+    if h <= 0.0 {
+        return GaugeEval {
+            value: -1.0,
+            grad: Vec3::zeros(),
+            hess: Mat3::zeros(),
+        };
+    }
+    let s = Vec3::new(
+        p.x.signum() * inv_half.x,
+        p.y.signum() * inv_half.y,
+        p.z.signum() * inv_half.z,
+    );
+    let c = (l.n - 1.0) / h;
+    let sd = s.component_mul(&d);
+    let mut hess = sd * sd.transpose() * (-c);
+    for k in 0..3 {
+        hess[(k, k)] += c * e[k] * s[k] * s[k];
+    }
+    GaugeEval {
+        value: h - 1.0,
+        grad: sd,
+        hess,
+    }
+}
+
 /// Value, gradient and Hessian together (one pass). This keeps the nested two-level form even
 /// for n1 = n2: a single-level Hessian (equal to round-off) left some flat-face-on-flat-face N8
 /// solves of the hard-case corpus unconverged, the nested one converges them all.

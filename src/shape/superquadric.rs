@@ -1,7 +1,7 @@
 //! The superquadric shape: half-lengths and exponent, its gauge function, support map,
 //! curvatures and exact mass properties.
 
-use super::sq_gauge::{gauge_full, gauge_grad, gauge_value, GaugeEval, Level};
+use super::sq_gauge::{gauge_full, gauge_full_single, gauge_grad, gauge_value, GaugeEval, Level};
 use super::sq_mass::{sq_inertia, sq_volume};
 use crate::error::{check_positive, check_range, DemResult};
 use crate::math::{cbrt, tangent_basis, Power, Vec3};
@@ -97,6 +97,16 @@ impl Superquadric {
     #[inline]
     pub fn eval(&self, p: &Vec3) -> GaugeEval {
         gauge_full(p, &self.inv_half, &self.l1, &self.l2)
+    }
+    /// [`Self::eval`] for a point near a converged contact (single-level Hessian for n1 = n2;
+    /// see `sq_gauge::gauge_full_single`).
+    #[inline]
+    pub fn eval_near(&self, p: &Vec3) -> GaugeEval {
+        if self.n1 == self.n2 && self.n1 != 2.0 {
+            gauge_full_single(p, &self.inv_half, &self.l1)
+        } else {
+            self.eval(p)
+        }
     }
 
     /// The classic shape function f (overflow-free: f = (g + 1)^n1 − 1).

@@ -49,12 +49,13 @@ def test_bench_accuracy_quick_writes_the_report(tmp_path):
     assert rows[-1]["overlap_error_max_r"] <= rows[0]["overlap_error_max_r"] + 1e-15
     assert rows[-1]["overlap_error_max_r"] < 1e-8
     # The contact method a step later: the full solve is exact to its tolerance; the tracked
-    # method's overlap error is second order in its residual tolerance, the normal's first order
-    # (both within the contact corpus's 1e-6), and at 1e-7 it takes at most the two corrections.
+    # method's normal errs by about its residual tolerance, its overlap (~0.01 r deep here) by
+    # its quadratic model's few 1e-6 of itself, both within the contact corpus's 1e-6, and at
+    # its default 1e-10 it takes at most the two corrections.
     cm = {(r["method"], r["tracked_tolerance"]): r for r in res["contact_method"]["rows"]}
     assert cm["midway", 0.0]["overlap_error_max_r"] < 1e-9
-    tracked = cm["tracked", 1e-7]
-    assert tracked["overlap_error_max_r"] < 1e-9 and tracked["angle_error_max"] < 1e-6
+    tracked = cm["tracked", 1e-10]
+    assert tracked["overlap_error_max_r"] < 1e-7 and tracked["angle_error_max"] < 1e-6
     assert tracked["iterations_median"] <= 2
     assert cm["tracked", 1e-5]["angle_error_max"] < 1e-4
     # SQ: the volume and the wall-contact deviation from the cube shrink as N grows

@@ -8,7 +8,7 @@ Knobs and their measures (times are medians of repeated runs, measured in this r
   (``reference``: a callable given by the caller, e.g. the tests' independent high-precision
   solver; by default the engine at tolerance 1e-14, and the JSON says which) vs the time of one
   cold contact query.
-- contact method (midway; tracked at residual tolerances 1e-5 … 1e-9): the overlap and normal
+- contact method (midway; tracked at residual tolerances 1e-5 … 1e-10): the overlap and normal
   errors of SQ–SQ contacts a step after they were solved (B moved by up to 1e-3 r and turned by
   up to 1e-3 rad), warm-started as a world carries them, against the full solve at tolerance
   1e-14 at the stepped pose, vs the time of one warm-started query.
@@ -443,7 +443,8 @@ CONTACT_METHODS: tuple[tuple[Literal["tracked", "midway"], float], ...] = (
     ("tracked", 1e-5),
     ("tracked", 1e-6),
     ("tracked", 1e-7),
-    ("tracked", 1e-9),
+    ("tracked", 1e-8),
+    ("tracked", 1e-10),
 )
 
 
