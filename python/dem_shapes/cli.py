@@ -22,6 +22,8 @@ Soltanbeigi et al. (2018).
       draw saved runs (e.g. one study-size run per shape) in one figure
   dem-shapes bench cost|accuracy [--quick] [--out DIR]
       the cost benchmark (Fig. 15) or accuracy against cost
+  dem-shapes bench peers --case impact|plate1 [--out DIR]
+      a scene's sphere variant here and in LIGGGHTS, side by side
 
 Run "dem-shapes COMMAND --help" for a command's options."""
 
@@ -118,12 +120,14 @@ def _parser() -> argparse.ArgumentParser:
     comb.add_argument("--out", default="results", help="output directory (default: results)")
     bench = sub.add_parser(
         "bench",
-        help="benchmarks: cost (Fig. 15) or accuracy against cost",
+        help="benchmarks: cost (Fig. 15), accuracy against cost, or a peer code side by side",
         description="cost: wall time per particle-step of each shape on a settled bed, "
         "relative to the volume-equivalent sphere (the study's Fig. 15). accuracy: the error "
-        "of each fidelity knob (Newton tolerance, dt, sub-spheres, blockiness) against its cost.",
+        "of each fidelity knob (Newton tolerance, dt, sub-spheres, blockiness) against its cost. "
+        "peers: a scene's sphere variant here and in LIGGGHTS-PUBLIC, one core each "
+        "(OUT/peers_CASE.json and .png).",
     )
-    bench.add_argument("name", choices=["cost", "accuracy"], metavar="NAME")
+    bench.add_argument("name", choices=["cost", "accuracy", "peers"], metavar="NAME")
     bench.add_argument("--out", default="results", help="output directory (default: results)")
     bench.add_argument("--quick", action="store_true", help="a small variant used by the tests")
     bench.add_argument(
@@ -148,6 +152,16 @@ def _parser() -> argparse.ArgumentParser:
         metavar="COST_JSON",
         help="cost: no run; draw OUT/cost.png (Fig. 15) from these saved cost.json files",
     )
+    bench.add_argument(
+        "--case",
+        default="impact",
+        choices=["impact", "plate1"],
+        help="peers: the scene (default: impact)",
+    )
+    bench.add_argument(
+        "--decks", default=None, help="peers: the LIGGGHTS decks' folder (benches/peers/liggghts)"
+    )
+    bench.add_argument("--binary", default=None, help="peers: the LIGGGHTS executable")
     return parser
 
 
@@ -179,6 +193,17 @@ def _command(args: argparse.Namespace) -> int:
         report = accuracy(quick=args.quick)
         print(report.table())
         j, p = report.save(out)
+        print(f"wrote {j} and {p}")
+        return 0
+    if args.command == "bench" and args.name == "peers":
+        import os
+
+        os.environ.setdefault("RAYON_NUM_THREADS", "1")  # one core each, before any step
+        from .bench.peers import compare
+
+        cmp = compare(args.case, decks=args.decks, binary=args.binary)
+        print(cmp.table())
+        j, p = cmp.save(out)
         print(f"wrote {j} and {p}")
         return 0
     if args.command == "bench" and args.combine:

@@ -1,0 +1,57 @@
+"""The sphere variants of scenes 1 and 4 against LIGGGHTS-PUBLIC, an independent code: the two
+must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°). Skipped where no
+``liggghts`` executable is on PATH."""
+
+from pathlib import Path
+
+import pytest
+
+from dem_shapes.bench import peers
+from dem_shapes.errors import InvalidParameterError
+
+DECKS = Path(__file__).resolve().parents[2] / "benches" / "peers" / "liggghts"
+needs_liggghts = pytest.mark.skipif(
+    peers.find_liggghts() is None, reason="no liggghts executable on PATH"
+)
+
+
+@needs_liggghts
+def test_impact_rebound_agrees_with_liggghts(tmp_path):
+    c = peers.compare("impact", decks=DECKS, workdir=tmp_path)
+    rebound = c.metrics[0]
+    assert rebound.name == "rebound ratio"
+    assert abs(rebound.ours / rebound.theirs - 1) < 2e-3, c.table()
+    assert c.agrees, c.table()
+    # both series run from first contact to separation, over the same steps
+    ours, theirs = c.curves["velocity"][peers.OURS], c.curves["velocity"][peers.LIGGGHTS]
+    assert ours.y.size == theirs.y.size
+    assert c.timing[peers.LIGGGHTS].steps > 0 and c.timing[peers.OURS].steps > 0
+
+
+@needs_liggghts
+def test_plate1_critical_angle_agrees_with_liggghts(tmp_path):
+    c = peers.compare("plate1", decks=DECKS, workdir=tmp_path, margin_deg=1.0, past_deg=0.5)
+    angle = c.metrics[0]
+    assert abs(angle.ours - angle.theirs) < 0.2, c.table()
+    # a locked sphere slides at arctan mu_pw, past it by the detection's lag only
+    assert 24.23 < angle.theirs < 24.23 + 0.4, c.table()
+
+
+@needs_liggghts
+def test_saved_comparison_has_both_codes(tmp_path):
+    c = peers.compare("impact", decks=DECKS, workdir=tmp_path)
+    j, p = c.save(tmp_path / "out")
+    assert j.is_file() and p.is_file()
+    assert "LIGGGHTS" in c.table() and "dem_shapes" in c.table()
+
+
+def test_unknown_case_and_bad_decks_are_refused(tmp_path):
+    with pytest.raises(InvalidParameterError) as e:
+        peers.find_decks(tmp_path)
+    assert e.value.parameter == "decks"
+    with pytest.raises(InvalidParameterError) as e:
+        peers.compare("silo", decks=DECKS)  # type: ignore[arg-type]
+    assert e.value.parameter == "case"
+    with pytest.raises(InvalidParameterError) as e:
+        peers.run_liggghts(DECKS / "in.impact", {}, tmp_path, binary="no-such-liggghts-binary")
+    assert e.value.parameter == "binary"
