@@ -22,7 +22,7 @@ Soltanbeigi et al. (2018).
       draw saved runs (e.g. one study-size run per shape) in one figure
   dem-shapes bench cost|accuracy [--quick] [--out DIR]
       the cost benchmark (Fig. 15) or accuracy against cost
-  dem-shapes bench peers --case impact|plate1 [--out DIR]
+  dem-shapes bench peers --case impact|plate1|jenike [--out DIR]
       a scene's sphere variant here and in LIGGGHTS, side by side
 
 Run "dem-shapes COMMAND --help" for a command's options."""
@@ -155,13 +155,25 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--case",
         default="impact",
-        choices=["impact", "plate1"],
+        choices=["impact", "plate1", "jenike"],
         help="peers: the scene (default: impact)",
     )
     bench.add_argument(
         "--decks", default=None, help="peers: the LIGGGHTS decks' folder (benches/peers/liggghts)"
     )
     bench.add_argument("--binary", default=None, help="peers: the LIGGGHTS executable")
+    bench.add_argument(
+        "--seeds", type=int, nargs="+", default=[1], help="peers, jenike: the fills' seeds"
+    )
+    bench.add_argument(
+        "--packing", default="dense", choices=["dense", "loose"], help="peers, jenike: packing"
+    )
+    bench.add_argument(
+        "--variant",
+        default="quick",
+        choices=["quick", "half", "study"],
+        help="peers, jenike: the cell (JenikeConfig preset)",
+    )
     return parser
 
 
@@ -201,7 +213,10 @@ def _command(args: argparse.Namespace) -> int:
         os.environ.setdefault("RAYON_NUM_THREADS", "1")  # one core each, before any step
         from .bench.peers import compare
 
-        cmp = compare(args.case, decks=args.decks, binary=args.binary)
+        options: dict[str, Any] = {}
+        if args.case == "jenike":
+            options = {"seeds": args.seeds, "packing": args.packing, "variant": args.variant}
+        cmp = compare(args.case, decks=args.decks, binary=args.binary, **options)
         print(cmp.table())
         j, p = cmp.save(out)
         print(f"wrote {j} and {p}")

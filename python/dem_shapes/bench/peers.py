@@ -11,12 +11,14 @@ Cases (``CASES``):
 - ``impact``: a sphere hits a plane at 0.01 m/s (scene 1); the rebound ratio.
 - ``plate1``: a sphere with its rotation locked on a turning plate (scene 4): a free sphere
   rolls off at any angle, a locked one slides at arctan μ_pw; the critical angle.
+- ``jenike``: the Jenike cell with spheres (scene 7, ``JenikeConfig.quick()`` by default);
+  τ(D), the lid's displacement and the porosity at D = 0.
 
 ``compare(case, ...)`` returns a :class:`PeerComparison`: the two codes' curves (numpy
 arrays), the compared quantities with their tolerances (:class:`Metric`), and each code's wall
 time and µs per particle-step (:class:`CodeTiming`); ``.table()``, ``.plot(path)`` and
 ``.save(dir)`` (``DIR/peers_CASE.json``, ``DIR/peers_CASE.png``). The command:
-``dem-shapes bench peers --case impact|plate1 [--out DIR]``.
+``dem-shapes bench peers --case impact|plate1|jenike [--out DIR]``.
 """
 
 from __future__ import annotations
@@ -42,8 +44,8 @@ from ..errors import DemShapesError, InvalidParameterError
 from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 
-Case = Literal["impact", "plate1"]
-CASES: tuple[Case, ...] = ("impact", "plate1")
+Case = Literal["impact", "plate1", "jenike"]
+CASES: tuple[Case, ...] = ("impact", "plate1", "jenike")
 LIGGGHTS = "LIGGGHTS"
 OURS = "dem_shapes"
 DECKS_DIR = Path("benches") / "peers" / "liggghts"
@@ -100,12 +102,13 @@ class CodeTiming:
 @dataclass(frozen=True)
 class Metric:
     """A compared quantity: each code's value, their difference (ours − theirs; for
-    ``relative`` metrics over |theirs|) and the tolerance the difference must stay within."""
+    ``relative`` metrics over |theirs|) and the tolerance the difference must stay within
+    (None: reported only)."""
 
     name: str
     ours: float
     theirs: float
-    tolerance: float
+    tolerance: float | None  # None: reported, not judged
     unit: str = ""
     relative: bool = False
 
@@ -116,7 +119,7 @@ class Metric:
 
     @property
     def agrees(self) -> bool:
-        return bool(abs(self.difference) <= self.tolerance)
+        return self.tolerance is None or bool(abs(self.difference) <= self.tolerance)
 
 
 @dataclass(frozen=True)
@@ -151,7 +154,8 @@ class PeerComparison:
             fmt = ".3%" if m.relative else ".4g"
             lines.append(
                 f"{m.name + (f' [{m.unit}]' if m.unit else ''):<34}{m.ours:>14.6g}"
-                f"{m.theirs:>14.6g}{m.difference:>13{fmt}}{m.tolerance:>11{fmt}}"
+                f"{m.theirs:>14.6g}{m.difference:>13{fmt}}"
+                + (f"{m.tolerance:>11{fmt}}" if m.tolerance is not None else f"{'-':>11}")
                 + ("" if m.agrees else "  DIFFERS")
             )
         lines.append(
@@ -182,7 +186,11 @@ class PeerComparison:
         notes = [
             f"{m.name}: {m.ours:.6g} / {m.theirs:.6g} {m.unit}, difference "
             + (f"{m.difference:.3%}" if m.relative else f"{m.difference:.3g} {m.unit}")
-            + f" (tolerance {m.tolerance:.3g}{'' if m.relative else ' ' + m.unit})"
+            + (
+                f" (tolerance {m.tolerance:.3g}{'' if m.relative else ' ' + m.unit})"
+                if m.tolerance is not None
+                else ""
+            )
             for m in self.metrics
         ] + self.notes
         width = int(16 * fig.get_figwidth())
@@ -260,7 +268,9 @@ def run_liggghts(
         cmd += ["-var", k, _fmt(v)]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env, check=False)
+    p = subprocess.run(
+        cmd, cwd=workdir, capture_output=True, text=True, errors="replace", env=env, check=False
+    )
     wall = time.perf_counter() - t0
     out = p.stdout + p.stderr
     if p.returncode != 0 or "ERROR" in out:
@@ -553,6 +563,291 @@ def plate1_peer(
 
 
 # ---------------------------------------------------------------------------------------------
+# Jenike direct shear (scene 7)
+
+
+def cylinder_side(
+    radius: float, z0: float, z1: float, k: int = 96
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """The side of a vertical cylinder about the z axis from z0 to z1 as k flat facets whose
+    mid-lines touch the circle ``radius`` (vertices on the circumscribed polygon)."""
+    t = 2 * np.pi * (np.arange(k) + 0.5) / k
+    rv = radius / np.cos(np.pi / k)
+    ring = np.stack([rv * np.cos(t), rv * np.sin(t)], axis=1)
+    v = np.concatenate(
+        [np.column_stack([ring, np.full(k, z0)]), np.column_stack([ring, np.full(k, z1)])]
+    )
+    i = np.arange(k)
+    j = (i + 1) % k
+    tri = np.concatenate([np.stack([i, j, k + j], 1), np.stack([i, k + j, k + i], 1)])
+    return v, tri.astype(np.int64)
+
+
+def disc(radius: float, z: float, k: int = 96) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """A flat polygon about the z axis at height z (a fan about its centre) covering the
+    circle ``radius``."""
+    t = 2 * np.pi * (np.arange(k) + 0.5) / k
+    rv = radius / np.cos(np.pi / k)
+    v = np.concatenate(
+        [[[0.0, 0.0, z]], np.stack([rv * np.cos(t), rv * np.sin(t), np.full(k, z)], axis=1)]
+    )
+    i = np.arange(k)
+    tri = np.stack([np.zeros(k, dtype=np.int64), 1 + i, 1 + (i + 1) % k], axis=1)
+    return v, tri.astype(np.int64)
+
+
+@dataclass
+class _JenikeSeed:
+    """One seed's Jenike run in both codes (SI units)."""
+
+    ours: Any  # scenes.jenike.JenikeCase
+    wall: float
+    particle_steps: int
+    d_l: NDArray[np.float64]
+    tau_l: NDArray[np.float64]
+    lid_l: NDArray[np.float64]
+    phi_l: float
+    n_left: int
+    timing: CodeTiming
+    dt: float
+    filled: int
+
+
+def _jenike_seed(
+    decks: Path, workdir: Path, binary: str | None, packing: str, cfg: Any
+) -> _JenikeSeed:
+    from ..scenes.jenike import annulus, build, jenike_case
+
+    r = cfg.edge / 2
+    # the fill both codes start from: the scene's own (build is deterministic in the seed)
+    w0, _, shapes = build("sphere", cfg)
+    pos = w0.positions.copy()
+    dt = w0.dt
+    del w0
+    t0 = time.perf_counter()
+    ours = jenike_case(("sphere", packing, cfg, False, None, False))
+    wall = time.perf_counter() - t0
+
+    r_cell = cfg.diameter / 2
+    rb = shapes[0].bounding_radius
+    top = float(pos[:, 2].max()) + rb
+    mould = max(top, cfg.cell_top) - cfg.base_height + 2 * rb
+    outer = r_cell + cfg.shear_displacement + 4 * rb
+    side_v, side_t = cylinder_side(r_cell, 0.0, cfg.base_height)
+    bot_v, bot_t = disc(r_cell, 0.0)
+    h = outer + cfg.shear_displacement
+    meshes: dict[str, tuple[NDArray[np.float64], NDArray[np.int64]]] = {
+        "base": (np.concatenate([side_v, bot_v]), np.concatenate([side_t, bot_t + len(side_v)])),
+        "ring": cylinder_side(r_cell, cfg.base_height, cfg.base_height + mould),
+        "bflange": annulus(r_cell, outer, cfg.base_height),
+        "rflange": annulus(r_cell, outer, cfg.base_height),
+        "lid": (
+            np.array([[-h, -h, 0.0], [h, -h, 0.0], [h, h, 0.0], [-h, h, 0.0]]),
+            np.array([[0, 1, 2], [0, 2, 3]]),
+        ),
+    }
+    workdir.mkdir(parents=True, exist_ok=True)
+    for name, (v, tri) in meshes.items():
+        write_stl(workdir / f"{name}.stl", v, tri)
+    (workdir / "atoms.in").write_text(
+        "".join(f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n" for x, y, z in pos)
+    )
+    span = outer + 2 * cfg.shear_displacement
+    kp = cfg.servo_kp * cfg.lid_force / cfg.servo_v_max  # the engine's law in LIGGGHTS's form
+    lg = run_liggghts(
+        decks / "in.jenike",
+        {
+            "r": r,
+            "xlo": -span,
+            "xhi": span + cfg.shear_displacement,
+            "ylo": -span,
+            "yhi": span,
+            "zhi": cfg.base_height + mould + 4 * rb,
+            "dt": dt,
+            "skin": 0.3 * rb,
+            "mufill": 0.0 if packing == "dense" else cfg.friction_pp,
+            "mupp": cfg.friction_pp,
+            "mupw": cfg.friction_pw,
+            "tsettle": cfg.settle_time,
+            "ztop": cfg.cell_top,
+            "flid": cfg.lid_force,
+            "vmax": cfg.servo_v_max,
+            "kp": kp,
+            "tcons": cfg.consolidation_time,
+            "vring": cfg.ring_speed,
+            "tshear": cfg.shear_displacement / cfg.ring_speed,
+            "every": cfg.sample_every,
+            "out": "jenike.txt",
+        },
+        workdir,
+        binary,
+    )
+    cons = read_columns(workdir / "jenike.txt.cons", 3)
+    a = read_columns(workdir / "jenike.txt", 4)
+    lid0 = float(cons[-1, 1])
+    n_left = _atoms_after_strike_off(lg.log)
+    n_settle = round(cfg.settle_time / ours.dt_initial)
+    return _JenikeSeed(
+        ours=ours,
+        wall=wall,
+        particle_steps=n_settle * pos.shape[0] + (ours.steps - n_settle) * ours.particles,
+        # the print's first line is `every` steps into the shear
+        d_l=np.concatenate([[0.0], cfg.ring_speed * (a[:, 0] - a[0, 0] + cfg.sample_every * dt)]),
+        tau_l=np.concatenate([[np.nan], -a[:, 1] / cfg.area]),
+        lid_l=np.concatenate([[0.0], a[:, 2] - lid0]),
+        phi_l=1.0 - n_left * 4.0 / 3.0 * math.pi * r**3 / (cfg.area * lid0),
+        n_left=n_left,
+        timing=lg.timing,
+        dt=dt,
+        filled=int(pos.shape[0]),
+    )
+
+
+def jenike_peer(
+    decks: Path,
+    workdir: Path,
+    binary: str | None = None,
+    packing: str = "dense",
+    seeds: Sequence[int] = (1,),
+    variant: str = "quick",
+    window: tuple[float, float] | None = None,
+) -> PeerComparison:
+    """Scene 7's sphere case in both codes, each seed from the same fill: τ(D), the lid's
+    displacement and the porosity at D = 0, each code's curves the mean over ``seeds``.
+    ``variant``: the JenikeConfig preset (quick, half, study); ``window``: the D range (m) τ is
+    compared over (default: the second half of the stroke for the quick cell, 1 ... 6 mm
+    otherwise)."""
+    from ..scenes.jenike import PACKINGS, JenikeConfig
+
+    if packing not in PACKINGS:
+        raise InvalidParameterError(f"packing = {packing!r}: must be one of {PACKINGS}")
+    if not seeds:
+        raise InvalidParameterError("seeds = (): give at least one seed", parameter="seeds")
+    base = JenikeConfig.preset(variant).with_overrides(labels=("sphere",))
+    d_max = base.shear_displacement
+    lo, hi = (
+        window
+        if window is not None
+        else ((0.5 * d_max, d_max) if variant == "quick" else (1e-3, 6e-3))
+    )
+    if not 0 <= lo < hi <= d_max:
+        raise InvalidParameterError(f"window = {(lo, hi)}: must lie within 0 ... {d_max} m")
+    runs = []
+    for sd in seeds:
+        cfg = base.with_overrides(seed=int(sd))
+        cfg.validate()
+        runs.append(_jenike_seed(decks, workdir / f"seed{sd}", binary, packing, cfg))
+
+    grid = np.linspace(0.0, d_max, 201)
+
+    def mean_curve(xs: list[NDArray[np.float64]], ys: list[NDArray[np.float64]]) -> Any:
+        return np.mean([np.interp(grid, x[1:], y[1:]) for x, y in zip(xs, ys, strict=True)], 0)
+
+    tau_o = mean_curve([r.ours.displacement for r in runs], [r.ours.tau for r in runs])
+    tau_l = mean_curve([r.d_l for r in runs], [r.tau_l for r in runs])
+    lid_o = mean_curve([r.ours.displacement for r in runs], [r.ours.lid_displacement for r in runs])
+    lid_l = mean_curve([r.d_l for r in runs], [r.lid_l for r in runs])
+    sel = (grid >= lo) & (grid <= hi)
+    dev = np.abs(tau_o[sel] / tau_l[sel] - 1.0)
+    rng_mm = f"D {lo * 1e3:g}-{hi * 1e3:g} mm"
+    ours_t = CodeTiming(
+        OURS,
+        sum(r.wall for r in runs),
+        sum(r.ours.wall_seconds for r in runs),
+        sum(r.ours.steps for r in runs),
+        sum(r.particle_steps for r in runs),
+    )
+    theirs_t = CodeTiming(
+        LIGGGHTS,
+        sum(r.timing.wall_seconds for r in runs),
+        sum(r.timing.loop_seconds for r in runs),
+        sum(r.timing.steps for r in runs),
+        sum(r.timing.particle_steps for r in runs),
+    )
+    n = len(runs)
+    return PeerComparison(
+        case="jenike",
+        curves={
+            "tau": {OURS: Curve(grid * 1e3, tau_o / 1e3), LIGGGHTS: Curve(grid * 1e3, tau_l / 1e3)},
+            "lid": {OURS: Curve(grid * 1e3, lid_o * 1e3), LIGGGHTS: Curve(grid * 1e3, lid_l * 1e3)},
+        },
+        axes={
+            "tau": ("shear displacement D [mm]", f"τ [kPa] (mean of {n} seeds)"),
+            "lid": ("shear displacement D [mm]", "lid displacement [mm] (up: dilation)"),
+        },
+        metrics=[
+            Metric(
+                f"mean tau, {rng_mm}",
+                float(np.mean(tau_o[sel])) / 1e3,
+                float(np.mean(tau_l[sel])) / 1e3,
+                0.03,
+                "kPa",
+                relative=True,
+            ),
+            Metric(
+                "peak tau",
+                float(np.mean([r.ours.tau_max for r in runs])) / 1e3,
+                float(np.mean([np.nanmax(r.tau_l) for r in runs])) / 1e3,
+                0.03,
+                "kPa",
+                relative=True,
+            ),
+            Metric(
+                f"largest |tau/tau_L - 1|, {rng_mm}", float(dev.max()), 0.0, None, relative=False
+            ),
+            Metric(
+                "lid displacement at the end",
+                float(lid_o[-1]) * 1e3,
+                float(lid_l[-1]) * 1e3,
+                None,
+                "mm",
+            ),
+            Metric(
+                "porosity at D = 0",
+                float(np.mean([r.ours.porosity_initial for r in runs])),
+                float(np.mean([r.phi_l for r in runs])),
+                None,
+                relative=True,
+            ),
+            Metric(
+                "particles in the sample",
+                float(np.mean([r.ours.particles for r in runs])),
+                float(np.mean([r.n_left for r in runs])),
+                None,
+                relative=True,
+            ),
+        ],
+        timing={OURS: ours_t, LIGGGHTS: theirs_t},
+        parameters={
+            "variant": variant,
+            "packing": packing,
+            "seeds": [int(sd) for sd in seeds],
+            "particles_filled": [r.filled for r in runs],
+            "dt_ours_initial": [r.ours.dt_initial for r in runs],
+            "dt_ours_final": [r.ours.dt for r in runs],
+            "dt_ours_over_limit_max": [r.ours.limit_ratio_max for r in runs],
+            "dt_liggghts": runs[0].dt,
+            "liggghts_servo_kp": base.servo_kp * base.lid_force / base.servo_v_max,
+            "window_m": [lo, hi],
+        },
+        notes=[
+            f"{variant} cell, {packing} packing, seeds {list(seeds)}, each from the same fill in "
+            "both codes; cylinders faceted (96) in LIGGGHTS, analytic here; the lid's servo the "
+            "same proportional law; LIGGGHTS's lid stays at x = 0 (a servo mesh cannot also "
+            "move), ours rides with the ring; LIGGGHTS at a fixed dt, ours adaptive"
+        ],
+    )
+
+
+def _atoms_after_strike_off(log: str) -> int:
+    """The particle count of LIGGGHTS's second run (the consolidation, after the strike-off)."""
+    counts = [int(x[3]) for x in _LOOP.findall(log)]
+    if len(counts) < 3:
+        raise PeerRunError("jenike: LIGGGHTS's log lacks the consolidation run")
+    return counts[2]
+
+
+# ---------------------------------------------------------------------------------------------
 
 
 def compare(
@@ -570,6 +865,7 @@ def compare(
     runners: dict[str, Callable[..., PeerComparison]] = {
         "impact": impact_peer,
         "plate1": plate1_peer,
+        "jenike": jenike_peer,
     }
     if case not in runners:
         raise InvalidParameterError(f"case = {case!r}: must be one of {list(CASES)}", "case")
