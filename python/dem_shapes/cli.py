@@ -169,6 +169,11 @@ def _parser() -> argparse.ArgumentParser:
         "--packing", default="dense", choices=["dense", "loose"], help="peers, jenike: packing"
     )
     bench.add_argument(
+        "--no-curves",
+        action="store_true",
+        help="peers: the JSON without the series (a summary; the figure has them)",
+    )
+    bench.add_argument(
         "--variant",
         default="quick",
         choices=["quick", "half", "study"],
@@ -218,7 +223,7 @@ def _command(args: argparse.Namespace) -> int:
             options = {"seeds": args.seeds, "packing": args.packing, "variant": args.variant}
         cmp = compare(args.case, decks=args.decks, binary=args.binary, **options)
         print(cmp.table())
-        j, p = cmp.save(out)
+        j, p = cmp.save(out, curves=not args.no_curves)
         print(f"wrote {j} and {p}")
         return 0
     if args.command == "bench" and args.combine:

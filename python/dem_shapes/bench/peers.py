@@ -197,7 +197,9 @@ class PeerComparison:
         wrapped = [ln for note in notes for ln in textwrap.wrap(note, width)]
         return finish(fig, path, dpi=100, notes=wrapped)
 
-    def save(self, out_dir: str | Path) -> tuple[Path, Path]:
+    def save(self, out_dir: str | Path, curves: bool = True) -> tuple[Path, Path]:
+        """Write ``DIR/peers_CASE.json`` (metrics, timing, parameters and, with ``curves``,
+        the series) and ``DIR/peers_CASE.png``."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         results = {
@@ -214,11 +216,12 @@ class PeerComparison:
                 }
                 for m in self.metrics
             ],
-            "curves": {
-                p: {c: {"x": v.x, "y": v.y} for c, v in s.items()} for p, s in self.curves.items()
-            },
             "notes": self.notes,
         }
+        if curves:
+            results["curves"] = {
+                p: {c: {"x": v.x, "y": v.y} for c, v in s.items()} for p, s in self.curves.items()
+            }
         timing = {
             c: {
                 "wall_seconds": t.wall_seconds,
@@ -711,19 +714,21 @@ def jenike_peer(
     seeds: Sequence[int] = (1,),
     variant: str = "quick",
     window: tuple[float, float] | None = None,
+    overrides: dict[str, Any] | None = None,
 ) -> PeerComparison:
     """Scene 7's sphere case in both codes, each seed from the same fill: τ(D), the lid's
     displacement and the porosity at D = 0, each code's curves the mean over ``seeds``.
     ``variant``: the JenikeConfig preset (quick, half, study); ``window``: the D range (m) τ is
     compared over (default: the second half of the stroke for the quick cell, 1 ... 6 mm
-    otherwise)."""
+    otherwise); ``overrides``: JenikeConfig fields to change (``time_step="fixed"`` steps the
+    engine at LIGGGHTS's fixed dt)."""
     from ..scenes.jenike import PACKINGS, JenikeConfig
 
     if packing not in PACKINGS:
         raise InvalidParameterError(f"packing = {packing!r}: must be one of {PACKINGS}")
     if not seeds:
         raise InvalidParameterError("seeds = (): give at least one seed", parameter="seeds")
-    base = JenikeConfig.preset(variant).with_overrides(labels=("sphere",))
+    base = JenikeConfig.preset(variant).with_overrides(labels=("sphere",), **(overrides or {}))
     d_max = base.shear_displacement
     lo, hi = (
         window
@@ -829,6 +834,11 @@ def jenike_peer(
             "dt_liggghts": runs[0].dt,
             "liggghts_servo_kp": base.servo_kp * base.lid_force / base.servo_v_max,
             "window_m": [lo, hi],
+            "overrides": dict(overrides or {}),
+            "mean_tau_per_seed_pa": {
+                OURS: [_mean_in(r.ours.displacement, r.ours.tau, lo, hi) for r in runs],
+                LIGGGHTS: [_mean_in(r.d_l, r.tau_l, lo, hi) for r in runs],
+            },
         },
         notes=[
             f"{variant} cell, {packing} packing, seeds {list(seeds)}, each from the same fill in "
@@ -837,6 +847,11 @@ def jenike_peer(
             "move), ours rides with the ring; LIGGGHTS at a fixed dt, ours adaptive"
         ],
     )
+
+
+def _mean_in(d: NDArray[np.float64], tau: NDArray[np.float64], lo: float, hi: float) -> float:
+    sel = (d >= lo) & (d <= hi)
+    return float(np.mean(tau[sel]))
 
 
 def _atoms_after_strike_off(log: str) -> int:
