@@ -65,11 +65,23 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
     r_eq: f64,
 ) -> Option<ContactGeometry> {
     let c = b.centre();
-    if side.depth(&c) >= 0.0 {
+    let depth_c = side.depth(&c);
+    if depth_c >= 0.0 {
         return None;
     }
     let (nr, na) = side.meridian_normal();
-    let (mut e, _, _) = side.cylindrical(&c);
+    let (mut e, rho_c, _) = side.cylindrical(&c);
+    // Apart without the fixed point (most wall candidates are): for x in the body, with u, w its
+    // offsets from c along e_ρ(c) and the axis and v its hoop offset, ρ(x) ≤ ρ_c + u +
+    // v² / 2(ρ_c + u), so D(x) ≤ D(c) + h(n_ρ e_ρ + n_z e_z) + n_ρ r_b² / 2(ρ_c − r_b), with h
+    // the body's reach bound and r_b its bounding radius (for ρ_c > r_b).
+    let r_b = b.bounding_radius();
+    if rho_c > 2.0 * r_b {
+        let reach = b.reach_bound(&(e * nr + side.axis * na));
+        if depth_c + reach + nr * r_b * r_b / (2.0 * (rho_c - r_b)) <= 0.0 {
+            return None;
+        }
+    }
     let mut s = c;
     for _ in 0..12 {
         s = b.support(&(e * nr + side.axis * na));
