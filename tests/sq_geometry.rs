@@ -57,6 +57,35 @@ fn n20_gauge_matches_direct_formula_near_the_surface() {
     }
 }
 
+/// Gradient and Hessian of one gauge evaluation `e` at `p` against central finite differences of
+/// the gauge's value and gradient.
+fn matches_finite_differences(
+    s: &Superquadric,
+    p: &Vec3,
+    e: &dem_shapes::shape::GaugeEval,
+) -> Result<(), TestCaseError> {
+    let h = 1e-6;
+    for k in 0..3 {
+        let mut dp = Vec3::zeros();
+        dp[k] = h;
+        let gfd = (s.value(&(p + dp)) - s.value(&(p - dp))) / (2.0 * h);
+        prop_assert!((gfd - e.grad[k]).abs() < 1e-6 * (1.0 + e.grad[k].abs()));
+        let (_, gp) = s.value_grad(&(p + dp));
+        let (_, gm) = s.value_grad(&(p - dp));
+        for l in 0..3 {
+            let hfd = (gp[l] - gm[l]) / (2.0 * h);
+            prop_assert!(
+                (hfd - e.hess[(l, k)]).abs() < 1e-4 * (1.0 + e.hess[(l, k)].abs()),
+                "N({}, {}) H[{l},{k}] fd {hfd} analytic {}",
+                s.n1,
+                s.n2,
+                e.hess[(l, k)]
+            );
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
     /// Gradient and Hessian of the gauge against central finite differences of the gauge.
@@ -68,21 +97,7 @@ proptest! {
         let p = Vec3::new(x, y, z);
         prop_assume!(p.x.abs() > 0.05 && p.y.abs() > 0.05 && p.z.abs() > 0.05);
         let s = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n1, n2).unwrap();
-        let e = s.eval(&p);
-        let h = 1e-6;
-        for k in 0..3 {
-            let mut dp = Vec3::zeros();
-            dp[k] = h;
-            let gfd = (s.value(&(p + dp)) - s.value(&(p - dp))) / (2.0 * h);
-            prop_assert!((gfd - e.grad[k]).abs() < 1e-6 * (1.0 + e.grad[k].abs()));
-            let (_, gp) = s.value_grad(&(p + dp));
-            let (_, gm) = s.value_grad(&(p - dp));
-            for l in 0..3 {
-                let hfd = (gp[l] - gm[l]) / (2.0 * h);
-                prop_assert!((hfd - e.hess[(l, k)]).abs() < 1e-4 * (1.0 + e.hess[(l, k)].abs()),
-                    "H[{l},{k}] fd {hfd} analytic {}", e.hess[(l, k)]);
-            }
-        }
+        matches_finite_differences(&s, &p, &s.eval(&p))?;
     }
 
     /// The same for the equal-exponent cubes of the study at their integer blockiness, where
@@ -96,24 +111,9 @@ proptest! {
         let p = Vec3::new(x, y, z);
         prop_assume!(p.x.abs() > 0.05 && p.y.abs() > 0.05 && p.z.abs() > 0.05);
         let s = Superquadric::new(Vec3::new(1.0, 0.8, 0.6), n, n).unwrap();
-        let h = 1e-6;
         for e in [s.eval(&p), s.eval_near(&p)] {
             prop_assert!((e.value - s.value(&p)).abs() < 1e-14);
-            for k in 0..3 {
-                let mut dp = Vec3::zeros();
-                dp[k] = h;
-                let gfd = (s.value(&(p + dp)) - s.value(&(p - dp))) / (2.0 * h);
-                prop_assert!((gfd - e.grad[k]).abs() < 1e-6 * (1.0 + e.grad[k].abs()));
-                let (_, gp) = s.value_grad(&(p + dp));
-                let (_, gm) = s.value_grad(&(p - dp));
-                for l in 0..3 {
-                    let hfd = (gp[l] - gm[l]) / (2.0 * h);
-                    prop_assert!(
-                        (hfd - e.hess[(l, k)]).abs() < 1e-4 * (1.0 + e.hess[(l, k)].abs()),
-                        "N{n} H[{l},{k}] fd {hfd} analytic {}", e.hess[(l, k)]
-                    );
-                }
-            }
+            matches_finite_differences(&s, &p, &e)?;
         }
     }
 

@@ -152,15 +152,12 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     }
     let (ta, _) = line_surface_distance_from(a, &sol.x, &n, sol.f_a, &sol.grad_a);
     let (tb, _) = line_surface_distance_from(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
-    let xa = sol.x + n * ta;
-    let xb = sol.x - n * tb;
-    let geom = ContactGeometry {
-        point: 0.5 * (xa + xb),
-        normal: n,
-        overlap: ta + tb,
-        radius_a: a.contact_radius(&xa, rule, r_eq_a),
-        radius_b: b.contact_radius(&xb, rule, r_eq_b),
-    };
+    let geom = on_normal(&sol.x, &n, ta, tb, |xa, xb| {
+        (
+            a.contact_radius(xa, rule, r_eq_a),
+            b.contact_radius(xb, rule, r_eq_b),
+        )
+    });
     if geom.is_finite() && geom.overlap > 0.0 {
         out.geometry = Some(geom);
     } else {
@@ -212,15 +209,12 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     let s0 = &t.at_start;
     let ta = line_surface_newton2(a, &sol.x, &n, sol.f_a, &sol.grad_a);
     let tb = line_surface_newton2(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
-    let xa = sol.x + n * ta;
-    let xb = sol.x - n * tb;
-    let geom = ContactGeometry {
-        point: 0.5 * (xa + xb),
-        normal: n,
-        overlap: ta + tb,
-        radius_a: a.contact_radius_near(&s0.grad_a, &s0.hess_a, s0.f_a, rule, r_eq_a),
-        radius_b: b.contact_radius_near(&s0.grad_b, &s0.hess_b, s0.f_b, rule, r_eq_b),
-    };
+    let geom = on_normal(&sol.x, &n, ta, tb, |_, _| {
+        (
+            a.contact_radius_near(&s0.grad_a, &s0.hess_a, s0.f_a, rule, r_eq_a),
+            b.contact_radius_near(&s0.grad_b, &s0.hess_b, s0.f_b, rule, r_eq_b),
+        )
+    });
     if !geom.is_finite() {
         return None;
     }
@@ -228,4 +222,25 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         out.geometry = Some(geom);
     }
     Some(out)
+}
+
+/// The geometry of surface points x ± n t on the normal line through the midway point `x`
+/// (t_A into A along n, t_B into B against it), with the two radii from `radii(x_A, x_B)`.
+fn on_normal(
+    x: &Vec3,
+    n: &Vec3,
+    ta: f64,
+    tb: f64,
+    radii: impl FnOnce(&Vec3, &Vec3) -> (f64, f64),
+) -> ContactGeometry {
+    let xa = x + n * ta;
+    let xb = x - n * tb;
+    let (radius_a, radius_b) = radii(&xa, &xb);
+    ContactGeometry {
+        point: 0.5 * (xa + xb),
+        normal: *n,
+        overlap: ta + tb,
+        radius_a,
+        radius_b,
+    }
 }

@@ -54,6 +54,15 @@ impl SqPose<'_> {
     pub fn to_body(&self, x: &Vec3) -> Vec3 {
         self.rot.tr_mul(&(x - self.pos))
     }
+    /// A body-frame gauge evaluation's gradient and Hessian in the world frame.
+    #[inline]
+    fn world_eval(&self, e: crate::shape::GaugeEval) -> (f64, Vec3, Mat3) {
+        (
+            e.value,
+            self.rot * e.grad,
+            self.rot * e.hess * self.rot.transpose(),
+        )
+    }
 }
 
 impl ConvexGauge for SqPose<'_> {
@@ -77,21 +86,11 @@ impl ConvexGauge for SqPose<'_> {
     }
     #[inline]
     fn eval(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
-        let e = self.shape.eval(&self.to_body(x));
-        (
-            e.value,
-            self.rot * e.grad,
-            self.rot * e.hess * self.rot.transpose(),
-        )
+        self.world_eval(self.shape.eval(&self.to_body(x)))
     }
     #[inline]
     fn eval_near(&self, x: &Vec3) -> (f64, Vec3, Mat3) {
-        let e = self.shape.eval_near(&self.to_body(x));
-        (
-            e.value,
-            self.rot * e.grad,
-            self.rot * e.hess * self.rot.transpose(),
-        )
+        self.world_eval(self.shape.eval_near(&self.to_body(x)))
     }
     fn principal_curvatures(&self, x: &Vec3) -> (f64, f64) {
         self.shape.principal_curvatures(&self.to_body(x))

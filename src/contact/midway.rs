@@ -172,6 +172,19 @@ fn eval_from(ea: (f64, Vec3, Mat3), eb: (f64, Vec3, Mat3), lam: f64, l: f64) -> 
 pub const LOOSE_AFTER: u32 = 8;
 
 impl Eval {
+    /// The gauges of this evaluation, made at `x`.
+    #[inline]
+    fn at(&self, x: Vec3) -> AtStart {
+        AtStart {
+            x,
+            f_a: self.fa,
+            f_b: self.fb,
+            grad_a: self.ga,
+            grad_b: self.gb,
+            hess_a: self.ha,
+            hess_b: self.hb,
+        }
+    }
     /// Strict: every component of the scaled residual ≤ tol. Loose (after [`LOOSE_AFTER`]
     /// iterations): the tangential part of the gradient residual — the normals' misalignment,
     /// which moves the overlap only to second order — need only be ≤ √tol. Without it flat
@@ -278,18 +291,19 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     if !converged && e.converged(s.tolerance, true) {
         converged = true;
     }
+    let at = e.at(x);
     MidwaySolution {
         x,
         lambda: lam,
         iterations: it,
         converged,
         residual: e.r.amax(),
-        f_a: e.fa,
-        f_b: e.fb,
-        grad_a: e.ga,
-        grad_b: e.gb,
-        hess_a: e.ha,
-        hess_b: e.hb,
+        f_a: at.f_a,
+        f_b: at.f_b,
+        grad_a: at.grad_a,
+        grad_b: at.grad_b,
+        hess_a: at.hess_a,
+        hess_b: at.hess_b,
     }
 }
 
@@ -309,15 +323,7 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     let l = a.length_scale().min(b.length_scale());
     let lam = lambda0.max(1e-8);
     let e = eval_from(a.eval_near(&x0), b.eval_near(&x0), lam, l);
-    let at_start = AtStart {
-        x: x0,
-        f_a: e.fa,
-        f_b: e.fb,
-        grad_a: e.ga,
-        grad_b: e.gb,
-        hess_a: e.ha,
-        hess_b: e.hb,
-    };
+    let at_start = e.at(x0);
     let solution = |x: Vec3, lambda: f64, it: u32, r: f64, fa: f64, fb: f64, ga: Vec3, gb: Vec3| {
         TrackedSolution {
             sol: MidwaySolution {
