@@ -101,3 +101,52 @@ def test_world_signature_and_docstrings_are_readable():
     ):
         doc = getattr(ds.World, name).__doc__
         assert doc and len(doc.split()) >= 6, name
+
+
+def _oblique_sq_collision(study_world, method):
+    """Two SQ(N6) cubes, one turned, meeting off-centre: the velocities and spins after."""
+    w, mp, _ = study_world()
+    w.set_contact_method(method)
+    w.set_pair(mp, mp, 0.8, 0.3)
+    sid = w.add_shape(ds.Superquadric.cube(1e-3, 6))
+    half = np.sin(0.3) * np.array([0.0, 0.6, 0.8])
+    w.add_particles(
+        sid,
+        mp,
+        [[-1.3e-3, 0, 0], [1.3e-3, 0.4e-3, 0]],
+        velocities=[[0.05, 0, 0], [-0.05, 0, 0]],
+        quaternions=[[1, 0, 0, 0], [np.cos(0.3), *half]],
+    )
+    w.step(3000)
+    assert w.contacts()["i"].size == 0  # apart again
+    return w.velocities.copy(), w.angular_velocities.copy()
+
+
+def test_tracked_contact_method_follows_the_full_solve(study_world):
+    """The tracked method (the default) against the full solve every step, the reference: an
+    oblique, spinning collision of two cubes ends the same to 1e-4 of the impact speed. The two
+    differ by more than the solve's tolerance because the tracked method takes the radius of
+    curvature at the radial projection of its start point, not at the surface points: an
+    O(overlap / size) difference in the radius where it is below its cap (edges, corners)."""
+    v_t, w_t = _oblique_sq_collision(study_world, "tracked")
+    v_m, w_m = _oblique_sq_collision(study_world, "midway")
+    assert np.abs(w_m).max() > 1.0  # the collision does spin them
+    np.testing.assert_allclose(v_t, v_m, rtol=0, atol=1e-4 * 0.05)
+    np.testing.assert_allclose(w_t, w_m, rtol=0, atol=1e-3 * np.abs(w_m).max())
+
+
+def test_contact_method_is_checked_and_kept_across_a_checkpoint(study_world, tmp_path):
+    w, _, _ = study_world()
+    assert w.config()["contact_method"] == "tracked"
+    with pytest.raises(ds.InvalidParameterError) as e:
+        w.set_contact_method("fastest")
+    assert e.value.parameter == "method"
+    with pytest.raises(ds.InvalidParameterError) as e:
+        w.set_contact_method("tracked", tolerance=0.5)
+    assert e.value.parameter == "tolerance"
+    w.set_contact_method("midway")
+    w.save_checkpoint(tmp_path / "w.ckpt")
+    other, _, _ = study_world()
+    other.set_contact_method("midway")
+    other.load_checkpoint(tmp_path / "w.ckpt")
+    assert other.config()["contact_method"] == "midway"
