@@ -109,14 +109,13 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
             }
         }
     }
-    if let (ContactMethod::Tracked { .. }, true) = (settings.method, sol.converged) {
+    if let (ContactMethod::Tracked { .. }, true, Some(at_start)) =
+        (settings.method, sol.converged, sol.at_solution())
+    {
         // The tracked method builds every contact's geometry one way, whichever solve found
         // its point: a contact that alternates between the short path and the full solve
         // would otherwise see its overlap and radius jump by the two constructions' difference.
-        let t = TrackedSolution {
-            sol,
-            at_start: sol.at_solution(),
-        };
+        let t = TrackedSolution { sol, at_start };
         if let Some(mut c) = tracked_contact(a, b, frame_a, &t, rule, r_eq_a, r_eq_b) {
             c.iterations = total_it;
             return c;

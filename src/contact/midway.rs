@@ -105,24 +105,24 @@ pub struct MidwaySolution {
     /// ∇F_A(x) and ∇F_B(x) (the contact normal comes from them: not evaluated again).
     pub grad_a: Vec3,
     pub grad_b: Vec3,
-    /// ∇²F_A(x) and ∇²F_B(x) where they were evaluated at `x` (the full solve), else zero.
-    pub hess_a: Mat3,
-    pub hess_b: Mat3,
+    /// ∇²F_A(x) and ∇²F_B(x) where they were evaluated at `x` (the full solve does at its last
+    /// point; the tracked correction does not at its accepted one).
+    pub hessians: Option<(Mat3, Mat3)>,
 }
 
 impl MidwaySolution {
-    /// The gauges at the solution, as [`AtStart`] (the full solve evaluates the Hessians at its
-    /// last point).
-    pub fn at_solution(&self) -> AtStart {
-        AtStart {
+    /// The gauges at the solution, as [`AtStart`], where its Hessians were evaluated.
+    pub fn at_solution(&self) -> Option<AtStart> {
+        let (hess_a, hess_b) = self.hessians?;
+        Some(AtStart {
             x: self.x,
             f_a: self.f_a,
             f_b: self.f_b,
             grad_a: self.grad_a,
             grad_b: self.grad_b,
-            hess_a: self.hess_a,
-            hess_b: self.hess_b,
-        }
+            hess_a,
+            hess_b,
+        })
     }
 }
 
@@ -291,28 +291,26 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     if !converged && e.converged(s.tolerance, true) {
         converged = true;
     }
-    let at = e.at(x);
     MidwaySolution {
         x,
         lambda: lam,
         iterations: it,
         converged,
         residual: e.r.amax(),
-        f_a: at.f_a,
-        f_b: at.f_b,
-        grad_a: at.grad_a,
-        grad_b: at.grad_b,
-        hess_a: at.hess_a,
-        hess_b: at.hess_b,
+        f_a: e.fa,
+        f_b: e.fb,
+        grad_a: e.ga,
+        grad_b: e.gb,
+        hessians: Some((e.ha, e.hb)),
     }
 }
 
 /// The tracked correction of [`ContactMethod::Tracked`] from last step's point `(x0, λ0)`:
 /// the gauges with Hessians at x0, one Newton step (at most a tenth of the length scale, λ kept
 /// positive) and values and gradients at the new point, accepted if its residual is ≤ `tol`
-/// (else one chord step the same way). `None` when the correction is not
-/// accepted: the caller then runs the full solve (from the corrected point, `Err` carries it).
-/// The solution's `hessians` are those at x0, with the values and gradients there.
+/// (else one chord step the same way). `Err` when the correction is not accepted: it carries
+/// the point and λ reached, for the caller's full solve to go on from.
+/// The solution's `at_start` holds the gauges with their Hessians at x0.
 pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     a: &A,
     b: &B,
@@ -336,8 +334,7 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
                 f_b: fb,
                 grad_a: ga,
                 grad_b: gb,
-                hess_a: Mat3::zeros(),
-                hess_b: Mat3::zeros(),
+                hessians: None,
             },
             at_start,
         }

@@ -18,6 +18,15 @@ pub struct GaugeEval {
     pub hess: Mat3,
 }
 
+impl GaugeEval {
+    /// At the centre the gauge is not differentiable: a safe value, zero derivatives.
+    const AT_CENTRE: GaugeEval = GaugeEval {
+        value: -1.0,
+        grad: Vec3::new(0.0, 0.0, 0.0),
+        hess: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+}
+
 /// Exponent data of one nesting level of the gauge.
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Level {
@@ -178,11 +187,7 @@ pub(crate) fn gauge_grad(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> (
 pub(crate) fn gauge_full_single(p: &Vec3, inv_half: &Vec3, l: &Level) -> GaugeEval {
     let (h, d, e) = norm3(&scaled_abs(p, inv_half), l);
     if h <= 0.0 {
-        return GaugeEval {
-            value: -1.0,
-            grad: Vec3::zeros(),
-            hess: Mat3::zeros(),
-        };
+        return GaugeEval::AT_CENTRE;
     }
     let s = Vec3::new(
         p.x.signum() * inv_half.x,
@@ -211,11 +216,7 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
         let u = p.component_mul(inv_half);
         let h = u.norm();
         if h <= 0.0 {
-            return GaugeEval {
-                value: -1.0,
-                grad: Vec3::zeros(),
-                hess: Mat3::zeros(),
-            };
+            return GaugeEval::AT_CENTRE;
         }
         let n = u / h;
         let d = Mat3::from_diagonal(inv_half);
@@ -231,11 +232,7 @@ pub(crate) fn gauge_full(p: &Vec3, inv_half: &Vec3, l1: &Level, l2: &Level) -> G
     let scale = u.max(v).max(w);
     if scale <= 0.0 {
         // The centre: the gauge is not differentiable there; return a safe value.
-        return GaugeEval {
-            value: -1.0,
-            grad: Vec3::zeros(),
-            hess: Mat3::zeros(),
-        };
+        return GaugeEval::AT_CENTRE;
     }
     // On the z axis the xy-level Hessian is a 0/0 limit; evaluate it along a diagonal instead
     // (exact for n2 = 2, and a measure-zero set otherwise).
