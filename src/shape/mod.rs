@@ -10,7 +10,7 @@ mod superquadric;
 
 pub use ms_mass::{union_mass_properties, UnionMassProperties};
 pub use multisphere::MultiSphere;
-pub use obb::{obb_overlap, obb_separation, Obb};
+pub use obb::{obb_separation, Obb};
 pub use sphere::Sphere;
 pub use sq_gauge::GaugeEval;
 pub use superquadric::{principal_curvatures_from, Superquadric};

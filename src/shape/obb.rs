@@ -10,12 +10,7 @@ pub struct Obb {
     pub half: Vec3,
 }
 
-/// Separating-axis test (15 axes). Returns `true` when the boxes overlap (no separating axis).
-pub fn obb_overlap(a: &Obb, b: &Obb) -> bool {
-    obb_separation(a, b).is_none()
-}
-
-/// The separating-axis test, returning the first separating axis found — a world unit vector u
+/// The separating-axis test (15 axes), returning the first separating axis found — a world unit vector u
 /// with u · (c_B − c_A) > 0 — and a lower bound of the boxes' gap along it; `None` when the
 /// boxes overlap. For a cross axis a_i × b_j the gap is its projected gap divided by its length.
 pub fn obb_separation(a: &Obb, b: &Obb) -> Option<(Vec3, f64)> {
@@ -71,6 +66,21 @@ pub fn obb_separation(a: &Obb, b: &Obb) -> Option<(Vec3, f64)> {
 mod tests {
     use super::*;
     use nalgebra::Rotation3;
+
+    /// Whether the boxes overlap; where they do not, the axis found points from A to B and
+    /// the gap along it is positive and no more than the centres' distance along it.
+    fn obb_overlap(a: &Obb, b: &Obb) -> bool {
+        match obb_separation(a, b) {
+            None => true,
+            Some((u, gap)) => {
+                if u != Vec3::zeros() {
+                    let d = (b.centre - a.centre).dot(&u);
+                    assert!((u.norm() - 1.0).abs() < 1e-12 && d > 0.0 && gap > 0.0 && gap <= d);
+                }
+                false
+            }
+        }
+    }
 
     #[test]
     fn separated_and_overlapping_boxes() {
