@@ -346,7 +346,8 @@ def sq_contact(
     tracked_tolerance: float = 1e-10,
 ) -> dict[str, Any] | None:
     """The engine's SQ–SQ contact (normal A → B): point, normal, overlap, radius_a, radius_b,
-    iterations, converged, fallback, midway, lambda, seconds (mean per query over ``repeat``).
+    iterations (Newton and chord steps), converged, fallback, short_path (the tracked
+    correction settled it alone), midway, lambda, seconds (mean per query over ``repeat``).
     ``method`` acts only with a warm start (see ``World.set_contact_method``)."""
 
 def sq_plane_contact(

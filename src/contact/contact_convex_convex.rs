@@ -28,6 +28,8 @@ pub struct ConvexContact {
     pub converged: bool,
     /// The solve did not converge; a safe approximate geometry (or none) was used.
     pub fallback: bool,
+    /// The tracked method's correction was accepted: no full solve ran.
+    pub short_path: bool,
     pub warm: WarmStart,
 }
 
@@ -70,16 +72,17 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     if let (Some((x, lam)), ContactMethod::Tracked { tolerance }) = (warm_start, settings.method) {
         match solve_tracked(a, b, x, lam, tolerance) {
             Ok(t) => {
-                if let Some(c) = tracked_contact(a, b, frame_a, &t, rule, r_eq_a, r_eq_b) {
+                if let Some(mut c) = tracked_contact(a, b, frame_a, &t, rule, r_eq_a, r_eq_b) {
+                    c.short_path = true;
                     return c;
                 }
                 // Degenerate gradients: the full method below decides.
                 total_it += t.sol.iterations;
             }
-            Err((x1, lam1)) => {
+            Err(miss) => {
                 // Not accepted: the full solve goes on from the corrected point.
-                total_it += 1;
-                warm_start = Some((x1, lam1));
+                total_it += miss.steps;
+                warm_start = Some((miss.x, miss.lambda));
             }
         }
     }
@@ -128,6 +131,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         iterations: total_it,
         converged: sol.converged,
         fallback: !sol.converged,
+        short_path: false,
         warm: warm_out,
     };
     if f.is_nan() || f >= 0.0 {
@@ -195,6 +199,7 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         iterations: sol.iterations,
         converged: true,
         fallback: false,
+        short_path: false,
         warm: warm_of(sol, frame_a),
     };
     let f = sol.f_a.max(sol.f_b);

@@ -63,6 +63,7 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     if c.fallback {
         stats.newton_fallbacks += 1;
     }
+    stats.tracked_short_paths += usize::from(c.short_path);
     let Some(geom) = c.geometry else {
         return Some(c.warm);
     };

@@ -59,6 +59,9 @@ pub enum ContactMethod {
 /// instructions than 1e-8.
 pub const TRACKED_TOLERANCE: f64 = 1e-10;
 
+/// Chord steps the tracked correction may take after its Newton step.
+pub const TRACKED_CHORD_STEPS: u32 = 3;
+
 impl ContactMethod {
     /// "midway" or "tracked" (with the tracked method's residual `tolerance`).
     pub fn from_name(name: &str, tolerance: f64) -> DemResult<Self> {
@@ -307,9 +310,10 @@ pub fn solve_midway<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
 
 /// The tracked correction of [`ContactMethod::Tracked`] from last step's point `(x0, λ0)`:
 /// the gauges with Hessians at x0, one Newton step (at most a tenth of the length scale, λ kept
-/// positive) and values and gradients at the new point, accepted if its residual is ≤ `tol`
-/// (else one chord step the same way). `Err` when the correction is not accepted: it carries
-/// the point and λ reached, for the caller's full solve to go on from.
+/// positive) and values and gradients at the new point, accepted if its residual is ≤ `tol`;
+/// else up to [`TRACKED_CHORD_STEPS`] chord steps the same way, while each at least halves the
+/// residual. `Err` when the correction is not accepted: it carries the point and λ reached and
+/// the steps taken, for the caller's full solve to go on from.
 /// The solution's `at_start` holds the gauges with their Hessians at x0.
 pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     a: &A,
@@ -317,7 +321,7 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     x0: Vec3,
     lambda0: f64,
     tol: f64,
-) -> Result<TrackedSolution, (Vec3, f64)> {
+) -> Result<TrackedSolution, TrackedMiss> {
     let l = a.length_scale().min(b.length_scale());
     let lam = lambda0.max(1e-8);
     let e = eval_from(a.eval_near(&x0), b.eval_near(&x0), lam, l);
@@ -345,19 +349,29 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     // action (an SQ(N10) cube resting on another tilted by 0.1 rad within 1 s).
     let j = jacobian(&e, lam, l);
     let Some(lu) = Lu4::new(&j) else {
-        return Err((x0, lam));
+        return Err(TrackedMiss {
+            x: x0,
+            lambda: lam,
+            steps: 0,
+        });
     };
     let step = lu.solve(&(-e.r));
-    // The Newton step, then (if its residual does not pass) one chord step: the same Jacobian
-    // with the new residual, which gains about the factor |Δx| / L (≈ 1e-4 a step in a bed)
-    // for one linear solve and two gradients, where a second Newton step would need both
-    // Hessians again.
+    // The Newton step, then (while its residual does not pass) chord steps: the same Jacobian
+    // with the new residual. Each gains about the start's relative error (|Δx| / L ≈ 1e-4 a
+    // step in a bed) for one linear solve and two gradients, where another Newton step would
+    // need both Hessians again. In a settled SQ(N4) bed the Newton step leaves a residual of
+    // 1e-6 … 1e-8; one chord step brings 56 % of contacts to 1e-10, three 98 %.
     let (mut x, mut lam1, mut step) = (x0, lam, step);
-    for it in 1..=2 {
+    let mut last = f64::INFINITY;
+    for it in 1..=1 + TRACKED_CHORD_STEPS {
         let dx = Vec3::new(step[0], step[1], step[2]);
         let lam_next = lam1 + step[3];
         if !(dx.norm() <= 0.1 && lam_next > 0.0) {
-            return Err((x, lam1));
+            return Err(TrackedMiss {
+                x,
+                lambda: lam1,
+                steps: it - 1,
+            });
         }
         x += dx * l;
         lam1 = lam_next;
@@ -369,12 +383,32 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         if r <= tol {
             return Ok(solution(x, lam1, it, r, fa, fb, ga, gb));
         }
-        if it == 2 || !r.is_finite() {
-            break;
+        // A chord step that does not halve the residual will not converge in time: the full
+        // solve takes over.
+        if !r.is_finite() || (it > 1 && r > 0.5 * last) {
+            return Err(TrackedMiss {
+                x,
+                lambda: lam1,
+                steps: it,
+            });
         }
+        last = r;
         step = lu.solve(&(-res));
     }
-    Err((x, lam1))
+    Err(TrackedMiss {
+        x,
+        lambda: lam1,
+        steps: 1 + TRACKED_CHORD_STEPS,
+    })
+}
+
+/// Where a tracked correction that was not accepted stopped, and the Newton and chord steps it
+/// took.
+#[derive(Clone, Copy, Debug)]
+pub struct TrackedMiss {
+    pub x: Vec3,
+    pub lambda: f64,
+    pub steps: u32,
 }
 
 /// The gauges at the tracked method's start point (for the curvature).

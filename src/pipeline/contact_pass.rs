@@ -304,6 +304,7 @@ fn concat(chunks: &mut [Out], stats: &mut StepStats) -> (ContactList, HistorySto
             .newton_max_iterations
             .max(c.stats.newton_max_iterations);
         stats.newton_fallbacks += c.stats.newton_fallbacks;
+        stats.tracked_short_paths += c.stats.tracked_short_paths;
         stats.separation_budget_skips += c.stats.separation_budget_skips;
         stats.separation_support_tests += c.stats.separation_support_tests;
     }

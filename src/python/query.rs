@@ -37,7 +37,8 @@ fn r_eq(sq: &crate::shape::Superquadric) -> f64 {
 /// The engine's contact between two superquadrics (A = first) at the given poses.
 ///
 /// Returns None when apart, else a dict: point, normal (A → B), overlap, radius_a, radius_b,
-/// iterations, converged, fallback, midway (the solved X0), seconds (mean time of one contact
+/// iterations (Newton and chord steps, in every solve that ran), converged, fallback,
+/// short_path (the tracked correction was accepted alone), midway (the solved X0), seconds (mean time of one contact
 /// query over `repeat` repetitions). `warm_point`/`warm_lambda` give a warm start (X0 in A's body
 /// frame, as the world stores it). `method` ("tracked" or "midway") and `tracked_tolerance` are
 /// the world's contact method (`World.set_contact_method`); it only acts with a warm start.
@@ -128,6 +129,7 @@ pub fn sq_contact<'py>(
     d.set_item("iterations", c.iterations)?;
     d.set_item("converged", c.converged)?;
     d.set_item("fallback", c.fallback)?;
+    d.set_item("short_path", c.short_path)?;
     let x0: Vec3 = a.pos + a.rot * c.warm.x_body_a;
     d.set_item("midway", <[f64; 3]>::from(x0))?;
     d.set_item("lambda", c.warm.lambda)?;

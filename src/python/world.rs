@@ -578,6 +578,7 @@ impl PyWorld {
         d.set_item("newton_iterations", s.newton_iterations)?;
         d.set_item("newton_max_iterations", s.newton_max_iterations)?;
         d.set_item("newton_fallbacks", s.newton_fallbacks)?;
+        d.set_item("tracked_short_paths", s.tracked_short_paths)?;
         d.set_item("separation_budget_skips", s.separation_budget_skips)?;
         d.set_item("separation_support_tests", s.separation_support_tests)?;
         Ok(d)

@@ -39,6 +39,10 @@ pub struct StepStats {
     pub newton_iterations: usize,
     pub newton_max_iterations: u32,
     pub newton_fallbacks: usize,
+    /// Of the midway solves, those the tracked method's correction settled alone (not in
+    /// checkpoints: older ones load).
+    #[serde(skip)]
+    pub tracked_short_paths: usize,
     /// SQ–SQ pairs kept apart by their separation budget (no support evaluation) and by an
     /// exact support test (cached axis or line of centres).
     pub separation_budget_skips: usize,

@@ -193,7 +193,9 @@ def evaluate(c: Case, spec_gap: bool = False, **engine_kw: object) -> dict:
     if c.analytic_overlap is not None:
         out["analytic_err"] = abs(ref_ov - c.analytic_overlap) / c.r
     if eng is None:
-        out.update(overlap_err=ref_ov / c.r, angle_err=0.0, iterations=0, fallback=False)
+        out.update(
+            overlap_err=ref_ov / c.r, angle_err=0.0, iterations=0, fallback=False, short_path=False
+        )
         out["status"] = "ok" if ref_ov <= OVERLAP_TOL * c.r else "FAIL"
         out["why"] = "engine: no contact"
         return out
@@ -203,6 +205,7 @@ def evaluate(c: Case, spec_gap: bool = False, **engine_kw: object) -> dict:
     directed = float(n @ (c.b.p - c.a.p)) > 0
     out["iterations"] = eng["iterations"]
     out["fallback"] = eng["fallback"]
+    out["short_path"] = eng["short_path"]
     if ref is None:
         out.update(overlap_err=eng["overlap"] / c.r, angle_err=0.0)
     else:

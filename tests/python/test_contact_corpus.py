@@ -34,18 +34,21 @@ def test_every_corpus_case_converges_accurately_or_falls_back_safely(quick_rows)
 
 
 def test_tracked_method_a_step_later_matches_the_reference():
-    """The tracked contact method (one Newton correction of last step's point) keeps the
-    corpus's tolerances against the independent reference, a step's motion after every quick
-    case, and takes its short path (at most two corrections) for most of them: a test that the
-    fallback to the full solve alone could not pass. (Flat face-on-face and edge-on-face
-    contacts are the exception: turning one body moves their midway point far along the face,
-    and the full solve takes over.)"""
+    """The tracked contact method (a Newton correction of last step's point, then chord steps)
+    keeps the corpus's tolerances against the independent reference, a step's motion after
+    every quick case, and settles most contacts without the full solve: a test that the full
+    solve alone could not pass. The exceptions may only be flat contacts (face on face, edge on
+    face), where turning one body moves the midway point far along the face and the full solve
+    takes over; every other contact takes the short path."""
     rng = np.random.default_rng(7)
     rows = [r for c in corpus.cases(QUICK_SEEDS) if (r := corpus.evaluate_tracked(c, rng))]
     bad = [r for r in rows if r["status"] == "FAIL"]
     assert not bad, bad
-    short = [r for r in rows if r["status"] == "ok" and r["iterations"] <= 2]
-    assert len(rows) >= 30 and len(short) >= 0.7 * len(rows), (len(rows), len(short))
+    touching = [r for r in rows if r["iterations"] > 0]
+    short = [r for r in touching if r["short_path"]]
+    assert len(touching) >= 24 and len(short) >= 2 / 3 * len(touching), (len(touching), len(short))
+    flat = {"face_parallel", "face_1e-9", "edge_face"}
+    assert all(r["short_path"] for r in touching if r["region"] not in flat), touching
 
 
 @seed(20240601)

@@ -249,7 +249,8 @@ class ContactMethodRow(_Row):
     """One contact method for a persisting contact (``World.set_contact_method``): the overlap
     error (max and median over the cases, / r) and the normal's largest angle error [rad] a
     step after each case against the reference there, the median time of one warm-started
-    contact query and the median iteration count."""
+    contact query, the median count of Newton and chord steps (every solve's) and the
+    fraction of cases the tracked correction settled without the full solve."""
 
     method: str
     tracked_tolerance: float
@@ -258,6 +259,7 @@ class ContactMethodRow(_Row):
     angle_error_max: float
     seconds_per_contact: float
     iterations_median: float
+    short_path_fraction: float
 
 
 @dataclass(frozen=True)
@@ -478,7 +480,7 @@ def contact_method(quick: bool = False, repeats: int = 5) -> ContactMethodKnob:
         cases.append((sq, c["qa"], pos_b, qb, warm, e0["lambda"], ref))
     rows = []
     for method, tol in CONTACT_METHODS:
-        errs, angles, times, its = [], [], [], []
+        errs, angles, times, its, short = [], [], [], [], []
         for sq, qa, pos_b, qb, warm, lam, ref in cases:
             kw: dict[str, Any] = {"method": method, "warm_point": warm, "warm_lambda": lam}
             if method == "tracked":
@@ -493,6 +495,7 @@ def contact_method(quick: bool = False, repeats: int = 5) -> ContactMethodKnob:
             errs.append(abs(first["overlap"] - ref["overlap"]) / R)
             angles.append(_angle(first["normal"], ref["normal"]))
             its.append(first["iterations"])
+            short.append(first["short_path"])
         rows.append(
             ContactMethodRow(
                 method=method,
@@ -502,6 +505,7 @@ def contact_method(quick: bool = False, repeats: int = 5) -> ContactMethodKnob:
                 angle_error_max=max(angles),
                 seconds_per_contact=statistics.median(times),
                 iterations_median=statistics.median(its),
+                short_path_fraction=sum(short) / len(short),
             )
         )
     return ContactMethodKnob(cases=len(cases), rows=tuple(rows))
@@ -683,14 +687,15 @@ class AccuracyReport:
         )
         lines.append(
             f"{'method':<9}{'tol':>8}{'max err/r':>12}{'med err/r':>12}{'angle':>10}"
-            f"{'µs/contact':>12}{'it':>5}"
+            f"{'µs/contact':>12}{'it':>5}{'short':>7}"
         )
         for m in cm.rows:
             tol = f"{m.tracked_tolerance:>8.0e}" if m.method == "tracked" else f"{'':>8}"
             lines.append(
                 f"{m.method:<9}{tol}{m.overlap_error_max_r:>12.2e}"
                 f"{m.overlap_error_median_r:>12.2e}{m.angle_error_max:>10.1e}"
-                f"{m.seconds_per_contact * 1e6:>12.2f}{m.iterations_median:>5.0f}"
+                f"{m.seconds_per_contact * 1e6:>12.2f}{m.iterations_median:>5.1f}"
+                f"{m.short_path_fraction:>7.0%}"
             )
         ts = self.time_step
         lines.append(f"\nTime step ({ts.scene}, rebound vs dt = {ts.reference_dt:.2e})")
