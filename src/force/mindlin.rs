@@ -4,19 +4,24 @@
 use crate::material::PairParams;
 use crate::math::Vec3;
 
-/// Rotate a tangential spring into the plane normal to `n`, keeping its length.
+/// Rotate a tangential spring into the plane normal to `n`, keeping its length: one root of
+/// the squared lengths' ratio where the two lengths would take two (the force kernel waits on
+/// these roots).
 #[inline]
 pub fn rotate_history(history: &Vec3, n: &Vec3) -> Vec3 {
-    let len = history.norm();
-    if len == 0.0 {
+    let len2 = history.norm_squared();
+    if len2 == 0.0 {
         return *history;
     }
     let proj = history - n * n.dot(history);
-    let pl = proj.norm();
-    if pl <= 1e-300 {
+    let pl2 = proj.norm_squared();
+    // (A relative bound, in squares: 1e-300 times a spring's squared length would be a
+    // subnormal number, whose arithmetic is slow.)
+    if pl2 <= 1e-30 * len2 {
+        // The spring lies along the new normal (to rounding): nothing of it is tangential.
         Vec3::zeros()
     } else {
-        proj * (len / pl)
+        proj * (len2 / pl2).sqrt()
     }
 }
 
@@ -46,9 +51,10 @@ pub fn mindlin_tangential(
     *history += v_t * dt;
     let mut f = -k_t * *history - gamma_t * v_t;
     let cap = p.friction * fn_abs;
-    let fm = f.norm();
-    if fm > cap {
-        f *= cap / fm;
+    // The root only when the cap acts (sliding): a sticking contact compares squares.
+    let fm2 = f.norm_squared();
+    if fm2 > cap * cap {
+        f *= cap / fm2.sqrt();
         if k_t > 0.0 {
             *history = -(f + gamma_t * v_t) / k_t;
         }
@@ -70,9 +76,9 @@ pub fn tangential_no_history(
     let gamma_t = super::damping::damping(p.beta, k_t, m_eff);
     let mut f = -gamma_t * v_t;
     let cap = p.friction * fn_abs;
-    let fm = f.norm();
-    if fm > cap {
-        f *= cap / fm;
+    let fm2 = f.norm_squared();
+    if fm2 > cap * cap {
+        f *= cap / fm2.sqrt();
     }
     f
 }
