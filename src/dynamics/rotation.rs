@@ -34,9 +34,16 @@ pub fn rotation_quat(v: &Vec3) -> Quat {
     if t2 >= 1e-4 {
         return Quat::from_scaled_axis(*v);
     }
+    // The series' coefficients as constants: written as divisions they cost five divides per
+    // turn, the integration pass's slowest arithmetic.
+    const C4: f64 = 1.0 / 24.0;
+    const C6: f64 = 1.0 / 720.0;
+    const S2: f64 = 1.0 / 6.0;
+    const S4: f64 = 1.0 / 120.0;
+    const S6: f64 = 1.0 / 5040.0;
     let p2 = 0.25 * t2; // (θ/2)²
-    let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0));
-    let s = 0.5 * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0))); // sin(θ/2) / θ
+    let c = 1.0 - p2 * (0.5 - p2 * (C4 - p2 * C6));
+    let s = 0.5 * (1.0 - p2 * (S2 - p2 * (S4 - p2 * S6))); // sin(θ/2) / θ
     Unit::new_unchecked(Quaternion::new(c, s * v.x, s * v.y, s * v.z))
 }
 

@@ -32,9 +32,11 @@ impl VerletBody<'_> {
     /// Half kick of the free translational velocities by force and gravity.
     #[inline(always)]
     fn kick_translation(&mut self, g: &Vec3, dt: f64) {
+        // One divide, not one per component.
+        let inv_m = 1.0 / self.mass;
         for k in 0..3 {
             if !self.locks.translation(k) {
-                self.v[k] += (self.force[k] / self.mass + g[k]) * 0.5 * dt;
+                self.v[k] += (self.force[k] * inv_m + g[k]) * 0.5 * dt;
             }
         }
     }
