@@ -102,12 +102,15 @@ fn norm3(t: &Vec3, lv: &Level) -> (f64, Vec3, Vec3) {
     if m <= 0.0 {
         return (0.0, Vec3::zeros(), Vec3::zeros());
     }
-    let r = t / m;
+    // Two divides (the reciprocals of m and of the root) where a vector over a scalar takes
+    // three each: the gauge is the contact solve's innermost loop.
+    let r = t * (1.0 / m);
     let e0 = Vec3::new(lv.p_n2.pow(r.x), lv.p_n2.pow(r.y), lv.p_n2.pow(r.z));
     let s = e0.x * r.x * r.x + e0.y * r.y * r.y + e0.z * r.z * r.z;
     let root = lv.root(s);
-    let q = r / root;
-    let e = e0 * lv.p_n2.pow(1.0 / root);
+    let inv_root = 1.0 / root;
+    let q = r * inv_root;
+    let e = e0 * lv.p_n2.pow(inv_root);
     let d = e.component_mul(&q);
     (m * root, d, e)
 }
