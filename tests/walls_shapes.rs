@@ -93,32 +93,10 @@ fn sphere_in_a_funnel_touches_the_generator() {
     assert_eq!(w.contacts.len(), 0);
 }
 
-#[test]
-fn sq_inside_cylinder_matches_sampled_deepest_point() {
-    let sq = Superquadric::new(Vec3::new(1e-3, 0.6e-3, 0.8e-3), 6.0, 4.0).unwrap();
-    let q = Quat::from_axis_angle(
-        &nalgebra::Unit::new_normalize(Vec3::new(1.0, -2.0, 0.5)),
-        0.9,
-    );
-    let r = *q.to_rotation_matrix().matrix();
-    let rc = 6e-3;
-    let pos = Vec3::new(rc - 0.9e-3, 0.3e-3, 2e-3);
-    let pose = SqPose {
-        shape: &sq,
-        pos,
-        rot: r,
-    };
-    let side = FrustumSide {
-        base: Vec3::zeros(),
-        axis: Vec3::z(),
-        r0: rc,
-        r1: rc,
-        height: 5e-3,
-        rim_bottom: false,
-        rim_top: false,
-    };
-    let c = contact_gauge_frustum(&pose, &side, &CurvatureRule::default(), 1e-3).unwrap();
-    // Independent: the largest distance from the axis over a fine sampling of the surface.
+/// The deepest depth ρ − rc of the posed SQ beyond a cylinder of radius `rc` about the z axis,
+/// from a fine sampling of its surface refined around the best sample (independent of the
+/// contact's iteration).
+fn sampled_depth(sq: &Superquadric, r: &nalgebra::Matrix3<f64>, pos: &Vec3, rc: f64) -> f64 {
     let rho_at = |th: f64, ph: f64| {
         let u = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
         let x = pos + r * sq.radial_point(&u);
@@ -150,7 +128,38 @@ fn sq_inside_cylinder_matches_sampled_deepest_point() {
             }
         }
     }
-    let want = best - rc;
+    best - rc
+}
+
+fn cylinder(rc: f64) -> FrustumSide {
+    FrustumSide {
+        base: Vec3::zeros(),
+        axis: Vec3::z(),
+        r0: rc,
+        r1: rc,
+        height: 5e-3,
+        rim_bottom: false,
+        rim_top: false,
+    }
+}
+
+#[test]
+fn sq_inside_cylinder_matches_sampled_deepest_point() {
+    let sq = Superquadric::new(Vec3::new(1e-3, 0.6e-3, 0.8e-3), 6.0, 4.0).unwrap();
+    let q = Quat::from_axis_angle(
+        &nalgebra::Unit::new_normalize(Vec3::new(1.0, -2.0, 0.5)),
+        0.9,
+    );
+    let r = *q.to_rotation_matrix().matrix();
+    let rc = 6e-3;
+    let pos = Vec3::new(rc - 0.9e-3, 0.3e-3, 2e-3);
+    let pose = SqPose {
+        shape: &sq,
+        pos,
+        rot: r,
+    };
+    let c = contact_gauge_frustum(&pose, &cylinder(rc), &CurvatureRule::default(), 1e-3).unwrap();
+    let want = sampled_depth(&sq, &r, &pos, rc);
     assert!(want > 0.0);
     assert!(
         (c.overlap - want).abs() < 1e-10 * 1e-3,
@@ -160,8 +169,49 @@ fn sq_inside_cylinder_matches_sampled_deepest_point() {
     );
     assert!(
         c.overlap >= want - 1e-15,
-        "the fixed point is at least as deep as any sample"
+        "the deepest point found is at least as deep as any sample"
     );
+}
+
+/// Blocky cubes at a ring wall (the Jenike cell's case), where the support point runs along an
+/// edge as the direction turns: the contact's normal must be the radial direction through its
+/// deepest point (the point lies in its own meridian plane), and its depth the sampled deepest
+/// depth.
+#[test]
+fn blocky_cube_inside_cylinder_finds_its_deepest_point() {
+    let rc = 6e-3;
+    for (n, axis, angle) in [
+        (4.0, Vec3::new(0.3, 1.0, -0.2), 0.7),
+        (8.0, Vec3::new(1.0, 0.4, 0.9), 0.5),
+        (10.0, Vec3::new(-0.5, 0.2, 1.0), 0.35),
+    ] {
+        let sq = Superquadric::new(Vec3::new(1e-3, 1e-3, 1e-3), n, n).unwrap();
+        let q = Quat::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+        let r = *q.to_rotation_matrix().matrix();
+        let pos = Vec3::new(rc - 1.1e-3, 0.4e-3, 2e-3);
+        let pose = SqPose {
+            shape: &sq,
+            pos,
+            rot: r,
+        };
+        let c = contact_gauge_frustum(&pose, &cylinder(rc), &CurvatureRule::default(), 1e-3)
+            .expect("the cube reaches beyond the wall");
+        let deepest = c.point + c.normal * (0.5 * c.overlap);
+        let radial = Vec3::new(deepest.x, deepest.y, 0.0).normalize();
+        assert!(
+            (c.normal - radial).norm() < 1e-10,
+            "N{n}: normal {:?} off the radial direction {:?}",
+            c.normal,
+            radial
+        );
+        let want = sampled_depth(&sq, &r, &pos, rc);
+        assert!(
+            (c.overlap - want).abs() < 1e-9 * 1e-3 && c.overlap >= want - 1e-15,
+            "N{n}: {} vs sampled {}",
+            c.overlap,
+            want
+        );
+    }
 }
 
 #[test]

@@ -50,9 +50,9 @@ impl FrustumSide {
 
 /// Contact of `b` with the inside of the frustum side. The deepest point of the body beyond the
 /// wall maximises the convex depth D(x) = (ρ − r0) n_ρ + z n_z; at the maximum the body's normal
-/// is ∇D = n_ρ e_ρ(x) + n_z e_z, so the point is found by the fixed-point iteration
-/// s ← support(N(e_ρ(s))) started from the centre's radial direction (a contraction with rate
-/// ~ body size / wall radius; one step for a ball). Only the wall between z = 0 and z = h
+/// is ∇D = n_ρ e_ρ(x) + n_z e_z: the point is the support point in that direction whose own
+/// radial direction is e_ρ, found by a safeguarded secant iteration on the turn of e_ρ
+/// ([`deepest_turn`]; one step for a ball). Only the wall between z = 0 and z = h
 /// exists (an open rim or orifice beyond); a body whose centre is outside the wall gets none.
 ///
 /// Curvature: the wall is concave with principal curvatures 0 (generator) and n_ρ/ρ (hoop). In
@@ -82,16 +82,9 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
             return None;
         }
     }
-    let mut s = c;
-    for _ in 0..12 {
-        s = b.support(&(e * nr + side.axis * na));
-        let (e_new, _, _) = side.cylindrical(&s);
-        let moved = (e_new - e).norm();
-        e = e_new;
-        if moved < 1e-13 {
-            break;
-        }
-    }
+    let (s, phi) = deepest_turn(b, side, &e, nr, na);
+    let (e0, e1) = (e, side.axis.cross(&e));
+    e = e0 * phi.cos() + e1 * phi.sin();
     let dir = e * nr + side.axis * na;
     let (_, rho, z) = side.cylindrical(&s);
     let overlap = (rho - side.r0) * nr + z * na;
@@ -141,6 +134,63 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
 /// minimised over the circle (golden-section search in the angle about the body's azimuth; the
 /// circle is a curve, so there is no closed form for an SQ), then [`feature_point_contact`]
 /// with the rim treated as a sharp edge (R_wall = ∞).
+/// The turn φ of the radial direction e(φ) = e0 cos φ + (axis × e0) sin φ at which the body's
+/// support point s(φ) in the direction N(φ) = n_ρ e(φ) + n_z axis lies in the meridian plane of
+/// e(φ), and that support point. There the depth max_x D(x) = max_φ [h(N(φ)) − N(φ)·base] − r0 n_ρ
+/// is reached: its derivative in φ is n_ρ T(φ) with T(φ) = (s(φ) − base)·(axis × e(φ)), the
+/// support point's offset across the meridian plane, so the turn is the root of T.
+///
+/// The root by secant steps on T from the centre's radial direction (φ = 0) and the turn of the
+/// support point found there (the fixed-point step), each secant step bounded by four times the
+/// last one (else that fixed-point step again). The plain fixed-point iteration
+/// e ← e_ρ(s(N(e))) contracts at about body size / wall radius on round bodies only: for the
+/// blocky SQ(N4) of a Jenike packing, whose support point runs along an edge as the direction
+/// turns, most ring contacts took all 12 iterations allowed short of a 1e-13 step; the secant
+/// steps take 4 to 6 support points for most (the packing steps in 0.86 of the time).
+fn deepest_turn<B: SupportGauge + ?Sized>(
+    b: &B,
+    side: &FrustumSide,
+    e0: &Vec3,
+    nr: f64,
+    na: f64,
+) -> (Vec3, f64) {
+    let e1 = side.axis.cross(e0);
+    let at = |phi: f64| {
+        let e = e0 * phi.cos() + e1 * phi.sin();
+        let s = b.support(&(e * nr + side.axis * na));
+        let d = s - side.base;
+        // T(φ), and the turn of the support point's own radial direction.
+        let t = d.dot(&side.axis.cross(&e));
+        let turn = d.dot(&e1).atan2(d.dot(e0));
+        (s, t, turn)
+    };
+    let (mut s, mut t, turn) = at(0.0);
+    if turn.abs() < 1e-13 {
+        return (s, 0.0);
+    }
+    let (mut phi, mut next) = (0.0, turn);
+    for _ in 0..12 {
+        let step = next - phi;
+        let (s1, t1, turn1) = at(next);
+        let (phi_old, t_old) = (phi, t);
+        (s, t, phi) = (s1, t1, next);
+        if step.abs() < 1e-13 || t == 0.0 {
+            break;
+        }
+        let secant = if t != t_old {
+            phi - t * (phi - phi_old) / (t - t_old)
+        } else {
+            turn1
+        };
+        next = if (secant - phi).abs() <= 4.0 * step.abs() && secant.is_finite() {
+            secant
+        } else {
+            turn1
+        };
+    }
+    (s, phi)
+}
+
 fn rim_contact<B: SupportGauge + ?Sized>(
     b: &B,
     c: &Vec3,
