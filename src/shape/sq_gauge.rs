@@ -50,7 +50,7 @@ impl Level {
     }
     /// s^(1/n), with root fast paths for the common integer exponents.
     #[inline]
-    fn root(&self, s: f64) -> f64 {
+    pub(crate) fn root(&self, s: f64) -> f64 {
         match self.p_n.int() {
             Some(2) => s.sqrt(),
             Some(3) => cbrt(s),

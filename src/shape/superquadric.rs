@@ -215,16 +215,31 @@ impl Superquadric {
     /// from the dual norm; exponents p = n/(n−1)).
     pub fn support_point(&self, d: &Vec3) -> Vec3 {
         if self.n1 == self.n2 {
-            // One p-norm: x_i = sign(d_i) half_i (t_i / h)^(1/(n−1)), t_i = half_i |d_i|.
-            let h = self.support_value(d);
-            if h.is_nan() || h <= 0.0 {
+            // One p-norm: x_i = sign(d_i) half_i (t_i / h)^(1/(n−1)), t_i = half_i |d_i|, with
+            // h = ‖t‖_p, p = n/(n−1). With r_i = t_i / max t and c_i = r_i^(1/(n−1)),
+            // h = max t · s^(1/p) for s = Σ r_i c_i (= Σ r_i^p), and (t_i / h)^(1/(n−1)) =
+            // c_i s^(−1/n): one fractional power per component and one n-th root, where going
+            // through h took two powers per component (three cube roots more for N = 4).
+            let t = Vec3::new(
+                self.half.x * d.x.abs(),
+                self.half.y * d.y.abs(),
+                self.half.z * d.z.abs(),
+            );
+            let m = t.x.max(t.y).max(t.z);
+            if m.is_nan() || m <= 0.0 {
                 return Vec3::zeros();
             }
-            let c = |di: f64, hi: f64| di.signum() * hi * self.dual_m1.pow(hi * di.abs() / h);
+            let r = t * (1.0 / m);
+            let c = Vec3::new(
+                self.dual_m1.pow(r.x),
+                self.dual_m1.pow(r.y),
+                self.dual_m1.pow(r.z),
+            );
+            let k = 1.0 / self.l1.root(r.dot(&c));
             let s = Vec3::new(
-                c(d.x, self.half.x),
-                c(d.y, self.half.y),
-                c(d.z, self.half.z),
+                d.x.signum() * self.half.x * c.x * k,
+                d.y.signum() * self.half.y * c.y * k,
+                d.z.signum() * self.half.z * c.z * k,
             );
             return self.radial_point(&s);
         }
