@@ -82,9 +82,8 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
             return None;
         }
     }
-    let (s, phi) = deepest_turn(b, side, &e, nr, na);
-    let (e0, e1) = (e, side.axis.cross(&e));
-    e = e0 * phi.cos() + e1 * phi.sin();
+    let (s, turn) = deepest_turn(b, side, &e, nr, na);
+    e = turned(&e, &side.axis.cross(&e), turn);
     let dir = e * nr + side.axis * na;
     let (_, rho, z) = side.cylindrical(&s);
     let overlap = (rho - side.r0) * nr + z * na;
@@ -134,13 +133,20 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
 /// minimised over the circle (golden-section search in the angle about the body's azimuth; the
 /// circle is a curve, so there is no closed form for an SQ), then [`feature_point_contact`]
 /// with the rim treated as a sharp edge (R_wall = ∞).
-/// The turn φ of the radial direction e(φ) = e0 cos φ + (axis × e0) sin φ at which the body's
-/// support point s(φ) in the direction N(φ) = n_ρ e(φ) + n_z axis lies in the meridian plane of
-/// e(φ), and that support point. There the depth max_x D(x) = max_φ [h(N(φ)) − N(φ)·base] − r0 n_ρ
-/// is reached: its derivative in φ is n_ρ T(φ) with T(φ) = (s(φ) − base)·(axis × e(φ)), the
-/// support point's offset across the meridian plane, so the turn is the root of T.
+/// The radial direction e0 turned towards e1 (= axis × e0) by the angle whose tangent is `t`.
+#[inline]
+fn turned(e0: &Vec3, e1: &Vec3, t: f64) -> Vec3 {
+    (e0 + e1 * t) / (1.0 + t * t).sqrt()
+}
+
+/// The turn of the radial direction e(t) = (e0 + t e1) / √(1 + t²), e1 = axis × e0 (t the
+/// tangent of the angle turned), at which the body's support point s(t) in the direction
+/// N(t) = n_ρ e(t) + n_z axis lies in the meridian plane of e(t), and that support point. There
+/// the depth max_x D(x) = max_t [h(N(t)) − N(t)·base] − r0 n_ρ is reached: its derivative in
+/// the angle is n_ρ T with T = (s − base)·(axis × e), the support point's offset across the
+/// meridian plane, so the turn is the root of T.
 ///
-/// The root by secant steps on T from the centre's radial direction (φ = 0) and the turn of the
+/// The root by secant steps on T from the centre's radial direction (t = 0) and the turn of the
 /// support point found there (the fixed-point step), each secant step bounded by four times the
 /// last one (else that fixed-point step again). The plain fixed-point iteration
 /// e ← e_ρ(s(N(e))) contracts at about body size / wall radius on round bodies only: for the
@@ -155,40 +161,41 @@ fn deepest_turn<B: SupportGauge + ?Sized>(
     na: f64,
 ) -> (Vec3, f64) {
     let e1 = side.axis.cross(e0);
-    let at = |phi: f64| {
-        let e = e0 * phi.cos() + e1 * phi.sin();
+    let at = |t: f64| {
+        let e = turned(e0, &e1, t);
         let s = b.support(&(e * nr + side.axis * na));
         let d = s - side.base;
-        // T(φ), and the turn of the support point's own radial direction.
-        let t = d.dot(&side.axis.cross(&e));
-        let turn = d.dot(&e1).atan2(d.dot(e0));
-        (s, t, turn)
+        // T, and the turn of the support point's own radial direction.
+        let off = d.dot(&side.axis.cross(&e));
+        let turn = d.dot(&e1) / d.dot(e0);
+        (s, off, turn)
     };
-    let (mut s, mut t, turn) = at(0.0);
-    if turn.abs() < 1e-13 {
+    let (mut s, mut f, turn) = at(0.0);
+    if !turn.is_finite() || turn.abs() < 1e-13 {
+        // Already in its meridian plane (a ball), or not in front of the axis at all.
         return (s, 0.0);
     }
-    let (mut phi, mut next) = (0.0, turn);
+    let (mut t, mut next) = (0.0, turn);
     for _ in 0..12 {
-        let step = next - phi;
-        let (s1, t1, turn1) = at(next);
-        let (phi_old, t_old) = (phi, t);
-        (s, t, phi) = (s1, t1, next);
-        if step.abs() < 1e-13 || t == 0.0 {
+        let step = next - t;
+        let (s1, f1, turn1) = at(next);
+        let (t_old, f_old) = (t, f);
+        (s, f, t) = (s1, f1, next);
+        if step.abs() < 1e-13 || f == 0.0 {
             break;
         }
-        let secant = if t != t_old {
-            phi - t * (phi - phi_old) / (t - t_old)
+        let secant = if f != f_old {
+            t - f * (t - t_old) / (f - f_old)
         } else {
             turn1
         };
-        next = if (secant - phi).abs() <= 4.0 * step.abs() && secant.is_finite() {
+        next = if (secant - t).abs() <= 4.0 * step.abs() && secant.is_finite() {
             secant
         } else {
             turn1
         };
     }
-    (s, phi)
+    (s, t)
 }
 
 fn rim_contact<B: SupportGauge + ?Sized>(
