@@ -24,6 +24,8 @@ Soltanbeigi et al. (2018).
       the cost benchmark (Fig. 15) or accuracy against cost
   dem-shapes bench peers --case impact|plate1|jenike [--out DIR]
       a scene's sphere variant here and in LIGGGHTS, side by side
+  dem-shapes bench peers --case ms_impact|ms_packing [--labels MS(8) ...] [--out DIR]
+      multi-spheres here and as Yade's clumps, side by side
 
 Run "dem-shapes COMMAND --help" for a command's options."""
 
@@ -124,7 +126,8 @@ def _parser() -> argparse.ArgumentParser:
         description="cost: wall time per particle-step of each shape on a settled bed, "
         "relative to the volume-equivalent sphere (the study's Fig. 15). accuracy: the error "
         "of each fidelity knob (Newton tolerance, dt, sub-spheres, blockiness) against its cost. "
-        "peers: a scene's sphere variant here and in LIGGGHTS-PUBLIC, one core each "
+        "peers: a scene's sphere variant here and in LIGGGHTS-PUBLIC, or multi-spheres here "
+        "and as Yade's clumps (ms_impact, ms_packing), one core each "
         "(OUT/peers_CASE.json and .png).",
     )
     bench.add_argument("name", choices=["cost", "accuracy", "peers"], metavar="NAME")
@@ -136,7 +139,13 @@ def _parser() -> argparse.ArgumentParser:
         choices=["small", "large"],
         help="cost: small = 2025 particles, large = 20480",
     )
-    bench.add_argument("--labels", nargs="*", default=None, help="cost: shape labels")
+    bench.add_argument(
+        "--labels",
+        nargs="*",
+        default=None,
+        help="cost: shape labels; peers, ms_impact: MS labels (default MS(8) MS(27)); "
+        "peers, ms_packing: the one MS label (default MS(8))",
+    )
     bench.add_argument("--settle-steps", type=int, default=30_000, help="cost: settling steps")
     bench.add_argument("--timed-steps", type=int, default=20_000, help="cost: timed steps")
     bench.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -155,13 +164,17 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--case",
         default="impact",
-        choices=["impact", "plate1", "jenike"],
-        help="peers: the scene (default: impact)",
+        choices=["impact", "plate1", "jenike", "ms_impact", "ms_packing"],
+        help="peers: the case (default: impact); ms_* run in Yade, the others in LIGGGHTS",
     )
     bench.add_argument(
-        "--decks", default=None, help="peers: the LIGGGHTS decks' folder (benches/peers/liggghts)"
+        "--decks",
+        default=None,
+        help="peers: the peer's input folder (benches/peers/liggghts, benches/peers/yade)",
     )
-    bench.add_argument("--binary", default=None, help="peers: the LIGGGHTS executable")
+    bench.add_argument(
+        "--binary", default=None, help="peers: the peer's executable (liggghts, yade)"
+    )
     bench.add_argument(
         "--seeds", type=int, nargs="+", default=[1], help="peers, jenike: the fills' seeds"
     )
@@ -221,6 +234,17 @@ def _command(args: argparse.Namespace) -> int:
         options: dict[str, Any] = {}
         if args.case == "jenike":
             options = {"seeds": args.seeds, "packing": args.packing, "variant": args.variant}
+        elif args.case == "ms_impact" and args.labels:
+            options = {"labels": tuple(args.labels)}
+        elif args.case == "ms_packing":
+            if args.labels and len(args.labels) != 1:
+                raise InvalidParameterError(
+                    f"--labels {' '.join(args.labels)}: ms_packing takes one MS label",
+                    parameter="--labels",
+                )
+            options = {"label": args.labels[0]} if args.labels else {}
+            if args.quick:  # the tests' bed: 64 clumps, 0.15 s
+                options |= {"dims": (4, 4, 4), "settle_time": 0.15}
         cmp = compare(args.case, decks=args.decks, binary=args.binary, **options)
         print(cmp.table())
         j, p = cmp.save(out, curves=not args.no_curves)

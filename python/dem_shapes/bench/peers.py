@@ -44,9 +44,18 @@ from ..errors import DemShapesError, InvalidParameterError
 from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 
-Case = Literal["impact", "plate1", "jenike"]
-CASES: tuple[Case, ...] = ("impact", "plate1", "jenike")
+Case = Literal["impact", "plate1", "jenike", "ms_impact", "ms_packing"]
+CASES: tuple[Case, ...] = ("impact", "plate1", "jenike", "ms_impact", "ms_packing")
 LIGGGHTS = "LIGGGHTS"
+PEER_OF: dict[Case, str] = {
+    "impact": LIGGGHTS,
+    "plate1": LIGGGHTS,
+    "jenike": LIGGGHTS,
+    "ms_impact": "Yade",
+    "ms_packing": "Yade",
+}
+"""The peer code each case runs in: LIGGGHTS for the sphere scenes, Yade for the clumps
+(``peers_yade``)."""
 OURS = "dem_shapes"
 DECKS_DIR = Path("benches") / "peers" / "liggghts"
 """Where the decks are, relative to the repository's root."""
@@ -103,7 +112,8 @@ class CodeTiming:
 class Metric:
     """A compared quantity: each code's value, their difference (ours − theirs; for
     ``relative`` metrics over |theirs|) and the tolerance the difference must stay within
-    (None: reported only)."""
+    (None: reported only). ``columns``: what ``ours`` and ``theirs`` hold where they are not
+    the two codes' values (a code against a prediction, two predictions)."""
 
     name: str
     ours: float
@@ -111,6 +121,7 @@ class Metric:
     tolerance: float | None  # None: reported, not judged
     unit: str = ""
     relative: bool = False
+    columns: tuple[str, str] | None = None
 
     @property
     def difference(self) -> float:
@@ -143,48 +154,69 @@ class PeerComparison:
     timing: dict[str, CodeTiming]
     parameters: dict[str, Any] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    peer: str = LIGGGHTS
+    title: str | None = None
+    log_y: tuple[str, ...] = ()
 
     @property
     def agrees(self) -> bool:
         return all(m.agrees for m in self.metrics)
 
     def table(self) -> str:
-        lines = [f"{'quantity':<34}{OURS:>14}{LIGGGHTS:>14}{'difference':>13}{'tolerance':>11}"]
+        width = max([34] + [len(m.name) + len(m.unit) + 4 for m in self.metrics])
+        lines = [
+            f"{'quantity':<{width}}{OURS:>14}{self.peer:>14}{'difference':>13}{'tolerance':>11}"
+        ]
         for m in self.metrics:
             fmt = ".3%" if m.relative else ".4g"
             lines.append(
-                f"{m.name + (f' [{m.unit}]' if m.unit else ''):<34}{m.ours:>14.6g}"
+                f"{m.name + (f' [{m.unit}]' if m.unit else ''):<{width}}{m.ours:>14.6g}"
                 f"{m.theirs:>14.6g}{m.difference:>13{fmt}}"
                 + (f"{m.tolerance:>11{fmt}}" if m.tolerance is not None else f"{'-':>11}")
                 + ("" if m.agrees else "  DIFFERS")
+                + (f"  ({m.columns[0]} | {m.columns[1]})" if m.columns else "")
             )
+        cw = max([14] + [len(t.code) + 2 for t in self.timing.values()])
         lines.append(
-            f"{'code':<14}{'wall s':>10}{'loop s':>10}{'steps':>10}{'us/(particle step)':>20}"
+            f"{'code':<{cw}}{'wall s':>10}{'loop s':>10}{'steps':>10}{'us/(particle step)':>20}"
         )
         for t in self.timing.values():
             lines.append(
-                f"{t.code:<14}{t.wall_seconds:>10.2f}{t.loop_seconds:>10.2f}{t.steps:>10d}"
+                f"{t.code:<{cw}}{t.wall_seconds:>10.2f}{t.loop_seconds:>10.2f}{t.steps:>10d}"
                 f"{t.us_per_particle_step:>20.3f}"
             )
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None) -> Any:
         n = len(self.curves)
-        fig, axes = subplots(1, n, figsize=(max(7.0, 5.2 * n), 4.2), squeeze=False)
-        styles = {OURS: dict(lw=1.6, color="C0"), LIGGGHTS: dict(lw=1.0, ls="--", color="C3")}
+        fig_w = max(7.0, 5.2 * n)
+        lines = sum(len(textwrap.wrap(x, int(16 * fig_w))) for x in self.notes) + len(self.metrics)
+        # tall enough that the notes under the panels take at most 38 % of it
+        fig_h = max(4.2, (0.1 + 0.14 * lines) / 0.38)
+        fig, axes = subplots(1, n, figsize=(fig_w, fig_h), squeeze=False)
+        styles: dict[str, dict[str, Any]] = {
+            OURS: dict(lw=1.6, color="C0"),
+            self.peer: dict(lw=1.0, ls="--", color="C3"),
+        }
         for ax, (panel, series) in zip(axes[0], self.curves.items(), strict=True):
-            for code, c in series.items():
+            for k, (code, c) in enumerate(series.items()):
                 t = self.timing.get(code)
                 cost = f", {t.us_per_particle_step:.3g} µs/particle-step" if t else ""
-                ax.plot(c.x, c.y, label=f"{code}{cost}", **styles.get(code, {}))
+                style = styles.get(code, dict(lw=1.0, ls=":", color=f"C{k + 1}"))
+                ax.plot(c.x, c.y, label=f"{code}{cost}", **style)
             xl, yl = self.axes[panel]
             ax.set_xlabel(xl)
             ax.set_ylabel(yl)
+            if panel in self.log_y:
+                ax.set_yscale("log")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-        fig.suptitle(f"{self.case}, sphere variant: {OURS} and {LIGGGHTS}-PUBLIC, one core each")
+        default = f"{self.case}, sphere variant: {OURS} and {LIGGGHTS}-PUBLIC, one core each"
+        fig.suptitle(self.title or default)
         notes = [
-            f"{m.name}: {m.ours:.6g} / {m.theirs:.6g} {m.unit}, difference "
+            f"{m.name}"
+            + (f" ({m.columns[0]} / {m.columns[1]})" if m.columns else "")
+            + f": {m.ours:.6g} / {m.theirs:.6g} {m.unit}, difference "
             + (f"{m.difference:.3%}" if m.relative else f"{m.difference:.3g} {m.unit}")
             + (
                 f" (tolerance {m.tolerance:.3g}{'' if m.relative else ' ' + m.unit})"
@@ -213,10 +245,12 @@ class PeerComparison:
                     "unit": m.unit,
                     "relative": m.relative,
                     "agrees": m.agrees,
+                    "columns": list(m.columns) if m.columns else None,
                 }
                 for m in self.metrics
             ],
             "notes": self.notes,
+            "peer": self.peer,
         }
         if curves:
             results["curves"] = {
@@ -873,24 +907,38 @@ def compare(
     workdir: str | Path | None = None,
     **options: Any,
 ) -> PeerComparison:
-    """Run ``case`` in both codes and compare them. ``decks``: the decks' folder (see
-    :func:`find_decks`); ``binary``: the LIGGGHTS executable; ``workdir``: where LIGGGHTS runs
+    """Run ``case`` in both codes and compare them. ``decks``: the peer's input folder (the
+    LIGGGHTS decks, :func:`find_decks`; the Yade scripts, ``peers_yade.find_scripts``);
+    ``binary``: the peer's executable (``liggghts``, ``yade``); ``workdir``: where the peer runs
     and its files go (default: a temporary folder, removed after); ``options``: the case
-    function's keywords (``plate1_peer``'s ``mu``, ...)."""
+    function's keywords (``plate1_peer``'s ``mu``, ``ms_packing_peer``'s ``label``, ...). The
+    peer is the case's (``PEER_OF``)."""
+    from . import peers_yade
+
     runners: dict[str, Callable[..., PeerComparison]] = {
         "impact": impact_peer,
         "plate1": plate1_peer,
         "jenike": jenike_peer,
+        "ms_impact": peers_yade.ms_impact_peer,
+        "ms_packing": peers_yade.ms_packing_peer,
     }
     if case not in runners:
         raise InvalidParameterError(f"case = {case!r}: must be one of {list(CASES)}", "case")
-    d = find_decks(decks)
-    # one core each: LIGGGHTS runs as one process; the engine's pool takes RAYON_NUM_THREADS
-    # when it starts (the command line sets it to 1 before any step)
-    if find_liggghts(binary) is None:
-        raise InvalidParameterError(
-            f"binary = {binary or 'liggghts'!r}: no LIGGGHTS executable found", parameter="binary"
-        )
+    # one core each: the peer runs as one process (Yade with one thread); the engine's pool
+    # takes RAYON_NUM_THREADS when it starts (the command line sets it to 1 before any step)
+    if PEER_OF[case] == LIGGGHTS:
+        d = find_decks(decks)
+        if find_liggghts(binary) is None:
+            raise InvalidParameterError(
+                f"binary = {binary or 'liggghts'!r}: no LIGGGHTS executable found",
+                parameter="binary",
+            )
+    else:
+        d = peers_yade.find_scripts(decks)
+        if peers_yade.find_yade(binary) is None:
+            raise InvalidParameterError(
+                f"binary = {binary or 'yade'!r}: no Yade executable found", parameter="binary"
+            )
     if workdir is not None:
         wd = Path(workdir)
         wd.mkdir(parents=True, exist_ok=True)
