@@ -176,7 +176,11 @@ def _parser() -> argparse.ArgumentParser:
         "--binary", default=None, help="peers: the peer's executable (liggghts, yade)"
     )
     bench.add_argument(
-        "--seeds", type=int, nargs="+", default=[1], help="peers, jenike: the fills' seeds"
+        "--seeds",
+        type=int,
+        nargs="+",
+        default=[1],
+        help="peers, jenike and ms_packing: the fills' seeds",
     )
     bench.add_argument(
         "--packing", default="dense", choices=["dense", "loose"], help="peers, jenike: packing"
@@ -242,7 +246,9 @@ def _command(args: argparse.Namespace) -> int:
                     f"--labels {' '.join(args.labels)}: ms_packing takes one MS label",
                     parameter="--labels",
                 )
-            options = {"label": args.labels[0]} if args.labels else {}
+            options = {"seeds": tuple(args.seeds)}
+            if args.labels:
+                options["label"] = args.labels[0]
             if args.quick:  # the tests' bed: 64 clumps, 0.15 s
                 options |= {"dims": (4, 4, 4), "settle_time": 0.15}
         cmp = compare(args.case, decks=args.decks, binary=args.binary, **options)

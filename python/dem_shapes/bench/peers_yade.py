@@ -27,6 +27,7 @@ import os
 import shutil
 import subprocess
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -673,6 +674,7 @@ class _Bed:
     wall_load: float  # the walls' vertical load over the bed's weight
     timing: CodeTiming
     dt_over_limit: float = math.nan
+    yade_mass: float = math.nan  # Yade's own clump mass (discretization 0)
 
 
 def _our_bed(
@@ -727,43 +729,30 @@ def _our_bed(
     )
 
 
-def ms_packing_peer(
+PACKING_TOLERANCE = 0.03
+"""How far the codes' mean bed height and porosity may differ (relative): single fills of the
+360-clump MS(8) bed scatter by about 2 % in the engine alone (the fills diverge chaotically in
+the first impacts), so a difference of means is resolved to about this."""
+
+
+def _packing_seed(
     scripts: Path,
     workdir: Path,
-    binary: str | None = None,
-    label: str = "MS(8)",
-    dims: tuple[int, int, int] = (6, 6, 10),
-    settle_time: float = 0.3,
-    dt: float = 5e-6,
-    every: int = 200,
-    seed: int = 1,
-    member_damping: bool = True,
-) -> PeerComparison:
-    """Clumps ``label`` settling from the same fill (:func:`packing_fill`) in both codes for
-    ``settle_time`` s at a fixed ``dt``, the study's materials (Table 1); sampled every
-    ``every`` steps. ``member_damping``: also run the engine with member-mass damping (its
-    restitutions from :func:`member_mass_restitution`). Compared: bed height and porosity
-    (within 2 %), mean coordination, the kinetic energy's decay, the walls' vertical load over
-    the weight."""
-    if parse_label(label)[0] != "ms" or label.endswith(" adv"):
-        raise InvalidParameterError(f"label = {label!r}: must be MS(k³)", parameter="label")
-    if not (settle_time > 0 and dt > 0):
-        raise InvalidParameterError(
-            f"settle_time = {settle_time}, dt = {dt}: must be > 0",
-            parameter="settle_time" if not settle_time > 0 else "dt",
-        )
-    if every < 1:
-        raise InvalidParameterError(f"every = {every}: must be >= 1", parameter="every")
-    m = materials.TABLE1
+    binary: str | None,
+    label: str,
+    dims: tuple[int, int, int],
+    seed: int,
+    m: materials.StudyMaterials,
+    dt: float,
+    steps: int,
+    every: int,
+    member_damping: bool,
+) -> dict[str, _Bed]:
     pos, quat, side = packing_fill(label, dims, seed)
-    steps = int(math.ceil(settle_time / dt / every)) * every
     shape = multi_sphere(label)
     body = np.asarray(shape.centres)
     radius = float(shape.radii[0])
-    n = pos.shape[0]
-
-    ours = _our_bed(label, pos, quat, side, m, dt, steps, every, OURS)
-    beds = {OURS: ours}
+    beds = {OURS: _our_bed(label, pos, quat, side, m, dt, steps, every, OURS)}
     if member_damping:
         mm = replace(
             m,
@@ -771,7 +760,6 @@ def ms_packing_peer(
             restitution_pw=member_mass_restitution(label, m.restitution_pw),
         )
         beds[OURS_MEMBER] = _our_bed(label, pos, quat, side, mm, dt, steps, every, OURS_MEMBER)
-
     params = _clump_params(label, EDGE, m) | {
         "clumps": member_centres(pos, quat, body).tolist(),
         "radius": radius,
@@ -786,7 +774,14 @@ def ms_packing_peer(
         "every": every,
     }
     del params["centres"], params["radii"]
-    yr = run_yade(scripts / "ms_packing.py", params, workdir, "packing.json", n, binary)
+    yr = run_yade(
+        scripts / "ms_packing.py",
+        params,
+        workdir / f"seed{seed}",
+        "packing.json",
+        pos.shape[0],
+        binary,
+    )
     y = yr.output
     weight = float(np.sum(y["mass"])) * 9.81
     beds[YADE] = _Bed(
@@ -795,78 +790,153 @@ def ms_packing_peer(
         packing_measures(np.asarray(y["members"]), radius, side, len(y["pairs"])),
         abs(float(np.sum(y["wall_load_z"]))) / weight,
         yr.timing,
+        yade_mass=float(y["yade_mass"][0]),
     )
-    o, t = beds[OURS].measures, beds[YADE].measures
-    metrics = [
-        Metric("bed height", o.bed_height * 1e3, t.bed_height * 1e3, 0.02, "mm", relative=True),
-        Metric("porosity of the core", o.porosity, t.porosity, 0.02, relative=True),
-        Metric("mean coordination (clump pairs)", o.coordination, t.coordination, None),
+    return beds
+
+
+def ms_packing_peer(
+    scripts: Path,
+    workdir: Path,
+    binary: str | None = None,
+    label: str = "MS(8)",
+    dims: tuple[int, int, int] = (6, 6, 10),
+    settle_time: float = 0.3,
+    dt: float = 5e-6,
+    every: int = 200,
+    seeds: Sequence[int] = (1,),
+    member_damping: bool = True,
+) -> PeerComparison:
+    """Clumps ``label`` settling from the same fill (:func:`packing_fill`, one per seed) in
+    both codes for ``settle_time`` s at a fixed ``dt``, the study's materials (Table 1);
+    sampled every ``every`` steps. ``member_damping``: also run the engine with member-mass
+    damping (its restitutions from :func:`member_mass_restitution`). Compared, as the means
+    over ``seeds``: bed height and porosity (within ``PACKING_TOLERANCE``), mean coordination,
+    the kinetic energy at the end, the walls' vertical load over the weight; drawn: the first
+    seed's kinetic energy and solid-fraction profile."""
+    multi_sphere(label)
+    if not (settle_time > 0 and dt > 0):
+        raise InvalidParameterError(
+            f"settle_time = {settle_time}, dt = {dt}: must be > 0",
+            parameter="settle_time" if not settle_time > 0 else "dt",
+        )
+    if every < 1:
+        raise InvalidParameterError(f"every = {every}: must be >= 1", parameter="every")
+    if not seeds:
+        raise InvalidParameterError("seeds = (): give at least one seed", parameter="seeds")
+    m = materials.TABLE1
+    steps = int(math.ceil(settle_time / dt / every)) * every
+    runs = [
+        _packing_seed(
+            scripts, workdir, binary, label, dims, int(sd), m, dt, steps, every, member_damping
+        )
+        for sd in seeds
+    ]
+    codes = list(runs[0])
+    n = int(np.prod(dims))
+    side = packing_fill(label, dims, int(seeds[0]))[2]
+
+    def mean(code: str, what: str) -> float:
+        vals = [getattr(r[code].measures, what) for r in runs]
+        return float(np.mean(vals)) * (1e3 if what == "bed_height" else 1.0)
+
+    def mean_bed(code: str, what: str) -> float:
+        return float(np.mean([getattr(r[code], what) for r in runs]))
+
+    ns = len(runs)
+    tag = f" (mean of {ns} fills)" if ns > 1 else ""
+    metrics = []
+    for code in codes:
+        if code == YADE:
+            continue
+        cols = None if code == OURS else (code, YADE)
+        suffix = "" if code == OURS else ", member-mass damping"
+        metrics += [
+            Metric(
+                f"bed height{suffix}{tag}",
+                mean(code, "bed_height"),
+                mean(YADE, "bed_height"),
+                PACKING_TOLERANCE,
+                "mm",
+                relative=True,
+                columns=cols,
+            ),
+            Metric(
+                f"porosity of the core{suffix}{tag}",
+                mean(code, "porosity"),
+                mean(YADE, "porosity"),
+                PACKING_TOLERANCE,
+                relative=True,
+                columns=cols,
+            ),
+            Metric(
+                f"mean coordination{suffix}{tag}",
+                mean(code, "coordination"),
+                mean(YADE, "coordination"),
+                None,
+                columns=cols,
+            ),
+        ]
+    metrics += [
         Metric(
             "kinetic energy at the end",
-            float(beds[OURS].ke[-1]),
-            float(beds[YADE].ke[-1]),
+            float(np.mean([r[OURS].ke[-1] for r in runs])),
+            float(np.mean([r[YADE].ke[-1] for r in runs])),
             None,
             "J",
         ),
-        Metric("walls' vertical load / weight", beds[OURS].wall_load, beds[YADE].wall_load, None),
+        Metric(
+            "walls' vertical load / weight",
+            mean_bed(OURS, "wall_load"),
+            mean_bed(YADE, "wall_load"),
+            None,
+        ),
     ]
-    if member_damping:
-        om = beds[OURS_MEMBER].measures
-        metrics += [
-            Metric(
-                "bed height, member-mass damping",
-                om.bed_height * 1e3,
-                t.bed_height * 1e3,
-                0.02,
-                "mm",
-                relative=True,
-                columns=(OURS_MEMBER, YADE),
-            ),
-            Metric(
-                "porosity, member-mass damping",
-                om.porosity,
-                t.porosity,
-                0.02,
-                relative=True,
-                columns=(OURS_MEMBER, YADE),
-            ),
-            Metric(
-                "mean coordination, member-mass damping",
-                om.coordination,
-                t.coordination,
-                None,
-                columns=(OURS_MEMBER, YADE),
-            ),
-        ]
+    first = runs[0]
+    timing = {
+        c: CodeTiming(
+            c,
+            sum(r[c].timing.wall_seconds for r in runs),
+            sum(r[c].timing.loop_seconds for r in runs),
+            sum(r[c].timing.steps for r in runs),
+            sum(r[c].timing.particle_steps for r in runs),
+        )
+        for c in codes
+    }
     return PeerComparison(
         case="ms_packing",
         peer=YADE,
         title=f"{n} {label} clumps settling in a box: {OURS} and {YADE}, one core each",
         curves={
-            "kinetic_energy": {k: Curve(b.t, b.ke) for k, b in beds.items()},
+            "kinetic_energy": {k: Curve(b.t, b.ke) for k, b in first.items()},
             "solid_fraction": {
-                k: Curve(b.measures.solid_fraction, b.measures.z * 1e3) for k, b in beds.items()
+                k: Curve(b.measures.solid_fraction, b.measures.z * 1e3) for k, b in first.items()
             },
         },
         axes={
-            "kinetic_energy": ("time [s]", "kinetic energy [J] (log)"),
-            "solid_fraction": ("solid fraction of the central column", "height z [mm]"),
+            "kinetic_energy": ("time [s]", f"kinetic energy [J] (seed {seeds[0]})"),
+            "solid_fraction": (
+                "solid fraction of the central column",
+                f"height z [mm] (seed {seeds[0]})",
+            ),
         },
         log_y=("kinetic_energy",),
         metrics=metrics,
-        timing={k: b.timing for k, b in beds.items()},
+        timing=timing,
         parameters={
             "label": label,
             "clumps": n,
-            "spheres_per_clump": int(body.shape[0]),
+            "spheres_per_clump": multi_sphere(label).n_spheres,
             "dims": list(dims),
             "side": side,
             "settle_time": steps * dt,
             "dt": dt,
             "every": every,
-            "seed": seed,
+            "seeds": [int(sd) for sd in seeds],
             "materials": m.as_dict(),
-            "dt_over_limit_max": {k: b.dt_over_limit for k, b in beds.items() if k != YADE},
+            "dt_over_limit_max": {
+                k: [r[k].dt_over_limit for r in runs] for k in codes if k != YADE
+            },
             "member_mass_restitution": (
                 {
                     "pp": member_mass_restitution(label, m.restitution_pp),
@@ -875,21 +945,22 @@ def ms_packing_peer(
                 if member_damping
                 else None
             ),
-            "measures": {
+            "per_seed": {
                 k: {
-                    "bed_height": b.measures.bed_height,
-                    "porosity": b.measures.porosity,
-                    "coordination": b.measures.coordination,
-                    "wall_load_over_weight": b.wall_load,
+                    "bed_height": [r[k].measures.bed_height for r in runs],
+                    "porosity": [r[k].measures.porosity for r in runs],
+                    "coordination": [r[k].measures.coordination for r in runs],
+                    "wall_load_over_weight": [r[k].wall_load for r in runs],
+                    "kinetic_energy_end": [float(r[k].ke[-1]) for r in runs],
                 }
-                for k, b in beds.items()
+                for k in codes
             },
-            "yade_own_mass_discretization_0": y["yade_mass"][0],
-            "mass_used": y["mass"][0],
+            "yade_own_mass_discretization_0": first[YADE].yade_mass,
+            "mass_used": multi_sphere(label).volume * m.density,
         },
         notes=[
-            f"{label}, {n} clumps from the same fill in both codes, {steps * dt:g} s at dt = "
-            f"{dt:g} s; Table 1 materials; Yade's clumps given the "
+            f"{label}, {n} clumps, each fill the same in both codes (seeds {list(seeds)}), "
+            f"{steps * dt:g} s at dt = {dt:g} s; Table 1 materials; Yade's clumps given the "
             "engine's exact union mass and inertia; porosity: the core one edge in from the "
             "walls, floor and surface; the engine damps with the clumps' masses, Yade with the "
             "members'",
