@@ -731,7 +731,7 @@ def _our_bed(
 
 PACKING_TOLERANCE = 0.03
 """How far the codes' mean bed height and porosity may differ (relative): single fills of the
-360-clump MS(8) bed scatter by about 2 % in the engine alone (the fills diverge chaotically in
+360-clump MS(8) bed spread by 2-3 % in each code (seeds 1-3; the fills diverge chaotically in
 the first impacts), so a difference of means is resolved to about this."""
 
 
