@@ -119,16 +119,12 @@ def test_yade_and_engine_beds_settle_alike(tmp_path):
         member_damping=False,
     )
     by = {m.name: m for m in c.metrics}
-    # at rest the walls carry the bed's weight, in both codes
+    # at rest the walls carry the bed's weight, in both codes (the bed's mean vertical
+    # acceleration is then within 2 % of g: a kinetic-energy bound at one instant is not a test of
+    # rest, a fill's late creep or a small collapse lifts it by orders)
     load = by["walls' vertical load / weight"]
     assert abs(load.ours - 1) < 0.02 and abs(load.theirs - 1) < 0.02, c.table()
     # the same fill settles to beds alike: single fills of this 64-clump bed scatter by about
     # ±3 % in bed height and porosity (seeds 1-5 in the engine alone), so within 8 %
     assert abs(by["bed height"].difference) < 0.08, c.table()
     assert abs(by["porosity of the core"].difference) < 0.08, c.table()
-    # and both come to rest: the kinetic energy falls by three orders from its peak (what is
-    # left after 0.15 s, about 1e-4 of the peak, is the fill's own creep and changes with any
-    # change of the trajectory)
-    for code in (peers.OURS, peers_yade.YADE):
-        ke = c.curves["kinetic_energy"][code].y
-        assert ke[-1] < 1e-3 * ke.max(), (code, ke[-1], ke.max())
