@@ -1,6 +1,6 @@
-"""The sphere variants of scenes 1 and 4 against LIGGGHTS-PUBLIC, an independent code: the two
-must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°). Skipped where no
-``liggghts`` executable is on PATH."""
+"""The sphere variants of scenes 1, 4 and 7 against LIGGGHTS-PUBLIC, an independent code: the two
+must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°, the quick Jenike cell
+within its fills' scatter). Skipped where no ``liggghts`` executable is on PATH."""
 
 from pathlib import Path
 
@@ -35,6 +35,24 @@ def test_plate1_critical_angle_agrees_with_liggghts(tmp_path):
     assert abs(angle.ours - angle.theirs) < 0.2, c.table()
     # a locked sphere slides at arctan mu_pw, past it by the detection's lag only
     assert 24.23 < angle.theirs < 24.23 + 0.4, c.table()
+
+
+@needs_liggghts
+def test_small_jenike_agrees_with_liggghts_within_its_scatter(tmp_path):
+    """The quick Jenike cell with spheres in both codes, from the same three fills, the engine at
+    LIGGGHTS's fixed dt. The fills are the same: their porosity at D = 0 and the sample's
+    particle count agree within 2 %. One fill's mean τ scatters by 15-20 % from seed to seed in
+    either code (this cell holds about 280 spheres), so the means over three agree within 15 %;
+    the full comparison, at the study's size, is the benchmark in the gallery."""
+    c = peers.compare(
+        "jenike", decks=DECKS, workdir=tmp_path, seeds=(1, 2, 3), overrides={"time_step": "fixed"}
+    )
+    by = {m.name: m for m in c.metrics}
+    for name in ("porosity at D = 0", "particles in the sample"):
+        m = by[name]
+        assert abs(m.ours / m.theirs - 1) < 0.02, c.table()
+    tau = next(m for m in c.metrics if m.name.startswith("mean tau"))
+    assert tau.theirs > 0 and abs(tau.ours / tau.theirs - 1) < 0.15, c.table()
 
 
 @needs_liggghts
