@@ -71,24 +71,31 @@ def find_liggghts(binary: str | None = None) -> str | None:
     return shutil.which(binary or "liggghts")
 
 
-def find_decks(decks: str | Path | None = None) -> Path:
-    """The folder of the LIGGGHTS decks: ``decks``, else ``benches/peers/liggghts`` under the
-    current directory or under the source tree this package was loaded from."""
-    if decks is not None:
-        p = Path(decks)
-        if not (p / "in.impact").is_file():
+def find_folder(given: str | Path | None, folder: Path, marker: str, what: str) -> Path:
+    """A peer's input folder: ``given`` (which must hold ``marker``), else ``folder`` under the
+    current directory or under the source tree this package was loaded from. ``what`` names
+    the inputs in the errors (e.g. "LIGGGHTS deck")."""
+    if given is not None:
+        p = Path(given)
+        if not (p / marker).is_file():
             raise InvalidParameterError(
-                f"decks = {str(p)!r}: no LIGGGHTS deck (in.impact) there", parameter="decks"
+                f"decks = {str(p)!r}: no {what} ({marker}) there", parameter="decks"
             )
         return p
     for root in (Path.cwd(), Path(__file__).resolve().parents[3]):
-        if (root / DECKS_DIR / "in.impact").is_file():
-            return root / DECKS_DIR
+        if (root / folder / marker).is_file():
+            return root / folder
     raise InvalidParameterError(
-        f"decks = None: {DECKS_DIR} is neither under the current directory nor beside the "
-        "package's source; pass the folder of the decks",
+        f"decks = None: {folder} is neither under the current directory nor beside the "
+        f"package's source; pass the folder of the {what}s",
         parameter="decks",
     )
+
+
+def find_decks(decks: str | Path | None = None) -> Path:
+    """The folder of the LIGGGHTS decks: ``decks``, else ``benches/peers/liggghts`` under the
+    current directory or under the source tree this package was loaded from."""
+    return find_folder(decks, DECKS_DIR, "in.impact", "LIGGGHTS deck")
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ from ..errors import InvalidParameterError
 from ..quaternions import random as random_quaternions
 from ..quaternions import rotate
 from ..shapes import EDGE, parse_label, study_shape
-from .peers import OURS, CodeTiming, Curve, Metric, PeerComparison, PeerRunError
+from .peers import OURS, CodeTiming, Curve, Metric, PeerComparison, PeerRunError, find_folder
 
 YADE = "Yade"
 OURS_MEMBER = f"{OURS}, member-mass damping"
@@ -65,21 +65,7 @@ def find_yade(binary: str | None = None) -> str | None:
 def find_scripts(scripts: str | Path | None = None) -> Path:
     """The folder of the Yade scripts: ``scripts``, else ``benches/peers/yade`` under the
     current directory or under the source tree this package was loaded from."""
-    if scripts is not None:
-        p = Path(scripts)
-        if not (p / "ms_impact.py").is_file():
-            raise InvalidParameterError(
-                f"decks = {str(p)!r}: no Yade script (ms_impact.py) there", parameter="decks"
-            )
-        return p
-    for root in (Path.cwd(), Path(__file__).resolve().parents[3]):
-        if (root / SCRIPTS_DIR / "ms_impact.py").is_file():
-            return root / SCRIPTS_DIR
-    raise InvalidParameterError(
-        f"decks = None: {SCRIPTS_DIR} is neither under the current directory nor beside the "
-        "package's source; pass the folder of the Yade scripts",
-        parameter="decks",
-    )
+    return find_folder(scripts, SCRIPTS_DIR, "ms_impact.py", "Yade script")
 
 
 @dataclass(frozen=True)
