@@ -122,15 +122,44 @@ pub(crate) fn pair_contacts<'a>(
         let g = contact_ball_ball(a.pos(), sa.radius, &(b.pos() + shift), sb.radius);
         return ball_sub(key, g, out);
     }
-    let (bi, bj) = (a.body(&Vec3::zeros()), b.body(shift));
-    let req_i = a.equivalent_radius();
-    let req_j = b.equivalent_radius();
     let key = |sa: usize, sb: usize| ContactKey {
         a: ids.0,
         b: ids.1,
         sub_a: sa as u32,
         sub_b: sb as u32,
     };
+    // SQ–SQ: the pair's memory first. A contact of the last step goes straight to its
+    // warm-started solve: the tests below only prove pairs apart, and a touching pair of the
+    // last step almost never is (the solve finds it if so). A budget that still holds proves
+    // the pair apart with a few flops and no pose: most of a bed's SQ candidates end here,
+    // before the two bodies are built.
+    let mut sq_memory = None;
+    if let (Shape::Superquadric(sa), Shape::Superquadric(sb)) = (a.shape(), b.shape()) {
+        let k = key(0, 0);
+        let warm = old.warm(&k);
+        // The two odometer readings (see separation.rs), when this evaluation has them.
+        let drift = old.drift();
+        let cached = if settings.separation_cache && warm.is_none() {
+            old.separation(&k)
+        } else {
+            None
+        };
+        if let Some((u, Some(bud))) = cached {
+            // The margin covers the rounding of sums of long odometer readings.
+            let margin = 1e-12 * (sa.bounding_radius() + sb.bounding_radius()) + 1e-14 * drift;
+            if bud - drift > margin {
+                if let Some(s) = seps {
+                    s.push(k, u, bud);
+                }
+                st.separation_budget_skips += 1;
+                return;
+            }
+        }
+        sq_memory = Some((warm, drift, cached));
+    }
+    let (bi, bj) = (a.body(&Vec3::zeros()), b.body(shift));
+    let req_i = a.equivalent_radius();
+    let req_j = b.equivalent_radius();
     let world_ball = |world, centres, radii: &[f64], pos, rot, s: usize| BallPose {
         centre: ms_centre(world, centres, pos, rot, s),
         radius: radii[s],
@@ -139,13 +168,10 @@ pub(crate) fn pair_contacts<'a>(
         (Body::Ball(_), Body::Ball(_)) => unreachable!("sphere pairs are handled above"),
         (Body::Sq(a), Body::Sq(b)) => {
             let k = key(0, 0);
-            // A contact of the last step goes straight to its warm-started solve: the tests
-            // below only prove pairs apart, and a touching pair of the last step almost never
-            // is (the solve finds it if so).
-            let warm = old.warm(&k);
+            let Some((warm, drift, cached)) = sq_memory else {
+                unreachable!("SQ pairs read their memory above")
+            };
             let cache = settings.separation_cache;
-            // The two odometer readings (see separation.rs), when this evaluation has them.
-            let drift = old.drift();
             let budget = |gap: f64| {
                 if drift.is_finite() {
                     gap + drift
@@ -154,26 +180,9 @@ pub(crate) fn pair_contacts<'a>(
                 }
             };
             let mut seps = seps;
-            // Cheapest first: a budget that still holds (a few flops), then the OBB test, the
-            // cached axis and the line of centres (support values). Each is a proof, so the
-            // contacts found do not depend on the order; the axis each proof finds is kept.
-            let cached = if cache && warm.is_none() {
-                old.separation(&k)
-            } else {
-                None
-            };
-            if let Some((u, Some(bud))) = cached {
-                // The margin covers the rounding of sums of long odometer readings.
-                let margin =
-                    1e-12 * (a.shape.bounding_radius() + b.shape.bounding_radius()) + 1e-14 * drift;
-                if bud - drift > margin {
-                    if let Some(s) = seps {
-                        s.push(k, u, bud);
-                    }
-                    st.separation_budget_skips += 1;
-                    return;
-                }
-            }
+            // Then, cheapest first: the OBB test, the cached axis and the line of centres
+            // (support values). Each is a proof, so the contacts found do not depend on the
+            // order; the axis each proof finds is kept.
             if warm.is_none() {
                 if let Some((u, g)) = obb_separation(&sq_obb(a), &sq_obb(b)) {
                     if let (true, Some(s)) = (cache && g.is_finite(), seps.as_deref_mut()) {
