@@ -7,7 +7,7 @@
 //! and is evaluated here as nested p-norms with the largest argument factored out, so every power
 //! is taken of a ratio in [0, 1]: nothing over- or underflows for any exponent.
 
-use crate::math::{cbrt, Mat3, Power, Vec3};
+use crate::math::{cbrt, ipow, Mat3, Power, Vec3};
 
 /// Value, gradient and Hessian of the gauge in the body frame.
 #[derive(Clone, Copy, Debug)]
@@ -95,22 +95,55 @@ fn norm2(t1: f64, t2: f64, lv: &Level) -> Norm2 {
 }
 
 /// The single-level norm ‖(t1, t2, t3)‖_n of the n1 = n2 case (every cube of the study): one
-/// root instead of two. Returns h, d_i = (t_i/h)^(n−1), e_i = (t_i/h)^(n−2).
+/// root instead of two. Returns h, d_i = (t_i/h)^(n−1), e_i = (t_i/h)^(n−2). The study's even
+/// N run a copy specialised to their exponent ([`norm3_int`]): the same arithmetic, with the
+/// powers and the root inlined instead of chosen per call (the gauge is the contact solve's
+/// innermost loop).
 #[inline]
 fn norm3(t: &Vec3, lv: &Level) -> (f64, Vec3, Vec3) {
+    match lv.p_n.int() {
+        Some(4) => norm3_int::<4>(t),
+        Some(6) => norm3_int::<6>(t),
+        Some(8) => norm3_int::<8>(t),
+        _ => norm3_with(t, |x| lv.p_n2.pow(x), |x| lv.root(x)),
+    }
+}
+
+/// [`norm3`] for the integer exponent N ∈ {4, 6, 8}: bit for bit the general form (`ipow`
+/// and `Level::root` do the same operations in the same order for these N).
+#[inline(always)]
+fn norm3_int<const N: i32>(t: &Vec3) -> (f64, Vec3, Vec3) {
+    norm3_with(
+        t,
+        |x| ipow(x, N - 2),
+        |x| match N {
+            4 => x.sqrt().sqrt(),
+            6 => cbrt(x).sqrt(),
+            _ => x.sqrt().sqrt().sqrt(),
+        },
+    )
+}
+
+/// The single-level norm with t ↦ t^(n−2) and s ↦ s^(1/n) given.
+#[inline(always)]
+fn norm3_with(
+    t: &Vec3,
+    pow_n2: impl Fn(f64) -> f64,
+    root_n: impl Fn(f64) -> f64,
+) -> (f64, Vec3, Vec3) {
     let m = t.x.max(t.y).max(t.z);
     if m <= 0.0 {
         return (0.0, Vec3::zeros(), Vec3::zeros());
     }
     // Two divides (the reciprocals of m and of the root) where a vector over a scalar takes
-    // three each: the gauge is the contact solve's innermost loop.
+    // three each.
     let r = t * (1.0 / m);
-    let e0 = Vec3::new(lv.p_n2.pow(r.x), lv.p_n2.pow(r.y), lv.p_n2.pow(r.z));
+    let e0 = Vec3::new(pow_n2(r.x), pow_n2(r.y), pow_n2(r.z));
     let s = e0.x * r.x * r.x + e0.y * r.y * r.y + e0.z * r.z * r.z;
-    let root = lv.root(s);
+    let root = root_n(s);
     let inv_root = 1.0 / root;
     let q = r * inv_root;
-    let e = e0 * lv.p_n2.pow(inv_root);
+    let e = e0 * pow_n2(inv_root);
     let d = e.component_mul(&q);
     (m * root, d, e)
 }
