@@ -259,8 +259,9 @@ class World:
     def stats(self) -> dict[str, int]:
         """Counters of the last force evaluation: candidate_pairs, contacts, newton_solves,
         newton_iterations (Newton and chord steps of every solve), newton_max_iterations,
-        newton_fallbacks, tracked_short_paths (solves the tracked correction settled alone),
-        separation_budget_skips, separation_support_tests."""
+        newton_fallbacks, tracked_short_paths (solves the tracked correction settled alone; 0
+        right after ``load_checkpoint``, which does not store it), separation_budget_skips,
+        separation_support_tests."""
     def rayleigh_time(self) -> float: ...
     def kinetic_energy(self) -> float:
         """Total kinetic energy of the particles, translational + rotational (J)."""

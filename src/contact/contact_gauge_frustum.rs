@@ -71,7 +71,7 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
     }
     let (nr, na) = side.meridian_normal();
     let (mut e, rho_c, _) = side.cylindrical(&c);
-    // Apart without the fixed point (most wall candidates are): for x in the body, with u, w its
+    // Apart without the secant steps (most wall candidates are): for x in the body, with u, w its
     // offsets from c along e_ρ(c) and the axis and v its hoop offset, ρ(x) ≤ ρ_c + u +
     // v² / 2(ρ_c + u), so D(x) ≤ D(c) + h(n_ρ e_ρ + n_z e_z) + n_ρ r_b² / 2(ρ_c − r_b), with h
     // the body's reach bound and r_b its bounding radius (for ρ_c > r_b).
@@ -129,10 +129,6 @@ pub fn contact_gauge_frustum<B: SupportGauge + ?Sized>(
     geom.is_finite().then_some(geom)
 }
 
-/// Contact with the rim circle (centre `c`, axis `axis`, radius `r`) of an open end: the gauge
-/// minimised over the circle (golden-section search in the angle about the body's azimuth; the
-/// circle is a curve, so there is no closed form for an SQ), then [`feature_point_contact`]
-/// with the rim treated as a sharp edge (R_wall = ∞).
 /// The radial direction e0 turned towards e1 (= axis × e0) by the angle whose tangent is `t`.
 #[inline]
 fn turned(e0: &Vec3, e1: &Vec3, t: f64) -> Vec3 {
@@ -179,6 +175,11 @@ fn deepest_turn<B: SupportGauge + ?Sized>(
     for _ in 0..12 {
         let step = next - t;
         let (s1, f1, turn1) = at(next);
+        if !(f1.is_finite() && turn1.is_finite()) {
+            // The support point fell behind the axis (or the direction failed): keep the last
+            // point found.
+            break;
+        }
         let (t_old, f_old) = (t, f);
         (s, f, t) = (s1, f1, next);
         if step.abs() < 1e-13 || f == 0.0 {
@@ -198,6 +199,10 @@ fn deepest_turn<B: SupportGauge + ?Sized>(
     (s, t)
 }
 
+/// Contact with the rim circle (centre `c`, axis `axis`, radius `r`) of an open end: the gauge
+/// minimised over the circle (golden-section search in the angle about the body's azimuth; the
+/// circle is a curve, so there is no closed form for an SQ), then [`feature_point_contact`]
+/// with the rim treated as a sharp edge (R_wall = ∞).
 fn rim_contact<B: SupportGauge + ?Sized>(
     b: &B,
     c: &Vec3,

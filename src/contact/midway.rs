@@ -363,6 +363,8 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     // 1e-6 … 1e-8; one chord step brings 56 % of contacts to 1e-10, three 98 %.
     let (mut x, mut lam1, mut step) = (x0, lam, step);
     let mut last = f64::INFINITY;
+    // The best point so far (the start, then each step's): the full solve goes on from there.
+    let mut best = (x0, lam);
     for it in 1..=1 + TRACKED_CHORD_STEPS {
         let dx = Vec3::new(step[0], step[1], step[2]);
         let lam_next = lam1 + step[3];
@@ -383,12 +385,15 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         if r <= tol {
             return Ok(solution(x, lam1, it, r, fa, fb, ga, gb));
         }
+        if r.is_finite() && r <= last {
+            best = (x, lam1);
+        }
         // A chord step that does not halve the residual will not converge in time: the full
-        // solve takes over.
-        if !r.is_finite() || (it > 1 && r > 0.5 * last) {
+        // solve takes over, from the best point.
+        if !r.is_finite() || (it > 1 && r > 0.5 * last) || it == 1 + TRACKED_CHORD_STEPS {
             return Err(TrackedMiss {
-                x,
-                lambda: lam1,
+                x: best.0,
+                lambda: best.1,
                 steps: it,
             });
         }
@@ -396,8 +401,8 @@ pub fn solve_tracked<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         step = lu.solve(&(-res));
     }
     Err(TrackedMiss {
-        x,
-        lambda: lam1,
+        x: best.0,
+        lambda: best.1,
         steps: 1 + TRACKED_CHORD_STEPS,
     })
 }

@@ -52,8 +52,8 @@ pub use geometry::ContactGeometry;
 pub use key::{find as find_history, ContactKey, WALL_FLAG};
 pub use line_surface::line_surface_distance;
 pub use midway::{
-    solve_midway, solve_tracked, ContactMethod, MidwaySettings, MidwaySolution, LOOSE_AFTER,
-    TRACKED_TOLERANCE,
+    solve_midway, solve_tracked, ContactMethod, MidwaySettings, MidwaySolution, TrackedMiss,
+    TrackedSolution, LOOSE_AFTER, TRACKED_TOLERANCE,
 };
 pub use support_gauge::{
     feature_point_contact, segment_gauge_min, support_plane_contact, SupportGauge,

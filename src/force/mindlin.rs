@@ -17,7 +17,7 @@ pub fn rotate_history(history: &Vec3, n: &Vec3) -> Vec3 {
     let pl2 = proj.norm_squared();
     // (A relative bound, in squares: 1e-300 times a spring's squared length would be a
     // subnormal number, whose arithmetic is slow.)
-    if pl2 <= 1e-30 * len2 {
+    if pl2 <= 1e-24 * len2 {
         // The spring lies along the new normal (to rounding): nothing of it is tangential.
         Vec3::zeros()
     } else {

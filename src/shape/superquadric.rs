@@ -226,7 +226,8 @@ impl Superquadric {
                 self.half.z * d.z.abs(),
             );
             let m = t.x.max(t.y).max(t.z);
-            if m.is_nan() || m <= 0.0 {
+            // (`max` passes a NaN component over: every component is checked.)
+            if m.is_nan() || m <= 0.0 || !t.iter().all(|v| v.is_finite()) {
                 return Vec3::zeros();
             }
             let r = t * (1.0 / m);

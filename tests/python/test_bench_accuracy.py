@@ -52,12 +52,12 @@ def test_bench_accuracy_quick_writes_the_report(tmp_path):
     # method's normal errs by about its residual tolerance, its overlap (~0.01 r deep here) by
     # its quadratic model's few 1e-6 of itself, both within the contact corpus's 1e-6, and at
     # its default 1e-10 its correction (a Newton step and at most three chord steps) settles
-    # every case without the full solve.
+    # every case without the full solve, most within a Newton and two chord steps.
     cm = {(r["method"], r["tracked_tolerance"]): r for r in res["contact_method"]["rows"]}
     assert cm["midway", 0.0]["overlap_error_max_r"] < 1e-9
     tracked = cm["tracked", 1e-10]
     assert tracked["overlap_error_max_r"] < 1e-7 and tracked["angle_error_max"] < 1e-6
-    assert tracked["short_path_fraction"] == 1.0 and tracked["iterations_median"] <= 4
+    assert tracked["short_path_fraction"] == 1.0 and tracked["iterations_median"] <= 3
     assert cm["tracked", 1e-5]["angle_error_max"] < 1e-4
     # SQ: the volume and the wall-contact deviation from the cube shrink as N grows
     sq = res["representations"]["sq"]

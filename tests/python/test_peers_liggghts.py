@@ -42,8 +42,10 @@ def test_small_jenike_agrees_with_liggghts_within_its_scatter(tmp_path):
     """The quick Jenike cell with spheres in both codes, from the same three fills, the engine at
     LIGGGHTS's fixed dt. The fills are the same: their porosity at D = 0 and the sample's
     particle count agree within 2 %. One fill's mean τ scatters by 15-20 % from seed to seed in
-    either code (this cell holds about 280 spheres), so the means over three agree within 15 %;
-    the full comparison, at the study's size, is the benchmark in the gallery."""
+    either code (this cell holds about 280 spheres), so each code's mean over three scatters by
+    about 10 % and their difference by about 14 %: they must agree within 30 %, two standard
+    deviations, which a wrong law (a friction or stiffness off by a factor) would not. The
+    comparison to 3 %, at the study's size, is the benchmark in the gallery."""
     c = peers.compare(
         "jenike", decks=DECKS, workdir=tmp_path, seeds=(1, 2, 3), overrides={"time_step": "fixed"}
     )
@@ -52,7 +54,7 @@ def test_small_jenike_agrees_with_liggghts_within_its_scatter(tmp_path):
         m = by[name]
         assert abs(m.ours / m.theirs - 1) < 0.02, c.table()
     tau = next(m for m in c.metrics if m.name.startswith("mean tau"))
-    assert tau.theirs > 0 and abs(tau.ours / tau.theirs - 1) < 0.15, c.table()
+    assert tau.theirs > 0 and abs(tau.ours / tau.theirs - 1) < 0.30, c.table()
 
 
 @needs_liggghts

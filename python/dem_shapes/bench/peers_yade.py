@@ -16,7 +16,7 @@ damps each sub-sphere contact with the clumps' (reduced) mass, Yade with the mem
 damping ratio from the restitution by Tsuji's rule (``tsuji_damping_ratio``), Yade clamps the
 normal force at zero and takes a ratio that gives the restitution for that clamped law
 (``no_attraction_damping_ratio``). :func:`predict_rebound` solves one Hertz contact with each
-convention (:func:`hertz_rebound`), an independent reference for both codes' rebounds.
+convention (:func:`hertz_impact`), an independent reference for both codes' rebounds.
 """
 
 from __future__ import annotations
