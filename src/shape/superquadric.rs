@@ -132,6 +132,12 @@ impl Superquadric {
         dir / g1
     }
 
+    /// t = (a |d_x|, b |d_y|, c |d_z|), whose dual norm is the support function h(d).
+    #[inline(always)]
+    fn dual_argument(&self, d: &Vec3) -> Vec3 {
+        self.half.component_mul(&d.abs())
+    }
+
     /// Support function h(d) = max over the surface of d · x (body frame): the dual norm of
     /// (a d_x, b d_y, c d_z). For n1 = n2 one p-norm with p = n/(n−1) (sqrt / cbrt fast paths
     /// for N = 2, 3, 4, 5 …), else through the support point.
@@ -139,11 +145,7 @@ impl Superquadric {
         if self.n1 != self.n2 {
             return d.dot(&self.support_point(d));
         }
-        let t = Vec3::new(
-            self.half.x * d.x.abs(),
-            self.half.y * d.y.abs(),
-            self.half.z * d.z.abs(),
-        );
+        let t = self.dual_argument(d);
         let m = t.x.max(t.y).max(t.z);
         if m <= 0.0 {
             return 0.0;
@@ -171,11 +173,7 @@ impl Superquadric {
         if self.n1 != self.n2 {
             return self.support_value(d);
         }
-        let t = Vec3::new(
-            self.half.x * d.x.abs(),
-            self.half.y * d.y.abs(),
-            self.half.z * d.z.abs(),
-        );
+        let t = self.dual_argument(d);
         let l1 = t.x + t.y + t.z;
         if l1 == 0.0 {
             return 0.0;
@@ -220,11 +218,7 @@ impl Superquadric {
             // h = max t · s^(1/p) for s = Σ r_i c_i (= Σ r_i^p), and (t_i / h)^(1/(n−1)) =
             // c_i s^(−1/n): one fractional power per component and one n-th root, where going
             // through h took two powers per component (three cube roots more for N = 4).
-            let t = Vec3::new(
-                self.half.x * d.x.abs(),
-                self.half.y * d.y.abs(),
-                self.half.z * d.z.abs(),
-            );
+            let t = self.dual_argument(d);
             let m = t.x.max(t.y).max(t.z);
             // (`max` passes a NaN component over: every component is checked.)
             if m.is_nan() || m <= 0.0 || !t.iter().all(|v| v.is_finite()) {
