@@ -254,3 +254,72 @@ fn ms8_face_on_face_has_four_sub_contacts() {
     w.compute_forces().unwrap();
     assert!((w.particles.force[1].x - one).abs() < 1e-9 * one);
 }
+
+/// The tracked correction (`solve_tracked`) between two overlapping SQ(N4) cubes: from the
+/// converged midway point it settles in one Newton step; from a point moved along the contact by
+/// a few hundredths of the size it either settles within its Newton and chord steps or hands the
+/// full solve a point whose residual is no larger than the start's; from a point a whole size off
+/// (a Newton step longer than a tenth of the length scale) it takes no step and hands back the
+/// start.
+#[test]
+fn tracked_correction_settles_or_hands_back_its_best_point() {
+    use dem_shapes::contact::{
+        solve_midway, solve_tracked, ConvexGauge, MidwaySettings, TRACKED_TOLERANCE,
+    };
+    let sq = Superquadric::new(Vec3::new(1e-3, 1e-3, 1e-3), 4.0, 4.0).unwrap();
+    let ra = *rot(Vec3::new(1.0, 2.0, 3.0), 0.7)
+        .to_rotation_matrix()
+        .matrix();
+    let rb = *rot(Vec3::new(-1.0, 0.5, 2.0), 1.9)
+        .to_rotation_matrix()
+        .matrix();
+    let d = Vec3::new(0.3, -0.5, 0.8).normalize();
+    let reach = sq.support_value(&ra.tr_mul(&d)) + sq.support_value(&rb.tr_mul(&(-d)));
+    let a = SqPose {
+        shape: &sq,
+        pos: Vec3::zeros(),
+        rot: ra,
+    };
+    let b = SqPose {
+        shape: &sq,
+        pos: d * (reach - 2e-5),
+        rot: rb,
+    };
+    let l = a.length_scale().min(b.length_scale());
+    let residual = |x: &Vec3, lam: f64| {
+        let (fa, ga) = a.value_grad(x);
+        let (fb, gb) = b.value_grad(x);
+        ((ga + gb * lam) * l).amax().max((fa - fb).abs())
+    };
+    let full = solve_midway(&a, &b, 0.5 * b.pos, 1.0, &MidwaySettings::default());
+    assert!(full.converged);
+    let at_solution = solve_tracked(&a, &b, full.x, full.lambda, TRACKED_TOLERANCE)
+        .expect("the converged point settles");
+    assert_eq!(at_solution.sol.iterations, 1);
+    assert!((at_solution.sol.x - full.x).norm() < 1e-9 * l);
+    let t = d.cross(&Vec3::z()).normalize();
+    for k in 1..=5 {
+        let x0 = full.x + t * (0.01 * k as f64 * l);
+        match solve_tracked(&a, &b, x0, full.lambda, TRACKED_TOLERANCE) {
+            Ok(s) => {
+                assert!(s.sol.iterations <= 4 && s.sol.residual <= TRACKED_TOLERANCE);
+                assert!((s.sol.x - full.x).norm() < 1e-6 * l, "k = {k}");
+            }
+            Err(miss) => {
+                assert!(miss.steps <= 4);
+                assert!(
+                    residual(&miss.x, miss.lambda) <= residual(&x0, full.lambda),
+                    "k = {k}: the point handed on is worse than the start"
+                );
+            }
+        }
+    }
+    let far = full.x + t * (2.0 * l);
+    match solve_tracked(&a, &b, far, full.lambda, TRACKED_TOLERANCE) {
+        Ok(s) => panic!("a point a size off settled: {s:?}"),
+        Err(miss) => {
+            assert_eq!(miss.steps, 0);
+            assert_eq!(miss.x, far);
+        }
+    }
+}
