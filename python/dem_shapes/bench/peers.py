@@ -65,6 +65,24 @@ class PeerRunError(DemShapesError, RuntimeError):
     """The peer code failed on a deck: its exit status and the end of its output."""
 
 
+def run_one_core(cmd: list[str], workdir: Path) -> tuple[int, str, float]:
+    """Run a peer's command in ``workdir`` as one process with one OpenMP thread: its exit
+    status, its output (stdout then stderr) and the wall time (s)."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    t0 = time.perf_counter()
+    p = subprocess.run(
+        cmd, cwd=workdir, capture_output=True, text=True, errors="replace", env=env, check=False
+    )
+    return p.returncode, p.stdout + p.stderr, time.perf_counter() - t0
+
+
+def peer_failed(what: str, code: str, status: int, log: str) -> PeerRunError:
+    """The error for a failed peer run of ``what`` (a deck or script name), with the end of its
+    output."""
+    tail = "\n".join(log.strip().splitlines()[-15:])
+    return PeerRunError(f"{what}: {code} exited with {status}:\n{tail}")
+
+
 def find_liggghts(binary: str | None = None) -> str | None:
     """The LIGGGHTS executable: ``binary`` (a path or a name on PATH), else ``liggghts`` on
     PATH; None where there is none."""
@@ -310,16 +328,9 @@ def run_liggghts(
     cmd = [exe, "-in", str(deck.resolve()), "-log", "log.liggghts", "-echo", "none"]
     for k, v in variables.items():
         cmd += ["-var", k, _fmt(v)]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    t0 = time.perf_counter()
-    p = subprocess.run(
-        cmd, cwd=workdir, capture_output=True, text=True, errors="replace", env=env, check=False
-    )
-    wall = time.perf_counter() - t0
-    out = p.stdout + p.stderr
-    if p.returncode != 0 or "ERROR" in out:
-        tail = "\n".join(out.strip().splitlines()[-15:])
-        raise PeerRunError(f"{deck.name}: LIGGGHTS exited with {p.returncode}:\n{tail}")
+    status, out, wall = run_one_core(cmd, workdir)
+    if status != 0 or "ERROR" in out:
+        raise peer_failed(deck.name, "LIGGGHTS", status, out)
     loops = [(float(a), int(b), int(c), int(d)) for a, b, c, d in _LOOP.findall(out)]
     timing = CodeTiming(
         code=LIGGGHTS,

@@ -23,9 +23,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import shutil
-import subprocess
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -41,7 +39,17 @@ from ..errors import InvalidParameterError
 from ..quaternions import random as random_quaternions
 from ..quaternions import rotate
 from ..shapes import EDGE, parse_label, study_shape
-from .peers import OURS, CodeTiming, Curve, Metric, PeerComparison, PeerRunError, find_folder
+from .peers import (
+    OURS,
+    CodeTiming,
+    Curve,
+    Metric,
+    PeerComparison,
+    PeerRunError,
+    find_folder,
+    peer_failed,
+    run_one_core,
+)
 
 YADE = "Yade"
 OURS_MEMBER = f"{OURS}, member-mass damping"
@@ -99,16 +107,9 @@ def run_yade(
     out = workdir / output
     out.unlink(missing_ok=True)
     cmd = [exe, "-n", "-j1", "-x", str(script.resolve()), "params.json"]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    t0 = time.perf_counter()
-    p = subprocess.run(
-        cmd, cwd=workdir, capture_output=True, text=True, errors="replace", env=env, check=False
-    )
-    wall = time.perf_counter() - t0
-    log = p.stdout + p.stderr
-    if p.returncode != 0 or not out.is_file():
-        tail = "\n".join(log.strip().splitlines()[-15:])
-        raise PeerRunError(f"{script.name}: Yade exited with {p.returncode}:\n{tail}")
+    status, log, wall = run_one_core(cmd, workdir)
+    if status != 0 or not out.is_file():
+        raise peer_failed(script.name, "Yade", status, log)
     doc = json.loads(out.read_text())
     steps = int(doc["steps"])
     timing = CodeTiming(YADE, wall, float(doc["loop_seconds"]), steps, steps * particles)
@@ -837,32 +838,23 @@ def ms_packing_peer(
             continue
         cols = None if code == OURS else (code, YADE)
         suffix = "" if code == OURS else ", member-mass damping"
-        metrics += [
-            Metric(
-                f"bed height{suffix}{tag}",
-                mean(code, "bed_height"),
-                mean(YADE, "bed_height"),
-                PACKING_TOLERANCE,
-                "mm",
-                relative=True,
-                columns=cols,
-            ),
-            Metric(
-                f"porosity of the core{suffix}{tag}",
-                mean(code, "porosity"),
-                mean(YADE, "porosity"),
-                PACKING_TOLERANCE,
-                relative=True,
-                columns=cols,
-            ),
-            Metric(
-                f"mean coordination{suffix}{tag}",
-                mean(code, "coordination"),
-                mean(YADE, "coordination"),
-                None,
-                columns=cols,
-            ),
-        ]
+        # (name, measure, tolerance, unit); the judged ones are relative
+        for name, what, tol, unit in (
+            ("bed height", "bed_height", PACKING_TOLERANCE, "mm"),
+            ("porosity of the core", "porosity", PACKING_TOLERANCE, ""),
+            ("mean coordination", "coordination", None, ""),
+        ):
+            metrics.append(
+                Metric(
+                    f"{name}{suffix}{tag}",
+                    mean(code, what),
+                    mean(YADE, what),
+                    tol,
+                    unit,
+                    relative=tol is not None,
+                    columns=cols,
+                )
+            )
     metrics += [
         Metric(
             "kinetic energy at the end",
