@@ -16,6 +16,7 @@
 //! - `buffers.rs`, `capacity.rs`, `task_size.rs`: the buffers kept between evaluations, their
 //!   room, and the size of a parallel task.
 //! - `stability.rs`: the stability limit of the time step from the live contacts.
+//! - `warm_team.rs`: the pool's other workers kept awake through a `step(n)` call.
 
 pub(crate) mod block_starts;
 pub(crate) mod broadphase;
@@ -35,6 +36,7 @@ pub(crate) mod stability;
 pub(crate) mod step;
 pub(crate) mod task_output;
 pub(crate) mod task_size;
+pub(crate) mod warm_team;
 
 pub use history::{HistoryList, HistoryStore, HistoryView};
 pub use neighbour_list::NeighbourList;

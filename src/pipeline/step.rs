@@ -3,6 +3,7 @@
 //! onto particles in the fixed order of the sorted contact keys, so results do not depend on
 //! the thread count.
 
+use super::warm_team::{on_worker, TEAM_PARTICLES};
 use crate::error::{DemError, DemResult};
 use crate::force::normal_model::Hertz;
 use crate::force::rolling_model::{CdtRolling, EpsdRolling, NoRolling};
@@ -21,10 +22,14 @@ impl World {
     /// The whole loop runs on a worker of rayon's pool: a parallel loop started from outside the
     /// pool (the Python thread) hands its work over and blocks on a latch, a cross-thread
     /// wake-up per loop that cost ~50 µs a step, more than a few-particle scene's whole work.
+    /// A world whose per-particle loops split (`TEAM_PARTICLES`) steps with the other workers
+    /// kept awake (`warm_team.rs`); a smaller one does not wake them for the call.
     pub fn step(&mut self, n: u64) -> DemResult<()> {
-        if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.step(n));
-        }
+        let team = self.particles.len() >= TEAM_PARTICLES;
+        on_worker(team, || self.step_on_worker(n))
+    }
+
+    fn step_on_worker(&mut self, n: u64) -> DemResult<()> {
         if self.time_step.policy() != TimeStepPolicy::Fixed {
             let rayleigh = self.rayleigh_time();
             let count = self.particles.len();
