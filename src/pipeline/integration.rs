@@ -28,31 +28,44 @@ impl World {
         })
     }
 
-    /// `f` on every particle in parallel; true if it returned true for some particle.
+    /// `f` on every particle in parallel; true if it returned true for some particle. One task
+    /// per `PARTICLES_PER_TASK` particles, each a plain loop over its slices of the arrays: a
+    /// parallel iterator per particle spent about a fifth of the pass in its own bookkeeping.
     fn verlet_pass(&mut self, f: impl Fn(&mut VerletBody<'_>) -> bool + Sync) -> bool {
+        const C: usize = PARTICLES_PER_TASK;
         let p = &mut self.particles;
         (
-            &mut p.pos,
-            &mut p.quat,
-            &mut p.vel,
-            &mut p.omega,
-            (&p.force, &p.torque, &p.mass, &p.inertia, &p.locks),
+            p.pos.par_chunks_mut(C),
+            p.quat.par_chunks_mut(C),
+            p.vel.par_chunks_mut(C),
+            p.omega.par_chunks_mut(C),
+            p.force.par_chunks(C),
+            p.torque.par_chunks(C),
+            p.mass.par_chunks(C),
+            p.inertia.par_chunks(C),
+            p.locks.par_chunks(C),
         )
             .into_par_iter()
-            .with_min_len(PARTICLES_PER_TASK)
-            .map(|(x, q, v, w, (force, torque, m, inertia, locks))| {
-                f(&mut VerletBody {
-                    x,
-                    q,
-                    v,
-                    w,
-                    force,
-                    torque,
-                    mass: *m,
-                    inertia,
-                    locks: *locks,
-                })
+            .map(|(x, q, v, w, force, torque, mass, inertia, locks)| {
+                let mut bad = false;
+                let state = x.iter_mut().zip(q).zip(v).zip(w);
+                let drive = force.iter().zip(torque).zip(mass).zip(inertia).zip(locks);
+                for ((((x, q), v), w), ((((force, torque), m), inertia), locks)) in state.zip(drive)
+                {
+                    bad |= f(&mut VerletBody {
+                        x,
+                        q,
+                        v,
+                        w,
+                        force,
+                        torque,
+                        mass: *m,
+                        inertia,
+                        locks: *locks,
+                    });
+                }
+                bad
             })
-            .any(|bad| bad)
+            .reduce(|| false, |a, b| a || b)
     }
 }
