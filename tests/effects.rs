@@ -77,6 +77,62 @@ fn cdt_rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
     assert!((w.particles.omega[0].y * R - w.particles.vel[0].x).abs() < 1e-3 * v0);
 }
 
+/// LIGGGHTS's form of the CDT, analytically: the whole ω's direction, the normal part removed,
+/// so the torque is −μ_r R F ω_t / |ω| (ω_t the tangential part); with no twist it is Ai et
+/// al.'s `cdt_torque`.
+#[test]
+fn cdt_in_liggghts_form_is_the_rolling_share_of_the_constant_torque() {
+    use dem_shapes::force::{cdt_torque, cdt_torque_whole_omega};
+    let (mu_r, r, f) = (0.3, 1e-3, 2.0);
+    let n = Vec3::new(1.0, 2.0, 2.0) / 3.0;
+    let wt = Vec3::new(2.0, -1.0, 0.0) * 7.0; // ⟂ n
+    let plain = cdt_torque(mu_r, r, f, &wt);
+    let same = cdt_torque_whole_omega(mu_r, r, f, &wt, &n);
+    assert!((plain - same).norm() <= 1e-15 * plain.norm());
+    let w = wt + n * 21.0; // |ω_t| = 7 √5, twist 21
+    let m = cdt_torque_whole_omega(mu_r, r, f, &w, &n);
+    let want = -wt.normalize() * (mu_r * r * f * wt.norm() / w.norm());
+    assert!((m - want).norm() <= 1e-15 * want.norm(), "{m} vs {want}");
+    assert!(m.dot(&n).abs() <= 1e-18);
+    assert_eq!(
+        cdt_torque_whole_omega(mu_r, r, f, &Vec3::zeros(), &n),
+        Vec3::zeros()
+    );
+}
+
+/// A sphere rolling and twisting on the floor under LIGGGHTS's CDT: the twist is not resisted,
+/// so the rolling deceleration is 5/7 μ_r g ω_t / |ω| and falls as the sphere slows; v(t)
+/// against that law integrated independently (RK4, 1 µs steps).
+#[test]
+fn cdt_in_liggghts_form_slows_a_twisting_sphere_by_the_rolling_share() {
+    let (mu_r, v0, g, twist) = (0.05, 0.05, 9.81, 50.0);
+    let mut w = rolling_world(Rolling::CdtLiggghts, mu_r, Vec3::new(0.0, 0.0, -g));
+    settled_sphere(&mut w);
+    w.particles.vel[0] = Vec3::new(v0, 0.0, 0.0);
+    w.particles.omega[0] = Vec3::new(0.0, v0 / R, twist);
+    w.invalidate();
+    w.step(2_000).unwrap();
+    let (t0, v_start) = (w.time, w.particles.vel[0].x);
+    w.step(15_000).unwrap();
+    let (t1, v_end) = (w.time, w.particles.vel[0].x);
+    let a = |v: f64| -5.0 / 7.0 * mu_r * g * (v / R) / ((v / R).powi(2) + twist * twist).sqrt();
+    let (mut v, h) = (v_start, 1e-6);
+    for _ in 0..((t1 - t0) / h).round() as usize {
+        let k1 = a(v);
+        let k2 = a(v + 0.5 * h * k1);
+        let k3 = a(v + 0.5 * h * k2);
+        let k4 = a(v + h * k3);
+        v += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    let (lost, want) = (v_start - v_end, v_start - v);
+    assert!(
+        (lost / want - 1.0).abs() < 0.02,
+        "speed lost {lost:e} vs {want:e}"
+    );
+    // The twist is not resisted: it stays.
+    assert!((w.particles.omega[0].z / twist - 1.0).abs() < 1e-3);
+}
+
 fn incline_drift(rolling: Rolling, mu_r: f64, angle_deg: f64) -> f64 {
     let a = angle_deg.to_radians();
     let g = Vec3::new(9.81 * a.sin(), 0.0, -9.81 * a.cos());

@@ -120,7 +120,7 @@ class World:
     def set_effects(
         self,
         tangential: Literal["history", "no_history", "none"] = "history",
-        rolling: Literal["none", "cdt", "epsd"] = "none",
+        rolling: Literal["none", "cdt", "epsd", "cdt_liggghts"] = "none",
         rolling_damping: float = 0.3,
         rotation: bool = True,
     ) -> None: ...

@@ -18,7 +18,7 @@ TimeStepPolicy = Literal["fixed", "warn", "refuse", "adaptive"]
 """The time-step policies (``World.time_step``; see ``World``)."""
 
 Tangential = Literal["history", "no_history", "none"]
-RollingModel = Literal["none", "cdt", "epsd"]
+RollingModel = Literal["none", "cdt", "epsd", "cdt_liggghts"]
 
 
 def _rows(name: str, a: ArrayLike, n: int | None, width: int = 3) -> NDArray[np.float64]:
@@ -285,8 +285,9 @@ class World(_core.World):
     ) -> None:
         """Choose the physics the scene needs; the engine runs a kernel specialised to it.
         ``tangential``: "history" (spring and slider), "no_history" or "none"; ``rolling``:
-        "none", "cdt" or "epsd" (with ``rolling_damping`` η_r); ``rotation`` False locks
-        every particle's rotation."""
+        "none", "cdt" or "epsd" (with ``rolling_damping`` η_r), or "cdt_liggghts", the CDT as
+        LIGGGHTS computes it (on k_n δ and the whole relative ω, for side-by-side runs);
+        ``rotation`` False locks every particle's rotation."""
         super().set_effects(tangential, rolling, rolling_damping, rotation)
         mu, mu_r = self.max_pair_friction()
         if rolling == "none" and mu_r > 0:

@@ -23,4 +23,4 @@ pub use mindlin::{
 };
 pub use ms_rule::MsRule;
 pub use reduced::reduced;
-pub use rolling::{cdt_torque, epsd_torque, EpsdInput};
+pub use rolling::{cdt_torque, cdt_torque_whole_omega, epsd_torque, EpsdInput};

@@ -14,6 +14,27 @@ pub fn cdt_torque(mu_r: f64, r_r: f64, fn_abs: f64, omega_r: &Vec3) -> Vec3 {
     omega_r * (-mu_r * r_r * fn_abs / w)
 }
 
+/// Type A as LIGGGHTS-PUBLIC 3.8 computes it (`rolling_friction cdt`): the elastic normal force
+/// `fn_elastic` (k_n δ) and the direction of the whole relative angular velocity `omega`
+/// (twisting included), M = −μ_r R_r F_el ω / |ω|, then the torque's part along the normal `n`
+/// removed. Its magnitude is μ_r R_r F_el |ω_t| / |ω|: a twisting contact resists rolling less
+/// than `cdt_torque`'s constant μ_r R_r |F_n|.
+#[inline]
+pub fn cdt_torque_whole_omega(
+    mu_r: f64,
+    r_r: f64,
+    fn_elastic: f64,
+    omega: &Vec3,
+    n: &Vec3,
+) -> Vec3 {
+    let w = omega.norm();
+    if w <= 0.0 {
+        return Vec3::zeros();
+    }
+    let m = omega * (-mu_r * r_r * fn_elastic / w);
+    m - n * m.dot(n)
+}
+
 /// Inputs of the EPSD model for one contact.
 #[derive(Clone, Copy, Debug)]
 pub struct EpsdInput {

@@ -1,8 +1,9 @@
 //! The rolling-resistance sub-model as a compile-time parameter of the force kernel: none, the
-//! constant directional torque (CDT) or the elastic–plastic spring–dashpot (EPSD).
+//! constant directional torque (CDT, Ai et al.'s or LIGGGHTS's form) or the elastic–plastic
+//! spring–dashpot (EPSD).
 
 use super::hertz::NormalForce;
-use super::rolling::{cdt_torque, epsd_torque, EpsdInput};
+use super::rolling::{cdt_torque, cdt_torque_whole_omega, epsd_torque, EpsdInput};
 use crate::material::PairParams;
 use crate::math::Vec3;
 
@@ -11,7 +12,11 @@ pub(crate) struct RollingCtx<'a> {
     pub p: &'a PairParams,
     pub nf: &'a NormalForce,
     pub r_r: f64,
+    /// The relative angular velocity ω_A − ω_B, and its part in the tangent plane.
+    pub omega: Vec3,
     pub omega_r: Vec3,
+    pub normal: Vec3,
+    pub overlap: f64,
     pub inertia: f64,
     pub dt: f64,
 }
@@ -43,6 +48,23 @@ impl RollingModel for CdtRolling {
             c.r_r,
             c.nf.magnitude.abs(),
             &c.omega_r,
+        )
+    }
+}
+
+/// The CDT in LIGGGHTS's form (`rolling::cdt_torque_whole_omega`), for side-by-side runs.
+pub(crate) struct CdtLiggghtsRolling;
+impl RollingModel for CdtLiggghtsRolling {
+    const ON: bool = true;
+    const HISTORY: bool = false;
+    #[inline(always)]
+    fn torque(&self, c: &RollingCtx, _: &mut Vec3) -> Vec3 {
+        cdt_torque_whole_omega(
+            c.p.rolling_friction,
+            c.r_r,
+            c.nf.k_n * c.overlap,
+            &c.omega,
+            &c.normal,
         )
     }
 }

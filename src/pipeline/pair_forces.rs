@@ -104,7 +104,10 @@ pub(crate) fn pair_forces<N: NormalModel, T: TangentialModel, R: RollingModel, c
                     p: params,
                     nf: &nf,
                     r_r: g.effective_radius(),
+                    omega: om,
                     omega_r,
+                    normal: n,
+                    overlap: g.overlap,
                     inertia,
                     dt: w.spring_dt,
                 };

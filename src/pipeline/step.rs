@@ -6,7 +6,7 @@
 use super::warm_team::{on_worker, TEAM_PARTICLES};
 use crate::error::{DemError, DemResult};
 use crate::force::normal_model::Hertz;
-use crate::force::rolling_model::{CdtRolling, EpsdRolling, NoRolling};
+use crate::force::rolling_model::{CdtLiggghtsRolling, CdtRolling, EpsdRolling, NoRolling};
 use crate::force::tangential_model::{NoTangential, SpringTangential, ViscousTangential};
 use crate::world::effects::{Rolling, Tangential};
 use crate::world::time_step::{TimeStepPolicy, CHECK_EVERY};
@@ -145,6 +145,7 @@ impl World {
                 match self.effects.rolling {
                     Rolling::None => with_rot!($t, NoRolling),
                     Rolling::Cdt => with_rot!($t, CdtRolling),
+                    Rolling::CdtLiggghts => with_rot!($t, CdtLiggghtsRolling),
                     Rolling::Epsd { damping } => with_rot!($t, EpsdRolling { damping }),
                 }
             };

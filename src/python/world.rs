@@ -126,7 +126,8 @@ impl PyWorld {
     }
 
     /// Choose the physics of the scene: `tangential` "history" | "no_history" | "none";
-    /// `rolling` "none" | "cdt" | "epsd" (with `rolling_damping` η_r); `rotation` False locks
+    /// `rolling` "none" | "cdt" | "epsd" (with `rolling_damping` η_r) | "cdt_liggghts" (the CDT
+    /// in LIGGGHTS's form, for side-by-side runs); `rotation` False locks
     /// rotation everywhere (no torque work at all).
     #[pyo3(signature = (tangential = "history", rolling = "none", rolling_damping = 0.3, rotation = true))]
     fn set_effects(
@@ -151,6 +152,7 @@ impl PyWorld {
         let r = match rolling {
             "none" => Rolling::None,
             "cdt" => Rolling::Cdt,
+            "cdt_liggghts" => Rolling::CdtLiggghts,
             "epsd" => Rolling::Epsd {
                 damping: rolling_damping,
             },
@@ -158,7 +160,7 @@ impl PyWorld {
                 return Err(to_py_err(DemError::invalid(
                     "rolling",
                     rolling,
-                    "must be 'none', 'cdt' or 'epsd'",
+                    "must be 'none', 'cdt', 'epsd' or 'cdt_liggghts'",
                 )))
             }
         };
@@ -190,6 +192,7 @@ impl PyWorld {
         match e.rolling {
             Rolling::None => d.set_item("rolling", "none")?,
             Rolling::Cdt => d.set_item("rolling", "cdt")?,
+            Rolling::CdtLiggghts => d.set_item("rolling", "cdt_liggghts")?,
             Rolling::Epsd { damping } => {
                 d.set_item("rolling", "epsd")?;
                 d.set_item("rolling_damping", damping)?;

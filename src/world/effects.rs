@@ -27,6 +27,9 @@ pub enum Rolling {
     Cdt,
     /// Elastic–plastic spring–dashpot (type C) with viscous damping ratio `damping` (η_r).
     Epsd { damping: f64 },
+    /// Type A as LIGGGHTS-PUBLIC computes it: M_r = −μ_r R_r k_n δ ω̂ (the whole relative ω),
+    /// its normal part removed (`force::rolling::cdt_torque_whole_omega`).
+    CdtLiggghts,
 }
 
 /// The effects of a scene. Defaults follow the study's Table 1: Mindlin friction with history,
