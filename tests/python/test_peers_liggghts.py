@@ -1,6 +1,7 @@
-"""The sphere variants of scenes 1, 4 and 7 against LIGGGHTS-PUBLIC, an independent code: the two
-must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°, the quick Jenike cell
-within its fills' scatter). Skipped where no ``liggghts`` executable is on PATH."""
+"""The sphere variants of scenes 1, 4, 6 and 7 against LIGGGHTS-PUBLIC, an independent code: the
+two must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°, the quick
+funnel's heap and the quick Jenike cell within their fills' scatter). Skipped where no
+``liggghts`` executable is on PATH."""
 
 from pathlib import Path
 
@@ -55,6 +56,24 @@ def test_small_jenike_agrees_with_liggghts_within_its_scatter(tmp_path):
         assert abs(m.ours / m.theirs - 1) < 0.02, c.table()
     tau = next(m for m in c.metrics if m.name.startswith("mean tau"))
     assert tau.theirs > 0 and abs(tau.ours / tau.theirs - 1) < 0.30, c.table()
+
+
+@needs_liggghts
+def test_small_heap_agrees_with_liggghts_within_its_scatter(tmp_path):
+    """The quick funnel (300 spheres) in both codes from the same two fills, both with LIGGGHTS's
+    form of the rolling resistance (without one, spheres roll flat and no heap stands). Both
+    empty the funnel and build a heap that comes to rest; one fill's angle scatters by 3-5° from
+    seed to seed, so two seeds' means must agree within 8° (two standard deviations of their
+    difference). The comparison to 1°, at the study's size, is the benchmark in the gallery."""
+    c = peers.compare("repose", decks=DECKS, workdir=tmp_path, seeds=(1, 2), rolling="cdt_liggghts")
+    by = {m.name.split(" (")[0]: m for m in c.metrics}
+    n = c.parameters["particles_filled"][0]
+    for code in ("ours", "theirs"):
+        assert getattr(by["particles left in the funnel"], code) == 0, c.table()
+        assert getattr(by["particles on the heap"], code) >= 0.95 * n, c.table()
+    angle = by["angle of repose"]
+    assert 15 < angle.theirs < 40 and 15 < angle.ours < 40, c.table()
+    assert abs(angle.ours - angle.theirs) < 8.0, c.table()
 
 
 @needs_liggghts

@@ -7,9 +7,9 @@ heap. Measured per shape: the residual mean translational and angular speeds at 
 settling, the heap profile (``analysis.heap``: 20 discs overlapping by 50 %) and its angle, and
 the wall-clock cost of the whole run relative to spheres (same run, same machine).
 
-Geometry defaults (``docs/scenes.md`` §6): funnel top inner radius 30 mm, outlet radius 6 mm, height
-60 mm, outlet 60 mm above the floor. The study's 6000 particles do not fit into the funnel as a
-lattice (spacing 2.1 r_b), so the fill column (radius = funnel top radius) extends above the
+Geometry defaults (``docs/scenes.md`` §6): funnel top inner radius 30 mm, outlet radius 10 mm,
+height 60 mm, outlet 60 mm above the floor. The study's 6000 particles do not fit into the funnel
+as a lattice (spacing 2.1 r_b), so the fill column (radius = funnel top radius) extends above the
 funnel as far as needed; its height is reported in the config. The floor is an infinite plane;
 particles that rolled beyond ``floor_radius`` (100 mm) are counted and left out of the heap, and
 so are particles faster than ``heap_rest_speed`` (0.1 m/s): the stream still falling from a
@@ -61,7 +61,7 @@ LABELS = [
 ]
 QUICK_LABELS = ["sphere", "MS(8)"]
 
-Rolling = Literal["none", "cdt", "epsd"]
+Rolling = Literal["none", "cdt", "epsd", "cdt_liggghts"]
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,7 @@ class ReposeConfig(SceneConfig):
     labels: tuple[str, ...] = tuple(LABELS)
     n_particles: int = 6000
     funnel_top_radius: float = 30e-3
-    outlet_radius: float = 6e-3
+    outlet_radius: float = 10e-3  # the corrected spec's (6 mm, 6 edges, let cubes arch)
     funnel_height: float = 60e-3
     outlet_height: float = 60e-3
     floor_radius: float = 100e-3
@@ -146,9 +146,9 @@ class ReposeConfig(SceneConfig):
             raise InvalidParameterError(f"settle_time = {self.settle_time}: must be >= 0")
         if not self.discharge_time > 0:
             raise InvalidParameterError(f"discharge_time = {self.discharge_time}: must be > 0")
-        if self.rolling not in ("none", "cdt", "epsd"):
+        if self.rolling not in ("none", "cdt", "epsd", "cdt_liggghts"):
             raise InvalidParameterError(
-                f"rolling = {self.rolling!r}: must be 'none', 'cdt' or 'epsd'"
+                f"rolling = {self.rolling!r}: must be 'none', 'cdt', 'epsd' or 'cdt_liggghts'"
             )
         if self.drain_time < 0:
             raise InvalidParameterError(f"drain_time = {self.drain_time}: must be >= 0")
@@ -294,62 +294,32 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         w.set_wall_active(closure, False)
     n_dis = runner.run_for("discharge", cfg.discharge_time, cfg.chunk)
 
-    def split() -> tuple[
-        NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]
-    ]:
-        """Positions, speeds, and which particles are still in the funnel and beyond the floor."""
-        pos = w.positions
-        speed = np.linalg.norm(w.velocities, axis=1)
-        in_funnel = pos[:, 2] > cfg.outlet_height
-        beyond = (~in_funnel) & (np.hypot(pos[:, 0], pos[:, 1]) > cfg.floor_radius)
-        return pos, speed, in_funnel, beyond
-
     def drained() -> bool:
-        _, speed, in_funnel, beyond = split()
-        if in_funnel.sum() > cfg.drain_fraction * w.n_particles:
+        split = _split(w.positions, w.velocities, cfg)
+        if split.in_funnel.sum() > cfg.drain_fraction * w.n_particles:
             return False
-        floor = speed[~in_funnel & ~beyond]
+        floor = split.speed[~split.in_funnel & ~split.beyond]
         return bool(
             floor.size and floor.max() < cfg.heap_rest_speed and floor.mean() < cfg.drain_rest_speed
         )
 
     ran = runner.run_for("drain", cfg.drain_time, cfg.chunk, until=drained)
     stopped_drained = "drain:ran" in runner.done
-    pos, speed, in_funnel, beyond = split()
-    # A funnel not yet empty still feeds a falling stream onto the heap: leave it out.
-    moving = speed >= cfg.heap_rest_speed
-    stream = (~in_funnel) & (~beyond) & moving
-    heap = (~in_funnel) & (~beyond) & (~moving)
-    angle, used, why = float("nan"), np.zeros(cfg.n_discs, dtype=bool), ""
-    if heap.sum() < 3:  # a jammed outlet
-        zero = np.zeros(cfg.n_discs)
-        prof = HeapProfile(zero, zero, zero, zero.astype(np.int64), zero, zero)
-        why = f"only {int(heap.sum())} particles reached the floor and came to rest: no heap"
-    else:
-        prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
-        shape = study_shape(label, cfg.edge)
-        # A monolayer has no slope, even where a line can be fitted to its centres.
-        why = _monolayer(pos[heap], shape)
-        if not why:
-            try:
-                fit = angle_of_repose(prof)
-                angle, used = fit.angle_deg, fit.used
-            except InvalidParameterError as e:
-                why = f"no line could be fitted to the heap profile ({e})"
+    heap = measure_heap(w.positions, w.velocities, label, cfg)
     wall = runner.wall_seconds + build_seconds
     return ReposeCase(
         label=label,
         particles=w.n_particles,
         residual_speed=float(speeds[0]),
         residual_angular_speed=float(speeds[1]),
-        profile_r=prof.r,
-        profile_z=prof.z,
-        profile_used=used,
-        angle_deg=angle,
-        on_heap=int(heap.sum()),
-        in_stream=int(stream.sum()),
-        beyond_floor=int(beyond.sum()),
-        in_funnel=int(in_funnel.sum()),
+        profile_r=heap.profile.r,
+        profile_z=heap.profile.z,
+        profile_used=heap.used,
+        angle_deg=heap.angle_deg,
+        on_heap=heap.on_heap,
+        in_stream=heap.in_stream,
+        beyond_floor=heap.beyond_floor,
+        in_funnel=heap.in_funnel,
         fill_top=fill_top,
         wall_seconds=wall,
         steps=n_settle + n_dis + ran,
@@ -358,7 +328,75 @@ def repose_case(args: tuple[str, ReposeConfig, bool | str, str | None, bool]) ->
         dt=w.dt,
         limit_ratio_max=runner.limit_ratio_max,
         limit_ratio_since=runner.limit_ratio_since,
-        angle_undefined=why,
+        angle_undefined=heap.undefined,
+    )
+
+
+@dataclass(frozen=True)
+class _Split:
+    """The particles at one instant: speeds, and which are in the funnel and beyond the floor."""
+
+    speed: NDArray[np.float64]
+    in_funnel: NDArray[np.bool_]
+    beyond: NDArray[np.bool_]
+
+
+def _split(pos: NDArray[np.float64], vel: NDArray[np.float64], cfg: ReposeConfig) -> _Split:
+    in_funnel = pos[:, 2] > cfg.outlet_height
+    beyond = (~in_funnel) & (np.hypot(pos[:, 0], pos[:, 1]) > cfg.floor_radius)
+    return _Split(np.linalg.norm(vel, axis=1), in_funnel, beyond)
+
+
+@dataclass(frozen=True)
+class HeapMeasure:
+    """The heap of one final state, by the scene's rule (``measure_heap``)."""
+
+    profile: HeapProfile
+    angle_deg: float  # NaN where undefined
+    used: NDArray[np.bool_]  # the discs the line was fitted to
+    undefined: str  # why the angle is NaN (empty where it is defined)
+    on_heap: int
+    in_stream: int
+    beyond_floor: int
+    in_funnel: int
+
+
+def measure_heap(
+    positions: NDArray[np.float64], velocities: NDArray[np.float64], label: str, cfg: ReposeConfig
+) -> HeapMeasure:
+    """The heap of particles of shape ``label`` at ``positions`` with ``velocities`` (m, m/s;
+    any code's): those below the outlet, within the floor's radius and slower than
+    ``heap_rest_speed``; the profile of ``cfg.n_discs`` discs and its angle. A funnel not yet
+    empty still feeds a falling stream onto the heap: that stream is left out."""
+    pos = np.asarray(positions, dtype=np.float64)
+    sp = _split(pos, np.asarray(velocities, dtype=np.float64), cfg)
+    moving = sp.speed >= cfg.heap_rest_speed
+    stream = (~sp.in_funnel) & (~sp.beyond) & moving
+    heap = (~sp.in_funnel) & (~sp.beyond) & (~moving)
+    angle, used, why = float("nan"), np.zeros(cfg.n_discs, dtype=bool), ""
+    if heap.sum() < 3:  # a jammed outlet
+        zero = np.zeros(cfg.n_discs)
+        prof = HeapProfile(zero, zero, zero, zero.astype(np.int64), zero, zero)
+        why = f"only {int(heap.sum())} particles reached the floor and came to rest: no heap"
+    else:
+        prof = heap_profile(pos[heap], n_discs=cfg.n_discs)
+        # A monolayer has no slope, even where a line can be fitted to its centres.
+        why = _monolayer(pos[heap], study_shape(label, cfg.edge))
+        if not why:
+            try:
+                fit = angle_of_repose(prof)
+                angle, used = fit.angle_deg, fit.used
+            except InvalidParameterError as e:
+                why = f"no line could be fitted to the heap profile ({e})"
+    return HeapMeasure(
+        profile=prof,
+        angle_deg=angle,
+        used=used,
+        undefined=why,
+        on_heap=int(heap.sum()),
+        in_stream=int(stream.sum()),
+        beyond_floor=int(sp.beyond.sum()),
+        in_funnel=int(sp.in_funnel.sum()),
     )
 
 
