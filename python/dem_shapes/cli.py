@@ -22,7 +22,7 @@ Soltanbeigi et al. (2018).
       draw saved runs (e.g. one study-size run per shape) in one figure
   dem-shapes bench cost|accuracy [--quick] [--out DIR]
       the cost benchmark (Fig. 15) or accuracy against cost
-  dem-shapes bench peers --case impact|plate1|jenike|repose [--out DIR]
+  dem-shapes bench peers --case impact|plate1|jenike|repose|silo [--out DIR]
       a scene's sphere variant here and in LIGGGHTS, side by side
   dem-shapes bench peers --case ms_impact|ms_packing [--labels MS(8) ...] [--out DIR]
       multi-spheres here and as Yade's clumps, side by side
@@ -164,7 +164,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--case",
         default="impact",
-        choices=["impact", "plate1", "jenike", "repose", "ms_impact", "ms_packing"],
+        choices=["impact", "plate1", "jenike", "repose", "silo", "ms_impact", "ms_packing"],
         help="peers: the case (default: impact); ms_* run in Yade, the others in LIGGGHTS",
     )
     bench.add_argument(
@@ -180,7 +180,7 @@ def _parser() -> argparse.ArgumentParser:
         type=int,
         nargs="+",
         default=[1],
-        help="peers, jenike, repose and ms_packing: the fills' seeds",
+        help="peers, jenike, repose, silo and ms_packing: the fills' seeds",
     )
     bench.add_argument(
         "--packing", default="dense", choices=["dense", "loose"], help="peers, jenike: packing"
@@ -194,7 +194,7 @@ def _parser() -> argparse.ArgumentParser:
         "--variant",
         default="quick",
         choices=["quick", "half", "study"],
-        help="peers, jenike and repose: the scene's preset (JenikeConfig, ReposeConfig)",
+        help="peers, jenike, repose and silo: the scene's preset",
     )
     return parser
 
@@ -238,7 +238,7 @@ def _command(args: argparse.Namespace) -> int:
         options: dict[str, Any] = {}
         if args.case == "jenike":
             options = {"seeds": args.seeds, "packing": args.packing, "variant": args.variant}
-        elif args.case == "repose":
+        elif args.case in ("repose", "silo"):
             options = {"seeds": args.seeds, "variant": args.variant}
         elif args.case == "ms_impact" and args.labels:
             options = {"labels": tuple(args.labels)}

@@ -1,7 +1,7 @@
-"""The sphere variants of scenes 1, 4, 6 and 7 against LIGGGHTS-PUBLIC, an independent code: the
-two must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°, the quick
-funnel's heap and the quick Jenike cell within their fills' scatter). Skipped where no
-``liggghts`` executable is on PATH."""
+"""The sphere variants of scenes 1, 4, 6, 7 and 8 against LIGGGHTS-PUBLIC, an independent code:
+the two must agree (impact rebound within 0.2 %, plate I critical angle within 0.2°, the quick
+funnel's heap, the quick Jenike cell and the quick silo within their fills' scatter). Skipped
+where no ``liggghts`` executable is on PATH."""
 
 from pathlib import Path
 
@@ -74,6 +74,24 @@ def test_small_heap_agrees_with_liggghts_within_its_scatter(tmp_path):
     angle = by["angle of repose"]
     assert 15 < angle.theirs < 40 and 15 < angle.ours < 40, c.table()
     assert abs(angle.ours - angle.theirs) < 8.0, c.table()
+
+
+@needs_liggghts
+def test_small_silo_flow_agrees_with_liggghts_within_its_scatter(tmp_path):
+    """The quick silo (about 470 spheres over an 8 mm slot, periodic in y) in both codes from
+    the same two fills at the same fixed dt. The fills are the same: the bed at the opening
+    agrees within 2 %. One fill's steady flow rate scatters by up to 10 % from seed to seed, so
+    two seeds' means must agree within 20 %, which a wrong friction or a leaking floor would
+    not. The comparison to 3 %, at the study's size, is the benchmark in the gallery."""
+    c = peers.compare("silo", decks=DECKS, workdir=tmp_path, seeds=(1, 2))
+    by = {m.name.split(",")[0].split(" (")[0]: m for m in c.metrics}
+    opened = by["mass at the opening"]
+    assert abs(opened.ours / opened.theirs - 1) < 0.02, c.table()
+    rate = by["steady flow rate"]
+    assert rate.theirs > 0 and abs(rate.ours / rate.theirs - 1) < 0.20, c.table()
+    # both discharged the bed down to the stop fraction
+    for curve in c.curves["discharge"].values():
+        assert curve.y[-1] >= 0.8 * opened.theirs, c.table()
 
 
 @needs_liggghts

@@ -15,12 +15,14 @@ Cases (``CASES``):
   τ(D), the lid's displacement and the porosity at D = 0.
 - ``repose``: the funnel and heap with spheres (scene 6, ``ReposeConfig.quick()`` by default,
   ``peers_repose``); the heap angle and profile.
+- ``silo``: the flat-bottom silo with spheres, periodic in y (scene 8, ``SiloConfig.quick()``
+  by default, ``peers_silo``); the discharged mass and the steady flow rate.
 
 ``compare(case, ...)`` returns a :class:`PeerComparison`: the two codes' curves (numpy
 arrays), the compared quantities with their tolerances (:class:`Metric`), and each code's wall
 time and µs per particle-step (:class:`CodeTiming`); ``.table()``, ``.plot(path)`` and
 ``.save(dir)`` (``DIR/peers_CASE.json``, ``DIR/peers_CASE.png``). The command:
-``dem-shapes bench peers --case impact|plate1|jenike|repose [--out DIR]``.
+``dem-shapes bench peers --case impact|plate1|jenike|repose|silo [--out DIR]``.
 """
 
 from __future__ import annotations
@@ -46,14 +48,23 @@ from ..errors import DemShapesError, InvalidParameterError
 from ..output import finish, subplots, write_json
 from ..shapes import EDGE, study_shape
 
-Case = Literal["impact", "plate1", "jenike", "repose", "ms_impact", "ms_packing"]
-CASES: tuple[Case, ...] = ("impact", "plate1", "jenike", "repose", "ms_impact", "ms_packing")
+Case = Literal["impact", "plate1", "jenike", "repose", "silo", "ms_impact", "ms_packing"]
+CASES: tuple[Case, ...] = (
+    "impact",
+    "plate1",
+    "jenike",
+    "repose",
+    "silo",
+    "ms_impact",
+    "ms_packing",
+)
 LIGGGHTS = "LIGGGHTS"
 PEER_OF: dict[Case, str] = {
     "impact": LIGGGHTS,
     "plate1": LIGGGHTS,
     "jenike": LIGGGHTS,
     "repose": LIGGGHTS,
+    "silo": LIGGGHTS,
     "ms_impact": "Yade",
     "ms_packing": "Yade",
 }
@@ -934,13 +945,14 @@ def compare(
     and its files go (default: a temporary folder, removed after); ``options``: the case
     function's keywords (``plate1_peer``'s ``mu``, ``ms_packing_peer``'s ``label``, ...). The
     peer is the case's (``PEER_OF``)."""
-    from . import peers_repose, peers_yade
+    from . import peers_repose, peers_silo, peers_yade
 
     runners: dict[str, Callable[..., PeerComparison]] = {
         "impact": impact_peer,
         "plate1": plate1_peer,
         "jenike": jenike_peer,
         "repose": peers_repose.repose_peer,
+        "silo": peers_silo.silo_peer,
         "ms_impact": peers_yade.ms_impact_peer,
         "ms_packing": peers_yade.ms_packing_peer,
     }
