@@ -248,6 +248,24 @@ def test_jenike_servo_holds_normal_stress_during_consolidation(shear):
         assert c.target_force == pytest.approx(JQ.normal_stress * JQ.area)
 
 
+def test_jenike_cell_walls_balance_the_sample(shear):
+    """Newton on the quasi-static sample, from the walls' loads alone: over the second half of
+    the shear the walls' horizontal forces cancel (the ring's push is carried across the split
+    plane to the base) and their vertical forces carry the weight, each within 2 % of the
+    forces involved (τ A; the lid's load)."""
+    for c in shear.values():
+        b = c.force_balance
+        assert b is not None and b.displacement.size == c.displacement.size
+        half = b.displacement >= 0.5 * b.displacement.max()
+        tau_a = np.abs(c.tau[half]).mean() * JQ.area
+        assert np.abs(b.horizontal_residual[half]).mean() < 0.02 * tau_a, c.packing
+        assert np.abs(b.vertical_residual[half]).mean() < 0.02 * c.lid_load[half].mean()
+        # the upper walls' parts are τ's
+        parts = sum(b.tau_parts.values())
+        np.testing.assert_allclose(parts, c.tau, rtol=1e-12, atol=1e-9)
+        assert b.weight == pytest.approx(c.mass * 9.81)
+
+
 def test_jenike_dense_packs_tighter_than_loose(shear):
     d, lo = shear["dense"], shear["loose"]
     assert d.porosity_initial < lo.porosity_initial
@@ -321,7 +339,11 @@ def test_jenike_resumed_mid_shear_is_bit_identical(shear, tmp_path, monkeypatch)
 
 
 def _assert_same(a, b, name, strict=False):
-    if isinstance(a, dict):
+    if dataclasses.is_dataclass(a) and not isinstance(a, type):
+        assert type(a) is type(b), name
+        for f in dataclasses.fields(a):
+            _assert_same(getattr(a, f.name), getattr(b, f.name), f"{name}.{f.name}", strict)
+    elif isinstance(a, dict):
         assert a.keys() == b.keys(), name
         for k in a:
             _assert_same(a[k], b[k], f"{name}[{k}]", strict)

@@ -21,7 +21,14 @@ from .rotation import (
     distribution,
     rotation_increments,
 )
-from .shear import ShearStrength, shear_strength, shear_stress
+from .shear import (
+    CELL_WALLS,
+    CellForceBalance,
+    ShearStrength,
+    cell_force_balance,
+    shear_strength,
+    shear_stress,
+)
 
 __all__ = [
     "BeverlooFit",
@@ -54,6 +61,9 @@ __all__ = [
     "relative_change_percent",
     "sample_volume",
     "shear_strength",
+    "CELL_WALLS",
+    "CellForceBalance",
+    "cell_force_balance",
     "shear_stress",
     "steady_flow_rate",
 ]

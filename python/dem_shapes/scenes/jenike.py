@@ -33,6 +33,9 @@ from numpy.typing import NDArray
 from .. import materials
 from .._core import Region
 from ..analysis import (
+    CELL_WALLS,
+    CellForceBalance,
+    cell_force_balance,
     distribution,
     porosity_from_lid,
     relative_change_percent,
@@ -214,6 +217,8 @@ class JenikeCase:
     dt_initial: float = math.nan  # at the start (the adaptive policy's start: at most cfg.dt)
     limit_ratio_max: float = math.nan  # largest dt / stability limit at the checks (StageRunner)
     limit_ratio_since: int = 0  # the world step from which limit_ratio_max covers the checks
+    # the walls' loads through the shear (analysis.cell_force_balance); None where not recorded
+    force_balance: CellForceBalance | None = None
 
 
 def build(label: str, cfg: JenikeConfig) -> tuple[World, dict[str, int], list[Any]]:
@@ -404,7 +409,15 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         "z_at_D0": np.zeros(0),
         "dt_initial": np.array(w.dt),
     }
+    # The walls' loads for the force balance: a checkpoint from before they were recorded
+    # resumes without them (its balance covers the samples from the resume on).
+    balance: dict[str, Any] = {
+        "fb_D": np.zeros(0),
+        "fb_f": np.zeros((0, len(CELL_WALLS), 3)),
+        "fb_upper": np.zeros(0),
+    }
     if path is not None and state is not None:
+        balance.update({k: state[k] for k in balance if k in state})
         restore_world(w, path, state)  # walls, lid and servo included, struck-off gone
         missing = [k for k in rec if k not in state]
         if missing:
@@ -419,7 +432,7 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         path,
         cfg.checkpoint_every,
         f"{label} {packing}" if progress else False,
-        extra=lambda: rec,
+        extra=lambda: rec | balance,
         state=state,
     )
     build_seconds = time.perf_counter() - t0
@@ -463,6 +476,11 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         f = w.wall_forces
         rec["fx"] = np.append(rec["fx"], f[ring, 0] + f[ids["ring_flange"], 0] + f[lid, 0])
         rec["s_load"] = np.append(rec["s_load"], w.wall_forces[lid, 2])
+        walls = [ids[k] for k in CELL_WALLS[:-1]] + [lid]
+        balance["fb_D"] = np.append(balance["fb_D"], rec["D"][-1])
+        balance["fb_f"] = np.concatenate([balance["fb_f"], f[walls][None]])
+        above = w.positions[:, 2] > cfg.base_height
+        balance["fb_upper"] = np.append(balance["fb_upper"], w.masses[above].sum())
 
     if rec["D"].size == 0:
         sample_shear()
@@ -515,6 +533,13 @@ def jenike_case(args: tuple[str, str, JenikeConfig, bool | str, str | None, bool
         dt_initial=float(rec["dt_initial"]),
         limit_ratio_max=runner.limit_ratio_max,
         limit_ratio_since=runner.limit_ratio_since,
+        force_balance=(
+            cell_force_balance(
+                balance["fb_D"], balance["fb_f"], balance["fb_upper"], w.masses.sum(), cfg.area
+            )
+            if balance["fb_D"].size
+            else None
+        ),
     )
 
 
@@ -566,6 +591,9 @@ class JenikeResult(SceneResult):
                     dt_initial=num(r["dt_initial_s"]),
                     limit_ratio_max=num(r["dt_over_limit_max"]),
                     limit_ratio_since=int(r["dt_over_limit_max_since_step"]),
+                    force_balance=_balance_from(r["force_balance"])
+                    if "force_balance" in r
+                    else None,
                 )
         return cases
 
@@ -698,6 +726,8 @@ class JenikeResult(SceneResult):
                 "wall_seconds": c.wall_seconds,
                 "steps": c.steps,
             }
+            if c.force_balance is not None:
+                results[lb][pk]["force_balance"] = _balance_json(c.force_balance)
         return results
 
     def _timing_json(self) -> dict[str, Any]:
@@ -742,3 +772,28 @@ def jenike(
     cases = [(lb, pk, cfg, one, ck, resume) for lb in cfg.labels for pk in cfg.packings]
     res = run_cases(jenike_case, cases, processes, "jenike" if progress else False)
     return JenikeResult({(c.label, c.packing): c for c in res}, cfg, time.perf_counter() - t0)
+
+
+def _balance_json(b: CellForceBalance) -> dict[str, Any]:
+    """A force balance as its record and its summary (N, Pa)."""
+    return {
+        "displacement_m": b.displacement,
+        "tau_parts_pa": b.tau_parts,
+        "horizontal_residual_n": b.horizontal_residual,
+        "vertical_residual_n": b.vertical_residual,
+        "sigma_plane_pa": b.sigma_plane,
+        "ring_carries_n": b.ring_carries,
+        "weight_n": b.weight,
+    }
+
+
+def _balance_from(fb: dict[str, Any]) -> CellForceBalance:
+    return CellForceBalance(
+        displacement=arr(fb["displacement_m"]),
+        tau_parts={k: arr(v) for k, v in fb["tau_parts_pa"].items()},
+        horizontal_residual=arr(fb["horizontal_residual_n"]),
+        vertical_residual=arr(fb["vertical_residual_n"]),
+        sigma_plane=arr(fb["sigma_plane_pa"]),
+        ring_carries=arr(fb["ring_carries_n"]),
+        weight=num(fb["weight_n"]),
+    )
