@@ -166,8 +166,10 @@ pub(crate) fn is_ms(w: &World, i: usize) -> bool {
     )
 }
 
-/// All (sub-)contacts and forces of the candidate pair i < j, appended to `out`.
+/// All (sub-)contacts and forces of the candidate pair i < j, appended to `out`. Inlined into
+/// the contact pass's loop: most candidates end at the bounding-sphere test.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn particle_pair<
     N: NormalModel,
     T: TangentialModel,

@@ -16,10 +16,20 @@ impl NeighbourList {
         let lim2 = (0.5 * skin) * (0.5 * skin);
         // Unwrapped positions: a particle crossing a periodic boundary has not moved.
         let per = &w.periodic;
-        (&p.pos, &p.image, &self.ref_pos)
+        // One task per PARTICLES_PER_TASK particles, a plain loop each (`verlet_pass`).
+        const C: usize = PARTICLES_PER_TASK;
+        (
+            p.pos.par_chunks(C),
+            p.image.par_chunks(C),
+            self.ref_pos.par_chunks(C),
+        )
             .into_par_iter()
-            .with_min_len(PARTICLES_PER_TASK)
-            .any(|(a, im, b)| (per.unwrap(a, im) - b).norm_squared() > lim2)
+            .any(|(pos, image, refs)| {
+                pos.iter()
+                    .zip(image)
+                    .zip(refs)
+                    .any(|((a, im), b)| (per.unwrap(a, im) - b).norm_squared() > lim2)
+            })
     }
 
     /// Rebuild if stale; returns whether it was rebuilt.

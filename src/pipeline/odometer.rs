@@ -51,16 +51,28 @@ impl Odometer {
             self.last_quat = p.quat.clone();
             return false;
         }
-        (&p.pos, &p.image, &p.quat, &p.shape)
+        // One task per PARTICLES_PER_TASK particles, a plain loop each (`verlet_pass`).
+        const C: usize = PARTICLES_PER_TASK;
+        (
+            p.pos.par_chunks(C),
+            p.image.par_chunks(C),
+            p.quat.par_chunks(C),
+            p.shape.par_chunks(C),
+            self.reading.par_chunks_mut(C),
+            self.last_pos.par_chunks_mut(C),
+            self.last_quat.par_chunks_mut(C),
+        )
             .into_par_iter()
-            .zip((&mut self.reading, &mut self.last_pos, &mut self.last_quat).into_par_iter())
-            .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|((x, im, q, s), (odo, x0, q0))| {
-                let x = per.unwrap(x, im);
-                let rb = bounding_radius[*s as usize];
-                *odo += (x - *x0).norm() + rb * angle_bound(&(q0.inverse() * q));
-                *x0 = x;
-                *q0 = *q;
+            .for_each(|(pos, image, quat, shape, reading, last_pos, last_quat)| {
+                let now = pos.iter().zip(image).zip(quat).zip(shape);
+                let last = reading.iter_mut().zip(last_pos).zip(last_quat);
+                for ((((x, im), q), s), ((odo, x0), q0)) in now.zip(last) {
+                    let x = per.unwrap(x, im);
+                    let rb = bounding_radius[*s as usize];
+                    *odo += (x - *x0).norm() + rb * angle_bound(&(q0.inverse() * q));
+                    *x0 = x;
+                    *q0 = *q;
+                }
             });
         true
     }
