@@ -389,6 +389,37 @@ def write_stl(path: Path, vertices: NDArray[np.float64], triangles: NDArray[np.i
     return path
 
 
+def write_atoms(path: Path, positions: NDArray[np.float64]) -> Path:
+    """A LIGGGHTS include file creating one type-1 atom at each of ``positions`` (n, 3), the
+    engine's fill to the last bit."""
+    path.write_text(
+        "".join(
+            f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n" for x, y, z in positions
+        )
+    )
+    return path
+
+
+class TimingSum:
+    """Each code's cost summed over several runs (the seeds of a case)."""
+
+    def __init__(self, *codes: str) -> None:
+        self._sum = {c: [0.0, 0.0, 0, 0] for c in codes}
+
+    def add(self, code: str, wall: float, loop: float, steps: int, particle_steps: int) -> None:
+        for k, v in enumerate((wall, loop, steps, particle_steps)):
+            self._sum[code][k] += v
+
+    def add_run(self, t: CodeTiming) -> None:
+        self.add(t.code, t.wall_seconds, t.loop_seconds, t.steps, t.particle_steps)
+
+    def timings(self) -> dict[str, CodeTiming]:
+        return {
+            c: CodeTiming(c, float(t[0]), float(t[1]), int(t[2]), int(t[3]))
+            for c, t in self._sum.items()
+        }
+
+
 def _our_timing(wall: float, loop: float, steps: int, particles: int) -> CodeTiming:
     return CodeTiming(OURS, wall, loop, steps, steps * particles)
 
@@ -718,9 +749,7 @@ def _jenike_seed(
     workdir.mkdir(parents=True, exist_ok=True)
     for name, (v, tri) in meshes.items():
         write_stl(workdir / f"{name}.stl", v, tri)
-    (workdir / "atoms.in").write_text(
-        "".join(f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n" for x, y, z in pos)
-    )
+    write_atoms(workdir / "atoms.in", pos)
     span = outer + 2 * cfg.shear_displacement
     kp = cfg.servo_kp * cfg.lid_force / cfg.servo_v_max  # the engine's law in LIGGGHTS's form
     lg = run_liggghts(

@@ -23,12 +23,13 @@ from ..shapes import study_shape
 from .peers import (
     LIGGGHTS,
     OURS,
-    CodeTiming,
     Curve,
     Metric,
     PeerComparison,
+    TimingSum,
     cylinder_side,
     run_liggghts,
+    write_atoms,
     write_stl,
 )
 
@@ -123,7 +124,7 @@ def repose_peer(
         OURS: [],
         LIGGGHTS: [],
     }
-    timing = {OURS: [0.0, 0.0, 0, 0], LIGGGHTS: [0.0, 0.0, 0, 0]}
+    timing = TimingSum(OURS, LIGGGHTS)
     filled = []
     for sd in seeds:
         cfg = base.with_overrides(seed=int(sd))
@@ -139,8 +140,7 @@ def repose_peer(
         profiles[OURS].append((ours.profile_r, ours.profile_z))
         angles[OURS].append(ours.angle_deg)
         counts[OURS].append((ours.on_heap, ours.in_funnel, ours.in_stream, ours.beyond_floor))
-        for k, val in enumerate((wall, ours.wall_seconds, ours.steps, ours.steps * ours.particles)):
-            timing[OURS][k] += val
+        timing.add(OURS, wall, ours.wall_seconds, ours.steps, ours.steps * ours.particles)
 
         wd = workdir / f"seed{sd}"
         wd.mkdir(parents=True, exist_ok=True)
@@ -150,11 +150,7 @@ def repose_peer(
             cv, ct = cylinder_side(cfg.funnel_top_radius, top, fill_top + rb)
             v, tri = np.concatenate([v, cv]), np.concatenate([tri, ct + len(v)])
         write_stl(wd / "funnel.stl", v, tri)
-        (wd / "atoms.in").write_text(
-            "".join(
-                f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n" for x, y, z in pos
-            )
-        )
+        write_atoms(wd / "atoms.in", pos)
         span = 1.5 * cfg.floor_radius
         lg = run_liggghts(
             decks / "in.repose",
@@ -186,9 +182,7 @@ def repose_peer(
         counts[LIGGGHTS].append(
             (theirs.on_heap, theirs.in_funnel, theirs.in_stream, theirs.beyond_floor + lost)
         )
-        t = lg.timing
-        for k, val in enumerate((t.wall_seconds, t.loop_seconds, t.steps, t.particle_steps)):
-            timing[LIGGGHTS][k] += val
+        timing.add_run(lg.timing)
 
     z_all = np.concatenate([z for _, z in profiles[OURS] + profiles[LIGGGHTS]])
     z = np.linspace(float(z_all.min()), float(z_all.max()), 40)
@@ -229,10 +223,7 @@ def repose_peer(
                 None,
             ),
         ],
-        timing={
-            c: CodeTiming(c, float(t[0]), float(t[1]), int(t[2]), int(t[3]))
-            for c, t in timing.items()
-        },
+        timing=timing.timings(),
         parameters={
             "variant": variant,
             "seeds": [int(s) for s in seeds],

@@ -26,13 +26,14 @@ from ..shapes import study_shape
 from .peers import (
     LIGGGHTS,
     OURS,
-    CodeTiming,
     Curve,
     Metric,
     PeerComparison,
     PeerRunError,
+    TimingSum,
     read_columns,
     run_liggghts,
+    write_atoms,
     write_stl,
 )
 
@@ -88,7 +89,7 @@ def silo_peer(
     }
     rates: dict[str, list[float]] = {OURS: [], LIGGGHTS: []}
     at_open: dict[str, list[tuple[int, float]]] = {OURS: [], LIGGGHTS: []}
-    timing = {OURS: [0.0, 0.0, 0, 0], LIGGGHTS: [0.0, 0.0, 0, 0]}
+    timing = TimingSum(OURS, LIGGGHTS)
     filled = []
     rb = study_shape("sphere", base.edge).bounding_radius
     for sd in seeds:
@@ -107,8 +108,7 @@ def silo_peer(
         rates[OURS].append(_rate(t_o, dm_o))
         at_open[OURS].append((ours.particles, ours.initial_mass))
         particle_steps = ours.steps * pos.shape[0]  # an upper bound: the bed shrinks
-        for k, val in enumerate((wall, ours.wall_seconds, ours.steps, particle_steps)):
-            timing[OURS][k] += val
+        timing.add(OURS, wall, ours.wall_seconds, ours.steps, particle_steps)
 
         wd = workdir / f"seed{sd}"
         wd.mkdir(parents=True, exist_ok=True)
@@ -130,11 +130,7 @@ def silo_peer(
         )
         tri = np.array([[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]], dtype=np.int64)
         write_stl(wd / "slotted.stl", v, tri)
-        (wd / "atoms.in").write_text(
-            "".join(
-                f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n" for x, y, z in pos
-            )
-        )
+        write_atoms(wd / "atoms.in", pos)
         lg = run_liggghts(
             decks / "in.silo",
             {
@@ -173,9 +169,7 @@ def silo_peer(
         series[LIGGGHTS].append((t_l, dm_l))
         rates[LIGGGHTS].append(_rate(t_l, dm_l))
         at_open[LIGGGHTS].append((round(m0 / mass), m0))
-        tm = lg.timing
-        for k, val in enumerate((tm.wall_seconds, tm.loop_seconds, tm.steps, tm.particle_steps)):
-            timing[LIGGGHTS][k] += val
+        timing.add_run(lg.timing)
 
     t_end = min(float(t[-1]) for c in series for t, _ in series[c])
     grid = np.linspace(0.0, t_end, 200)
@@ -214,10 +208,7 @@ def silo_peer(
                 relative=True,
             ),
         ],
-        timing={
-            c: CodeTiming(c, float(t[0]), float(t[1]), int(t[2]), int(t[3]))
-            for c, t in timing.items()
-        },
+        timing=timing.timings(),
         parameters={
             "variant": variant,
             "seeds": [int(s) for s in seeds],
