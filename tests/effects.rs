@@ -133,6 +133,47 @@ fn cdt_in_liggghts_form_slows_a_twisting_sphere_by_the_rolling_share() {
     assert!((w.particles.omega[0].z / twist - 1.0).abs() < 1e-3);
 }
 
+/// LIGGGHTS's Coulomb cap in closed form: below it the spring plus the damping (which may sum
+/// above μ |F_n|), above it the spring alone rescaled to μ |F_n|, the damping dropped; the
+/// engine's cap bounds the sum. Both slide at μ |F_n|.
+#[test]
+fn spring_capped_tangential_is_the_spring_alone_at_the_cap() {
+    use dem_shapes::force::{mindlin_tangential, mindlin_tangential_spring_capped};
+    use dem_shapes::material::{Material, PairParams};
+    let m = Material::new(4100.0, 2.5e7, 0.25).unwrap();
+    let p = PairParams::new(&m, &m, &PairSpec::new(0.5, 0.5).unwrap());
+    let (sqrt_rd, m_eff, dt, fn_abs) = (1e-5, 1e-5, 1e-6, 1e-3);
+    let k_t = 8.0 * p.g_eff * sqrt_rd;
+    let gamma = dem_shapes::force::damping(p.beta, k_t, m_eff);
+    let v = Vec3::new(0.3, 0.0, 0.0);
+    // Sticking, the spring far below the cap but the damping taking the sum above it.
+    let xi0 = Vec3::new(1e-7, 2e-7, 0.0);
+    let mut xi = xi0;
+    let f = mindlin_tangential_spring_capped(&p, sqrt_rd, m_eff, &v, fn_abs, dt, &mut xi);
+    let xi1 = xi0 + v * dt;
+    let want = -k_t * xi1 - gamma * v;
+    assert!((f - want).norm() <= 1e-12 * want.norm(), "{f} vs {want}");
+    assert_eq!(xi, xi1);
+    assert!(
+        want.norm() > p.friction * fn_abs,
+        "the case must have the sum above the cap"
+    );
+    let mut xi_e = xi0;
+    let f_e = mindlin_tangential(&p, sqrt_rd, m_eff, &v, fn_abs, dt, &mut xi_e);
+    assert!(
+        (f_e.norm() / (p.friction * fn_abs) - 1.0).abs() <= 1e-12,
+        "the engine caps the sum"
+    );
+    // Sliding: the spring above the cap.
+    let mut xi = Vec3::new(0.0, 1.0, 0.0) * (3.0 * p.friction * fn_abs / k_t);
+    let f = mindlin_tangential_spring_capped(&p, sqrt_rd, m_eff, &v, fn_abs, dt, &mut xi);
+    assert!((f.norm() / (p.friction * fn_abs) - 1.0).abs() <= 1e-12);
+    assert!(
+        (f + k_t * xi).norm() <= 1e-12 * f.norm(),
+        "the force is the rescaled spring's alone"
+    );
+}
+
 fn incline_drift(rolling: Rolling, mu_r: f64, angle_deg: f64) -> f64 {
     let a = angle_deg.to_radians();
     let g = Vec3::new(9.81 * a.sin(), 0.0, -9.81 * a.cos());

@@ -119,7 +119,7 @@ class World:
     ) -> None: ...
     def set_effects(
         self,
-        tangential: Literal["history", "no_history", "none"] = "history",
+        tangential: Literal["history", "no_history", "none", "history_liggghts"] = "history",
         rolling: Literal["none", "cdt", "epsd", "cdt_liggghts"] = "none",
         rolling_damping: float = 0.3,
         rotation: bool = True,

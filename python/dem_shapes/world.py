@@ -17,7 +17,7 @@ from .errors import InvalidParameterError, OverlapWarning, TimeStepWarning
 TimeStepPolicy = Literal["fixed", "warn", "refuse", "adaptive"]
 """The time-step policies (``World.time_step``; see ``World``)."""
 
-Tangential = Literal["history", "no_history", "none"]
+Tangential = Literal["history", "no_history", "none", "history_liggghts"]
 RollingModel = Literal["none", "cdt", "epsd", "cdt_liggghts"]
 
 
@@ -284,7 +284,9 @@ class World(_core.World):
         rotation: bool = True,
     ) -> None:
         """Choose the physics the scene needs; the engine runs a kernel specialised to it.
-        ``tangential``: "history" (spring and slider), "no_history" or "none"; ``rolling``:
+        ``tangential``: "history" (spring and slider), "no_history", "none", or
+        "history_liggghts", the spring capped as LIGGGHTS caps it (the spring force alone
+        against μ |F_n|, no damping while capped; for side-by-side runs); ``rolling``:
         "none", "cdt" or "epsd" (with ``rolling_damping`` η_r), or "cdt_liggghts", the CDT as
         LIGGGHTS computes it (on k_n δ and the whole relative ω, for side-by-side runs);
         ``rotation`` False locks every particle's rotation."""

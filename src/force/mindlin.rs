@@ -62,6 +62,35 @@ pub fn mindlin_tangential(
     f
 }
 
+/// The Mindlin spring with history as LIGGGHTS-PUBLIC 3.8 caps it (`tangential history`): the
+/// spring force −k_t ξ alone is tested against μ |F_n|; below the cap the damping −γ_t v_t is
+/// added (the sum may exceed μ |F_n|), above it the spring is rescaled to μ |F_n| / k_t and the
+/// force is the spring's alone, without damping. `mindlin_tangential` caps spring and damping
+/// together. Both slide at μ |F_n|.
+#[inline]
+pub fn mindlin_tangential_spring_capped(
+    p: &PairParams,
+    sqrt_rd: f64,
+    m_eff: f64,
+    v_t: &Vec3,
+    fn_abs: f64,
+    dt: f64,
+    history: &mut Vec3,
+) -> Vec3 {
+    let k_t = tangential_stiffness(p, sqrt_rd);
+    *history += v_t * dt;
+    let spring = -k_t * *history;
+    let cap = p.friction * fn_abs;
+    let sm2 = spring.norm_squared();
+    if sm2 > cap * cap {
+        let s = cap / sm2.sqrt();
+        *history *= s;
+        spring * s
+    } else {
+        spring - super::damping::damping(p.beta, k_t, m_eff) * v_t
+    }
+}
+
 /// Viscous tangential force without a spring (LIGGGHTS `tangential no_history`):
 /// F_t = −γ_t v_t with γ_t as in the history model, capped at μ |F_n|.
 #[inline]

@@ -19,7 +19,8 @@ pub(crate) mod tangential_model;
 pub use damping::damping;
 pub use hertz::{hertz_normal, normal_stiffness, NormalForce};
 pub use mindlin::{
-    mindlin_tangential, rotate_history, tangential_no_history, tangential_stiffness,
+    mindlin_tangential, mindlin_tangential_spring_capped, rotate_history, tangential_no_history,
+    tangential_stiffness,
 };
 pub use ms_rule::MsRule;
 pub use reduced::reduced;

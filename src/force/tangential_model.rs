@@ -2,7 +2,7 @@
 //! tangential force, a viscous one without history, or the Mindlin spring with history.
 
 use super::hertz::NormalForce;
-use super::mindlin::{mindlin_tangential, tangential_no_history};
+use super::mindlin::{mindlin_tangential, mindlin_tangential_spring_capped, tangential_no_history};
 use crate::material::PairParams;
 use crate::math::Vec3;
 
@@ -41,6 +41,23 @@ impl TangentialModel for ViscousTangential {
         _: &mut Vec3,
     ) -> Vec3 {
         tangential_no_history(p, nf.sqrt_rd, m_eff, v_t, nf.magnitude.abs())
+    }
+}
+
+/// The spring with history capped as LIGGGHTS caps it (`mindlin_tangential_spring_capped`).
+pub(crate) struct SpringCappedTangential;
+impl TangentialModel for SpringCappedTangential {
+    const HISTORY: bool = true;
+    #[inline(always)]
+    fn force(
+        p: &PairParams,
+        nf: &NormalForce,
+        m_eff: f64,
+        v_t: &Vec3,
+        dt: f64,
+        spring: &mut Vec3,
+    ) -> Vec3 {
+        mindlin_tangential_spring_capped(p, nf.sqrt_rd, m_eff, v_t, nf.magnitude.abs(), dt, spring)
     }
 }
 

@@ -7,7 +7,9 @@ use super::warm_team::{on_worker, TEAM_PARTICLES};
 use crate::error::{DemError, DemResult};
 use crate::force::normal_model::Hertz;
 use crate::force::rolling_model::{CdtLiggghtsRolling, CdtRolling, EpsdRolling, NoRolling};
-use crate::force::tangential_model::{NoTangential, SpringTangential, ViscousTangential};
+use crate::force::tangential_model::{
+    NoTangential, SpringCappedTangential, SpringTangential, ViscousTangential,
+};
 use crate::world::effects::{Rolling, Tangential};
 use crate::world::time_step::{TimeStepPolicy, CHECK_EVERY};
 use crate::world::world::World;
@@ -154,6 +156,7 @@ impl World {
             Tangential::None => with_rolling!(NoTangential),
             Tangential::NoHistory => with_rolling!(ViscousTangential),
             Tangential::History => with_rolling!(SpringTangential),
+            Tangential::HistoryLiggghts => with_rolling!(SpringCappedTangential),
         }
     }
 }

@@ -139,13 +139,14 @@ impl PyWorld {
     ) -> PyResult<()> {
         let t = match tangential {
             "history" => Tangential::History,
+            "history_liggghts" => Tangential::HistoryLiggghts,
             "no_history" => Tangential::NoHistory,
             "none" => Tangential::None,
             _ => {
                 return Err(to_py_err(DemError::invalid(
                     "tangential",
                     tangential,
-                    "must be 'history', 'no_history' or 'none'",
+                    "must be 'history', 'no_history', 'none' or 'history_liggghts'",
                 )))
             }
         };
@@ -185,6 +186,7 @@ impl PyWorld {
         }
         let t = match e.tangential {
             Tangential::History => "history",
+            Tangential::HistoryLiggghts => "history_liggghts",
             Tangential::NoHistory => "no_history",
             Tangential::None => "none",
         };

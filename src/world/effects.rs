@@ -16,6 +16,9 @@ pub enum Tangential {
     /// Mindlin spring with history and Coulomb cap (LIGGGHTS `tangential history`).
     #[default]
     History,
+    /// The same spring capped as LIGGGHTS caps it: the spring force alone against μ |F_n|, no
+    /// damping while capped (`force::mindlin_tangential_spring_capped`).
+    HistoryLiggghts,
 }
 
 /// Rolling resistance model (Ai et al. 2011).
@@ -62,7 +65,10 @@ impl Effects {
     }
     /// Whether the tangential model keeps a spring per contact.
     pub fn tangential_history(&self) -> bool {
-        self.tangential == Tangential::History
+        matches!(
+            self.tangential,
+            Tangential::History | Tangential::HistoryLiggghts
+        )
     }
     pub fn rolling_history(&self) -> bool {
         matches!(self.rolling, Rolling::Epsd { .. })

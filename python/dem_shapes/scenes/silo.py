@@ -97,6 +97,8 @@ class SiloConfig(SceneConfig):
     friction_pp: float = materials.TABLE1.friction_pp
     friction_pw: float = materials.TABLE1.friction_pw
     ms8_density: float = MS8_DENSITY
+    # World.set_effects's tangential model ("history_liggghts": LIGGGHTS's Coulomb cap)
+    tangential: str = "history"
     beverloo_C: float = 1.03
     lattice_margin: float = 0.05
     sample_every: int = 500
@@ -139,6 +141,11 @@ class SiloConfig(SceneConfig):
     def validate(self) -> None:
         super().validate()
         check_time_step(self.dt, self.time_step)
+        tangential = ("history", "history_liggghts")
+        if self.tangential not in tangential:
+            raise InvalidParameterError(
+                f"tangential = {self.tangential!r}: must be one of {tangential}", "tangential"
+            )
         for d in self.orifice_widths:
             if not 0 < d < self.width:
                 raise InvalidParameterError(
@@ -233,6 +240,7 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
     mp, mw = materials.setup(w, density=rho)
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
     w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw)
+    w.set_effects(tangential=cfg.tangential)  # type: ignore[arg-type]
     if label.endswith(" adv"):
         w.ms_rule = "advanced"
     shape = study_shape(label, cfg.edge)
