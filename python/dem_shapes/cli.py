@@ -191,6 +191,18 @@ def _parser() -> argparse.ArgumentParser:
         help="peers: the JSON without the series (a summary; the figure has them)",
     )
     bench.add_argument(
+        "--rolling",
+        default="cdt",
+        choices=["cdt", "cdt_liggghts"],
+        help="peers, repose: the engine's rolling-resistance form (cdt_liggghts: LIGGGHTS's)",
+    )
+    bench.add_argument(
+        "--tangential",
+        default="history",
+        choices=["history", "history_liggghts"],
+        help="peers, silo: the engine's Coulomb cap (history_liggghts: LIGGGHTS's)",
+    )
+    bench.add_argument(
         "--variant",
         default="quick",
         choices=["quick", "half", "study"],
@@ -238,8 +250,12 @@ def _command(args: argparse.Namespace) -> int:
         options: dict[str, Any] = {}
         if args.case == "jenike":
             options = {"seeds": args.seeds, "packing": args.packing, "variant": args.variant}
-        elif args.case in ("repose", "silo"):
+        elif args.case == "repose":
+            options = {"seeds": args.seeds, "variant": args.variant, "rolling": args.rolling}
+        elif args.case == "silo":
             options = {"seeds": args.seeds, "variant": args.variant}
+            if args.tangential != "history":
+                options["overrides"] = {"tangential": args.tangential}
         elif args.case == "ms_impact" and args.labels:
             options = {"labels": tuple(args.labels)}
         elif args.case == "ms_packing":
