@@ -107,7 +107,7 @@ def test_unknown_case_and_bad_decks_are_refused(tmp_path):
         peers.find_decks(tmp_path)
     assert e.value.parameter == "decks"
     with pytest.raises(InvalidParameterError) as e:
-        peers.compare("silo", decks=DECKS)  # type: ignore[arg-type]
+        peers.compare("no_such_case", decks=DECKS)  # type: ignore[arg-type]
     assert e.value.parameter == "case"
     with pytest.raises(InvalidParameterError) as e:
         peers.run_liggghts(DECKS / "in.impact", {}, tmp_path, binary="no-such-liggghts-binary")
