@@ -31,9 +31,10 @@ pub fn tangential_stiffness(p: &PairParams, sqrt_rd: f64) -> f64 {
     8.0 * p.g_eff * sqrt_rd
 }
 
-/// Mindlin–Deresiewicz tangential spring with history (LIGGGHTS `tangential history`):
+/// Mindlin–Deresiewicz tangential spring with history (LIGGGHTS `tangential history`'s law,
+/// not its cap: `mindlin_tangential_spring_capped` is that):
 /// k_t = 8 G* sqrt(R* δ), S_t = k_t, γ_t = −2 sqrt(5/6) β sqrt(S_t m*),
-/// F_t = −k_t ξ − γ_t v_t capped at μ |F_n|; when capped the spring is rescaled so that it
+/// F_t = −k_t ξ − γ_t v_t capped at μ |F_n|, spring and damping together; when capped the spring is rescaled so that it
 /// reproduces the capped force. `history` (ξ) must already lie in the tangent plane; it is
 /// advanced by v_t dt here. Returns the tangential force on body B.
 #[inline]

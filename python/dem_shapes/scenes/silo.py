@@ -45,7 +45,7 @@ from ..errors import CheckpointError, InvalidParameterError
 from ..output import arr, figure, finish, num, subplots
 from ..quaternions import random as random_quaternions
 from ..shapes import EDGE, study_shape
-from ..world import TimeStepPolicy, World
+from ..world import Tangential, TimeStepPolicy, World
 from ._bulk import (
     DT,
     StageRunner,
@@ -98,7 +98,7 @@ class SiloConfig(SceneConfig):
     friction_pw: float = materials.TABLE1.friction_pw
     ms8_density: float = MS8_DENSITY
     # World.set_effects's tangential model ("history_liggghts": LIGGGHTS's Coulomb cap)
-    tangential: str = "history"
+    tangential: Tangential = "history"
     beverloo_C: float = 1.03
     lattice_margin: float = 0.05
     sample_every: int = 500
@@ -240,7 +240,7 @@ def build(label: str, cfg: SiloConfig) -> tuple[World, dict[str, int], float]:
     mp, mw = materials.setup(w, density=rho)
     w.set_pair(mp, mp, materials.TABLE1.restitution_pp, cfg.friction_pp)
     w.set_pair(mp, mw, materials.TABLE1.restitution_pw, cfg.friction_pw)
-    w.set_effects(tangential=cfg.tangential)  # type: ignore[arg-type]
+    w.set_effects(tangential=cfg.tangential)
     if label.endswith(" adv"):
         w.ms_rule = "advanced"
     shape = study_shape(label, cfg.edge)
