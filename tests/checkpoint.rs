@@ -79,6 +79,63 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A checkpoint written in format 2 (the one before the SQ warm starts kept their last move)
+/// loads in this build: the same particles, contacts, springs and warm-start points, with no
+/// moves, so its next steps predict their starts from the half relative motion and agree with
+/// the run resumed from the current format to the solves' tolerance, not bit for bit.
+/// Versions outside the range read and written are refused.
+#[test]
+fn a_format_2_checkpoint_loads_and_goes_on_to_the_solves_tolerance() {
+    let mut w = scene();
+    w.step(1500).unwrap();
+    assert!(
+        w.history
+            .warm()
+            .iter()
+            .any(|(_, ws)| ws.last_step().is_some()),
+        "warm starts with a last move are what format 2 leaves out"
+    );
+    let at = std::path::Path::new("old.ckpt");
+    let old = World::from_checkpoint_bytes(&w.checkpoint_bytes_as(2).unwrap(), at).unwrap();
+    let new = World::from_checkpoint_bytes(&w.checkpoint_bytes().unwrap(), at).unwrap();
+    assert_eq!(state(&old), state(&new), "the same state before any step");
+    let warm = |x: &World| {
+        x.history
+            .warm()
+            .iter()
+            .map(|(k, ws)| (*k, ws.x_body_a))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(warm(&old), warm(&new));
+    assert!(old
+        .history
+        .warm()
+        .iter()
+        .all(|(_, ws)| ws.last_step().is_none()));
+    assert_eq!(
+        old.history.tangential().to_vec(),
+        new.history.tangential().to_vec()
+    );
+    let (mut old, mut new) = (old, new);
+
+    old.step(50).unwrap();
+    new.step(50).unwrap();
+    assert_eq!(old.contacts.len(), new.contacts.len());
+    let apart = (old.particles.pos.iter().zip(&new.particles.pos))
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    // From the first step on the two runs' solves differ within their tolerance (and, along
+    // flat faces, within its √tol slack): the particles (about 1 mm) stay within 2e-8 of their
+    // size of each other.
+    assert!(apart > 0.0 && apart < 2e-11, "positions {apart:e} m apart");
+    for v in [1, 4] {
+        assert!(matches!(
+            w.checkpoint_bytes_as(v),
+            Err(DemError::Checkpoint { .. })
+        ));
+    }
+}
+
 /// A resumed scene sets its material pairs and effects again, to what the checkpoint holds:
 /// that changes nothing, so the resumed run stays bit-identical (a forced re-evaluation of the
 /// restored forces would use the end-of-step velocities, not the half-step ones). A changed

@@ -14,11 +14,50 @@ use super::midway::{
 use super::midway_dual::dual_start;
 use crate::math::{Mat3, Vec3};
 
-/// The previous step's midway point in A's body frame, and λ.
-#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+/// The previous step's midway point in A's body frame, λ, and how far the point moved over the
+/// step before (from which the tracked method extrapolates its start). λ and the move are
+/// starts, kept in f32 (the history stays 40 bytes a contact): a step's move is ~1e-6 of the
+/// body's size, so its rounding is ~1e-13 of it, far below the solve's tolerance, and λ's
+/// relative 6e-8 is what one Newton step takes away. A NaN move: no step before yet.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WarmStart {
     pub x_body_a: Vec3,
-    pub lambda: f64,
+    pub x_step: [f32; 3],
+    lambda: f32,
+}
+
+impl WarmStart {
+    /// A warm start with no step before it.
+    pub fn new(x_body_a: Vec3, lambda: f64) -> Self {
+        WarmStart {
+            x_body_a,
+            x_step: [f32::NAN; 3],
+            lambda: lambda as f32,
+        }
+    }
+    pub fn lambda(&self) -> f64 {
+        f64::from(self.lambda)
+    }
+    /// The point's move over the last step, where there was a step before.
+    pub fn last_step(&self) -> Option<Vec3> {
+        let [x, y, z] = self.x_step;
+        let d = Vec3::new(f64::from(x), f64::from(y), f64::from(z));
+        d.iter().all(|v| v.is_finite()).then_some(d)
+    }
+    /// This warm start with its point's move from `before`.
+    pub fn moved_from(self, before: &Vec3) -> Self {
+        let d = self.x_body_a - before;
+        WarmStart {
+            x_step: [d.x as f32, d.y as f32, d.z as f32],
+            ..self
+        }
+    }
+}
+
+impl Default for WarmStart {
+    fn default() -> Self {
+        WarmStart::new(Vec3::zeros(), 0.0)
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -31,6 +70,9 @@ pub struct ConvexContact {
     /// The tracked method's correction was accepted: no full solve ran.
     pub short_path: bool,
     pub warm: WarmStart,
+    /// The point is pinned along the surfaces: the merit's curvature across the normal is
+    /// well above zero (see [`pinned_across`]), so the next start may follow its motion.
+    pub pinned: bool,
 }
 
 /// Sphere-like first guess: midway between the points where the line of centres leaves A and
@@ -66,7 +108,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     // A persisting contact starts from last step's midway point (carried along with A); the
     // sphere-like guess on the line of centres is the fallback, and the first guess of a new pair.
     let mut warm_start = warm
-        .map(|w| (pa + ra * w.x_body_a, w.lambda))
+        .map(|w| (pa + ra * w.x_body_a, w.lambda()))
         .filter(|(x, lam)| x.iter().all(|v| v.is_finite()) && *lam > 0.0);
     let mut total_it = 0;
     if let (Some((x, lam)), ContactMethod::Tracked { tolerance }) = (warm_start, settings.method) {
@@ -133,6 +175,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         fallback: !sol.converged,
         short_path: false,
         warm: warm_out,
+        pinned: false,
     };
     if f.is_nan() || f >= 0.0 {
         return out;
@@ -171,10 +214,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
 
 fn warm_of(sol: &MidwaySolution, frame_a: (&Vec3, &Mat3)) -> WarmStart {
     let (pa, ra) = frame_a;
-    WarmStart {
-        x_body_a: ra.tr_mul(&(sol.x - pa)),
-        lambda: sol.lambda,
-    }
+    WarmStart::new(ra.tr_mul(&(sol.x - pa)), sol.lambda)
 }
 
 /// The contact of an accepted tracked correction ([`ContactMethod::Tracked`]): the normal
@@ -201,6 +241,7 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         fallback: false,
         short_path: false,
         warm: warm_of(sol, frame_a),
+        pinned: false,
     };
     let f = sol.f_a.max(sol.f_b);
     if f >= 0.0 {
@@ -211,6 +252,8 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
         return None;
     }
     let s0 = &t.at_start;
+    let l = a.length_scale().min(b.length_scale());
+    out.pinned = pinned_across(&(s0.hess_a + s0.hess_b * sol.lambda), &n, l);
     let ta = line_surface_newton2(a, &sol.x, &n, sol.f_a, &sol.grad_a);
     let tb = line_surface_newton2(b, &sol.x, &(-n), sol.f_b, &sol.grad_b);
     let geom = on_normal(&sol.x, &n, ta, tb, |_, _| {
@@ -227,6 +270,31 @@ fn tracked_contact<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     }
     Some(out)
 }
+
+/// Whether ∇²F_A + λ∇²F_B, across the normal `n`, has both curvatures ≥ `PINNED_CURVATURE` /
+/// L² (L the smaller body's length scale). Where it has not (flat faces on flat faces), the
+/// residual hardly depends on where along the faces the point sits, and a start extrapolated
+/// from the point's own last move carries the solve's slack on with it: two resting SQ(N10)
+/// cubes spun at 8.6e-3 rad/s and a column of five SQ(N8) cubes toppled (`hard_dynamics`).
+fn pinned_across(h: &Mat3, n: &Vec3, l: f64) -> bool {
+    let t1 = n
+        .cross(
+            &(if n.x.abs() < 0.9 {
+                Vec3::x()
+            } else {
+                Vec3::y()
+            }),
+        )
+        .normalize();
+    let t2 = n.cross(&t1);
+    let (h1, h2) = (h * t1, h * t2);
+    let (b11, b22, b12) = (t1.dot(&h1), t2.dot(&h2), t1.dot(&h2));
+    let lo = 0.5 * (b11 + b22 - ((b11 - b22).powi(2) + 4.0 * b12 * b12).sqrt());
+    lo * l * l >= PINNED_CURVATURE
+}
+
+/// See [`pinned_across`].
+const PINNED_CURVATURE: f64 = 0.01;
 
 /// The geometry of surface points x ± n t on the normal line through the midway point `x`
 /// (t_A into A along n, t_B into B against it), with the two radii from `radii(x_A, x_B)`.

@@ -25,8 +25,9 @@ use crate::world::settings::{ContactSettings, StepStats};
 
 /// What the dispatcher asks of the caller about a pair's last evaluation.
 pub(crate) trait PairHistory {
-    /// The warm start of the midway solve that sub-contact `key` left.
-    fn warm(&mut self, key: &ContactKey) -> Option<WarmStart>;
+    /// The warm start of the midway solve that sub-contact `key` left, moved on to this
+    /// evaluation's start point.
+    fn warm(&mut self, key: &ContactKey) -> Option<Warm>;
     /// The separating axis cached for the SQ–SQ pair `key`, with its budget where the budgets
     /// hold (see `separation.rs`).
     fn separation(&mut self, key: &ContactKey) -> Option<(Vec3, Option<f64>)>;
@@ -35,10 +36,18 @@ pub(crate) trait PairHistory {
     fn drift(&self) -> f64;
 }
 
+/// A persisting contact's warm start as the caller hands it on: this evaluation's start point
+/// and λ, and the point the contact left last step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Warm {
+    pub start: WarmStart,
+    pub last: Vec3,
+}
+
 #[allow(clippy::too_many_arguments)]
 fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     settings: &ContactSettings,
-    warm: Option<WarmStart>,
+    warm: Option<Warm>,
     key: ContactKey,
     a: &A,
     b: &B,
@@ -47,11 +56,11 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
     out: &mut Vec<Sub>,
     stats: &mut StepStats,
 ) -> Option<WarmStart> {
-    let c = contact_convex_convex(
+    let mut c = contact_convex_convex(
         a,
         b,
         frame_a,
-        warm.as_ref(),
+        warm.as_ref().map(|w| &w.start),
         &settings.midway,
         &settings.curvature,
         r_eq.0,
@@ -64,6 +73,10 @@ fn convex_sub<A: ConvexGauge, B: ConvexGauge>(
         stats.newton_fallbacks += 1;
     }
     stats.tracked_short_paths += usize::from(c.short_path);
+    // The new point keeps its move from the one the contact left last step: the next start.
+    if let (Some(w), true) = (&warm, c.pinned) {
+        c.warm = c.warm.moved_from(&w.last);
+    }
     let Some(geom) = c.geometry else {
         return Some(c.warm);
     };

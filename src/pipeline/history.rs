@@ -292,9 +292,26 @@ impl serde::Serialize for HistoryStore {
         let mut st = s.serialize_struct("HistoryStore", 3)?;
         st.serialize_field("tangential", &Seq(self.tangential()))?;
         st.serialize_field("rolling", &Seq(self.rolling()))?;
-        st.serialize_field("warm", &Seq(self.warm()))?;
+        if crate::world::format::encoding_version() == 2 {
+            let warm: Vec<(ContactKey, Warm2)> = (self.warm().iter())
+                .map(|(k, w)| {
+                    let (x_body_a, lambda) = (w.x_body_a, w.lambda());
+                    (*k, Warm2 { x_body_a, lambda })
+                })
+                .collect();
+            st.serialize_field("warm", &warm)?;
+        } else {
+            st.serialize_field("warm", &Seq(self.warm()))?;
+        }
         st.end()
     }
+}
+
+/// A warm start as checkpoint format 2 kept it: no last move, λ in f64.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Warm2 {
+    x_body_a: Vec3,
+    lambda: f64,
 }
 
 impl<'de> serde::Deserialize<'de> for HistoryStore {
@@ -306,7 +323,25 @@ impl<'de> serde::Deserialize<'de> for HistoryStore {
             rolling: Vec<(ContactKey, Vec3)>,
             warm: Vec<(ContactKey, WarmStart)>,
         }
-        let l = Lists::deserialize(d)?;
+        #[derive(serde::Deserialize)]
+        #[serde(rename = "HistoryStore")]
+        struct Lists2 {
+            tangential: Vec<(ContactKey, Vec3)>,
+            rolling: Vec<(ContactKey, Vec3)>,
+            warm: Vec<(ContactKey, Warm2)>,
+        }
+        let l = if crate::world::format::decoding_version() == 2 {
+            let l = Lists2::deserialize(d)?;
+            Lists {
+                tangential: l.tangential,
+                rolling: l.rolling,
+                warm: (l.warm.into_iter())
+                    .map(|(k, w)| (k, WarmStart::new(w.x_body_a, w.lambda)))
+                    .collect(),
+            }
+        } else {
+            Lists::deserialize(d)?
+        };
         Ok(HistoryStore::from_runs(vec![HistoryRun {
             tangential: l.tangential,
             rolling: l.rolling,
@@ -374,10 +409,7 @@ mod tests {
                 warm: (keys.iter())
                     .filter(|k| k.0 >= w[0] && k.0 < w[1] && k.1 % 3 == 0)
                     .map(|&(a, b)| {
-                        let w = WarmStart {
-                            x_body_a: Vec3::new(b as f64, 0.0, 0.0),
-                            lambda: a as f64,
-                        };
+                        let w = WarmStart::new(Vec3::new(b as f64, 0.0, 0.0), a as f64);
                         (key(a, b), w)
                     })
                     .collect(),

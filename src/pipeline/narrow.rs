@@ -7,7 +7,7 @@ use super::pair_forces::pair_forces;
 use super::task_output::Out;
 use crate::contact::body::Posed;
 use crate::contact::contact_convex_convex::WarmStart;
-use crate::contact::dispatch::{pair_contacts, wall_contacts, PairHistory};
+use crate::contact::dispatch::{pair_contacts, wall_contacts, PairHistory, Warm};
 use crate::contact::key::{ContactKey, WALL_FLAG};
 use crate::contact::midway::ContactMethod;
 use crate::contact::separation::SepOut;
@@ -84,26 +84,38 @@ struct PassHistory<'c, 'x, 'y> {
 
 impl PairHistory for PassHistory<'_, '_, '_> {
     #[inline(always)]
-    fn warm(&mut self, key: &ContactKey) -> Option<WarmStart> {
-        let mut ws = self.warm.find(key)?;
+    fn warm(&mut self, key: &ContactKey) -> Option<Warm> {
+        let ws = self.warm.find(key)?;
+        let last = ws.x_body_a;
+        let mut start = ws;
         if let ContactMethod::Tracked { .. } = self.w.settings.midway.method {
-            // Last step's point rides with A; the midway point of two bodies moves with about
-            // half of B's motion relative to A. At the force evaluation the velocities are the
-            // half-step ones that made this step's drift, so that motion is v_rel(x) dt.
-            let p = &self.w.particles;
-            let (i, j) = (self.i, self.j);
-            let (pa, ra) = (p.pos[i], Particle { w: self.w, i }.rot());
-            let x = pa + ra * ws.x_body_a;
-            let pb = p.pos[j] + self.shift;
-            let v_rel =
-                p.vel[j] + p.omega[j].cross(&(x - pb)) - p.vel[i] - p.omega[i].cross(&(x - pa));
-            let shifted = ws.x_body_a + ra.tr_mul(&(v_rel * (0.5 * self.w.dt())));
-            if shifted.iter().all(|v| v.is_finite()) {
-                ws.x_body_a = shifted;
+            let x = if let Some(dx) = ws.last_step() {
+                // The last point moved on by its own last move (where it is pinned along the
+                // surfaces, see `contact_convex_convex`): its motion in A's frame to second
+                // order in dt. (λ so extrapolated saved 0.4 % more.)
+                last + dx
+            } else {
+                // Else, and on a contact's first persisting step: last step's point rides
+                // with A; the midway point of two bodies moves with about half of B's motion
+                // relative to A. At the force evaluation the velocities are the half-step
+                // ones that made this step's drift, so that motion is v_rel(x) dt.
+                let p = &self.w.particles;
+                let (i, j) = (self.i, self.j);
+                let (pa, ra) = (p.pos[i], Particle { w: self.w, i }.rot());
+                let xw = pa + ra * last;
+                let pb = p.pos[j] + self.shift;
+                let v_rel = p.vel[j] + p.omega[j].cross(&(xw - pb))
+                    - p.vel[i]
+                    - p.omega[i].cross(&(xw - pa));
+                last + ra.tr_mul(&(v_rel * (0.5 * self.w.dt())))
+            };
+            if x.iter().all(|v| v.is_finite()) {
+                start.x_body_a = x;
             }
         }
-        Some(ws)
+        Some(Warm { start, last })
     }
+
     #[inline(always)]
     fn separation(&mut self, key: &ContactKey) -> Option<(Vec3, Option<f64>)> {
         let w = self.w;

@@ -86,10 +86,10 @@ pub fn sq_contact<'py>(
         rot: rotation("quat_b", quat_b)?,
     };
     let warm = match warm_point {
-        Some(p) => Some(WarmStart {
-            x_body_a: vec3_arg("warm_point", p)?,
-            lambda: check_positive("warm_lambda", warm_lambda).map_err(to_py_err)?,
-        }),
+        Some(p) => Some(WarmStart::new(
+            vec3_arg("warm_point", p)?,
+            check_positive("warm_lambda", warm_lambda).map_err(to_py_err)?,
+        )),
         None => None,
     };
     let settings = MidwaySettings {
@@ -132,7 +132,7 @@ pub fn sq_contact<'py>(
     d.set_item("short_path", c.short_path)?;
     let x0: Vec3 = a.pos + a.rot * c.warm.x_body_a;
     d.set_item("midway", <[f64; 3]>::from(x0))?;
-    d.set_item("lambda", c.warm.lambda)?;
+    d.set_item("lambda", c.warm.lambda())?;
     d.set_item("seconds", seconds)?;
     Ok(Some(d))
 }

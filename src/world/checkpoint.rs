@@ -8,13 +8,12 @@
 //! or altered file fails the length or CRC check before anything is decoded; saving writes a
 //! temporary file next to the target and renames it, so a failed save leaves an old checkpoint.
 
+use super::format::{decoding_as, encoding_as, CHECKPOINT_VERSION, OLDEST_READABLE};
 use super::world::World;
 use crate::error::{DemError, DemResult};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"DEMSHCK\x01";
-/// Bump when the serialized state changes shape.
-pub const CHECKPOINT_VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 fn err(path: &Path, reason: impl Into<String>) -> DemError {
@@ -27,11 +26,30 @@ fn err(path: &Path, reason: impl Into<String>) -> DemError {
 impl World {
     /// The checkpoint as bytes (see the module docs for the layout).
     pub fn checkpoint_bytes(&self) -> DemResult<Vec<u8>> {
-        let payload =
-            postcard::to_stdvec(self).map_err(|e| err(Path::new("<memory>"), e.to_string()))?;
+        self.checkpoint_bytes_as(CHECKPOINT_VERSION)
+    }
+
+    /// The checkpoint in format `version` (`OLDEST_READABLE` up to the current one), for a
+    /// build that reads only an older format (an A/B of two builds on one saved bed). Version
+    /// 2 leaves out the SQ warm starts' last moves: loaded, the next step predicts their
+    /// starts as on a contact's first persisting step, so it is not bit-identical to a run
+    /// resumed from the current format.
+    pub fn checkpoint_bytes_as(&self, version: u32) -> DemResult<Vec<u8>> {
+        let mem = Path::new("<memory>");
+        if !(OLDEST_READABLE..=CHECKPOINT_VERSION).contains(&version) {
+            return Err(err(
+                mem,
+                format!(
+                    "format version {version}: this build writes \
+                     {OLDEST_READABLE} to {CHECKPOINT_VERSION}"
+                ),
+            ));
+        }
+        let payload = encoding_as(version, || postcard::to_stdvec(self))
+            .map_err(|e| err(mem, e.to_string()))?;
         let mut out = Vec::with_capacity(HEADER + payload.len());
         out.extend_from_slice(MAGIC);
-        out.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+        out.extend_from_slice(&version.to_le_bytes());
         out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
         out.extend_from_slice(&payload);
@@ -46,10 +64,13 @@ impl World {
         let u32_at =
             |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
         let version = u32_at(8);
-        if version != CHECKPOINT_VERSION {
+        if !(OLDEST_READABLE..=CHECKPOINT_VERSION).contains(&version) {
             return Err(err(
                 path,
-                format!("format version {version}, this build reads {CHECKPOINT_VERSION}"),
+                format!(
+                    "format version {version}, this build reads \
+                     {OLDEST_READABLE} to {CHECKPOINT_VERSION}"
+                ),
             ));
         }
         let len = u64::from(u32_at(12)) | (u64::from(u32_at(16)) << 32);
@@ -67,7 +88,8 @@ impl World {
         if crc32fast::hash(payload) != crc {
             return Err(err(path, "corrupt: checksum mismatch"));
         }
-        postcard::from_bytes(payload).map_err(|e| err(path, format!("undecodable: {e}")))
+        decoding_as(version, || postcard::from_bytes(payload))
+            .map_err(|e| err(path, format!("undecodable: {e}")))
     }
 
     /// Write the checkpoint to `path` (atomically: a temporary file, then a rename).

@@ -7,12 +7,13 @@
 //! - `settings.rs`: [`ContactSettings`] and [`StepStats`]; `effects.rs`: [`Effects`].
 //! - `contact_record.rs`, `contact_list.rs`: the live contacts.
 //! - `time_step.rs`: the time-step policy ([`TimeStepPolicy`]) and the record of its checks.
-//! - `checkpoint.rs`: checkpoint and restart.
+//! - `checkpoint.rs`: checkpoint and restart; `format.rs`: its format version.
 
 pub(crate) mod checkpoint;
 pub(crate) mod contact_list;
 pub(crate) mod contact_record;
 pub(crate) mod effects;
+pub(crate) mod format;
 pub(crate) mod particles;
 pub(crate) mod settings;
 pub(crate) mod time_step;
