@@ -21,23 +21,28 @@ pub(crate) fn decoding_version() -> u32 {
     DECODING.with(|d| d.get())
 }
 
-/// Runs `decode` with [`decoding_version`] answering `version`.
-pub(crate) fn decoding_as<T>(version: u32, decode: impl FnOnce() -> T) -> T {
-    let before = DECODING.with(|d| d.replace(version));
-    let out = decode();
-    DECODING.with(|d| d.set(before));
-    out
-}
-
 /// The format version being encoded on this thread (the current one outside a save).
 pub(crate) fn encoding_version() -> u32 {
     ENCODING.with(|d| d.get())
 }
 
+/// Runs `decode` with [`decoding_version`] answering `version`.
+pub(crate) fn decoding_as<T>(version: u32, decode: impl FnOnce() -> T) -> T {
+    with_version(&DECODING, version, decode)
+}
+
 /// Runs `encode` with [`encoding_version`] answering `version`.
 pub(crate) fn encoding_as<T>(version: u32, encode: impl FnOnce() -> T) -> T {
-    let before = ENCODING.with(|d| d.replace(version));
-    let out = encode();
-    ENCODING.with(|d| d.set(before));
+    with_version(&ENCODING, version, encode)
+}
+
+fn with_version<T>(
+    slot: &'static std::thread::LocalKey<std::cell::Cell<u32>>,
+    version: u32,
+    run: impl FnOnce() -> T,
+) -> T {
+    let before = slot.with(|d| d.replace(version));
+    let out = run();
+    slot.with(|d| d.set(before));
     out
 }
