@@ -109,7 +109,7 @@ pub fn contact_convex_convex<A: ConvexGauge + ?Sized, B: ConvexGauge + ?Sized>(
     // sphere-like guess on the line of centres is the fallback, and the first guess of a new pair.
     let mut warm_start = warm
         .map(|w| (pa + ra * w.x_body_a, w.lambda()))
-        .filter(|(x, lam)| x.iter().all(|v| v.is_finite()) && *lam > 0.0);
+        .filter(|(x, lam)| x.iter().all(|v| v.is_finite()) && lam.is_finite() && *lam > 0.0);
     let mut total_it = 0;
     if let (Some((x, lam)), ContactMethod::Tracked { tolerance }) = (warm_start, settings.method) {
         match solve_tracked(a, b, x, lam, tolerance) {
@@ -314,5 +314,43 @@ fn on_normal(
         overlap: ta + tb,
         radius_a,
         radius_b,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::Superquadric;
+
+    /// The merit's curvature across the normal, for two bodies touching at `x` (A's frame = the
+    /// world's): A = an SQ cube of half-edge 1 centred at the origin, B its mirror image
+    /// through the plane at the contact, λ = 1.
+    fn pinned_at_cube(n: f64, x: Vec3) -> bool {
+        let sq = Superquadric::cube(1.0, n).unwrap();
+        let e = sq.eval(&x);
+        let normal = e.grad.normalize();
+        // B mirrored through the tangent plane: the same Hessian across the normal.
+        pinned_across(&(e.hess * 2.0), &normal, 1.0)
+    }
+
+    /// Two balls are pinned whatever the normal's direction (the tangent basis turns with it);
+    /// two flat faces are not; a blocky cube's face centre is flat, its edge and corner are
+    /// curved.
+    #[test]
+    fn pinned_across_tells_curved_contacts_from_flat_faces() {
+        for n in [Vec3::x(), Vec3::y(), Vec3::z(), Vec3::new(1.0, -2.0, 0.5).normalize()] {
+            let h = (Mat3::identity() - n * n.transpose()) * 2.0;
+            assert!(pinned_across(&h, &n, 1.0), "balls, normal {n:?}");
+            assert!(!pinned_across(&Mat3::zeros(), &n, 1.0), "flat, normal {n:?}");
+        }
+        for n in [4.0, 10.0] {
+            assert!(!pinned_at_cube(n, Vec3::new(0.0, 0.0, 1.0)), "SQ(N{n}) face centre");
+            let edge = Vec3::new(1.0, 0.0, 1.0) * 2f64.powf(-1.0 / n);
+            let corner = Vec3::new(1.0, 1.0, 1.0) * 3f64.powf(-1.0 / n);
+            // An edge is curved across itself only: one curvature stays 0, so not pinned.
+            assert!(!pinned_at_cube(n, edge), "SQ(N{n}) edge");
+            assert!(pinned_at_cube(n, corner), "SQ(N{n}) corner");
+        }
+        assert!(pinned_at_cube(2.0, Vec3::new(0.0, 0.0, 1.0)), "a ball in SQ form");
     }
 }

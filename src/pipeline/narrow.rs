@@ -92,7 +92,8 @@ impl PairHistory for PassHistory<'_, '_, '_> {
             let x = if let Some(dx) = ws.last_step() {
                 // The last point moved on by its own last move (where it is pinned along the
                 // surfaces, see `contact_convex_convex`): its motion in A's frame to second
-                // order in dt. (λ so extrapolated saved 0.4 % more.)
+                // order in dt. λ starts at its last value (extrapolated, it saved 0.4 % more
+                // instructions, for 4 more bytes a warm start).
                 last + dx
             } else {
                 // Else, and on a contact's first persisting step: last step's point rides

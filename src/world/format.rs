@@ -36,13 +36,17 @@ pub(crate) fn encoding_as<T>(version: u32, encode: impl FnOnce() -> T) -> T {
     with_version(&ENCODING, version, encode)
 }
 
-fn with_version<T>(
-    slot: &'static std::thread::LocalKey<std::cell::Cell<u32>>,
-    version: u32,
-    run: impl FnOnce() -> T,
-) -> T {
-    let before = slot.with(|d| d.replace(version));
-    let out = run();
-    slot.with(|d| d.set(before));
-    out
+type Slot = std::thread::LocalKey<std::cell::Cell<u32>>;
+
+/// Sets `slot` to `version` for `run`, and back to what it was after, also when `run` panics.
+fn with_version<T>(slot: &'static Slot, version: u32, run: impl FnOnce() -> T) -> T {
+    struct Restore(&'static Slot, u32);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let before = self.1;
+            self.0.with(|d| d.set(before));
+        }
+    }
+    let _restore = Restore(slot, slot.with(|d| d.replace(version)));
+    run()
 }
