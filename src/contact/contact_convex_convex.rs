@@ -338,19 +338,33 @@ mod tests {
     /// curved.
     #[test]
     fn pinned_across_tells_curved_contacts_from_flat_faces() {
-        for n in [Vec3::x(), Vec3::y(), Vec3::z(), Vec3::new(1.0, -2.0, 0.5).normalize()] {
+        for n in [
+            Vec3::x(),
+            Vec3::y(),
+            Vec3::z(),
+            Vec3::new(1.0, -2.0, 0.5).normalize(),
+        ] {
             let h = (Mat3::identity() - n * n.transpose()) * 2.0;
             assert!(pinned_across(&h, &n, 1.0), "balls, normal {n:?}");
-            assert!(!pinned_across(&Mat3::zeros(), &n, 1.0), "flat, normal {n:?}");
+            assert!(
+                !pinned_across(&Mat3::zeros(), &n, 1.0),
+                "flat, normal {n:?}"
+            );
         }
         for n in [4.0, 10.0] {
-            assert!(!pinned_at_cube(n, Vec3::new(0.0, 0.0, 1.0)), "SQ(N{n}) face centre");
+            assert!(
+                !pinned_at_cube(n, Vec3::new(0.0, 0.0, 1.0)),
+                "SQ(N{n}) face centre"
+            );
             let edge = Vec3::new(1.0, 0.0, 1.0) * 2f64.powf(-1.0 / n);
             let corner = Vec3::new(1.0, 1.0, 1.0) * 3f64.powf(-1.0 / n);
             // An edge is curved across itself only: one curvature stays 0, so not pinned.
             assert!(!pinned_at_cube(n, edge), "SQ(N{n}) edge");
             assert!(pinned_at_cube(n, corner), "SQ(N{n}) corner");
         }
-        assert!(pinned_at_cube(2.0, Vec3::new(0.0, 0.0, 1.0)), "a ball in SQ form");
+        assert!(
+            pinned_at_cube(2.0, Vec3::new(0.0, 0.0, 1.0)),
+            "a ball in SQ form"
+        );
     }
 }
