@@ -316,22 +316,16 @@ struct Warm2 {
 
 impl<'de> serde::Deserialize<'de> for HistoryStore {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        /// The three lists, with warm starts of the current format or of format 2.
         #[derive(serde::Deserialize)]
         #[serde(rename = "HistoryStore")]
-        struct Lists {
+        struct Lists<W> {
             tangential: Vec<(ContactKey, Vec3)>,
             rolling: Vec<(ContactKey, Vec3)>,
-            warm: Vec<(ContactKey, WarmStart)>,
-        }
-        #[derive(serde::Deserialize)]
-        #[serde(rename = "HistoryStore")]
-        struct Lists2 {
-            tangential: Vec<(ContactKey, Vec3)>,
-            rolling: Vec<(ContactKey, Vec3)>,
-            warm: Vec<(ContactKey, Warm2)>,
+            warm: Vec<(ContactKey, W)>,
         }
         let l = if crate::world::format::decoding_version() == 2 {
-            let l = Lists2::deserialize(d)?;
+            let l = Lists::<Warm2>::deserialize(d)?;
             Lists {
                 tangential: l.tangential,
                 rolling: l.rolling,
@@ -340,7 +334,7 @@ impl<'de> serde::Deserialize<'de> for HistoryStore {
                     .collect(),
             }
         } else {
-            Lists::deserialize(d)?
+            Lists::<WarmStart>::deserialize(d)?
         };
         Ok(HistoryStore::from_runs(vec![HistoryRun {
             tangential: l.tangential,

@@ -8,7 +8,7 @@
 //! or altered file fails the length or CRC check before anything is decoded; saving writes a
 //! temporary file next to the target and renames it, so a failed save leaves an old checkpoint.
 
-use super::format::{decoding_as, encoding_as, CHECKPOINT_VERSION, OLDEST_READABLE};
+use super::format::{decoding_as, encoding_as, unsupported, CHECKPOINT_VERSION};
 use super::world::World;
 use crate::error::{DemError, DemResult};
 use std::path::Path;
@@ -36,14 +36,8 @@ impl World {
     /// resumed from the current format.
     pub fn checkpoint_bytes_as(&self, version: u32) -> DemResult<Vec<u8>> {
         let mem = Path::new("<memory>");
-        if !(OLDEST_READABLE..=CHECKPOINT_VERSION).contains(&version) {
-            return Err(err(
-                mem,
-                format!(
-                    "format version {version}: this build writes \
-                     {OLDEST_READABLE} to {CHECKPOINT_VERSION}"
-                ),
-            ));
+        if let Some(why) = unsupported(version, "writes") {
+            return Err(err(mem, why));
         }
         let payload = encoding_as(version, || postcard::to_stdvec(self))
             .map_err(|e| err(mem, e.to_string()))?;
@@ -64,14 +58,8 @@ impl World {
         let u32_at =
             |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
         let version = u32_at(8);
-        if !(OLDEST_READABLE..=CHECKPOINT_VERSION).contains(&version) {
-            return Err(err(
-                path,
-                format!(
-                    "format version {version}, this build reads \
-                     {OLDEST_READABLE} to {CHECKPOINT_VERSION}"
-                ),
-            ));
+        if let Some(why) = unsupported(version, "reads") {
+            return Err(err(path, why));
         }
         let len = u64::from(u32_at(12)) | (u64::from(u32_at(16)) << 32);
         let crc = u32_at(20);

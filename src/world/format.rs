@@ -9,6 +9,16 @@ pub const CHECKPOINT_VERSION: u32 = 3;
 /// the first-step way, so saved beds stay comparable across builds).
 pub const OLDEST_READABLE: u32 = 2;
 
+/// Why this build cannot read or write format `version` (`verb`: "reads" or "writes"), if it
+/// cannot.
+pub(crate) fn unsupported(version: u32, verb: &str) -> Option<String> {
+    (!(OLDEST_READABLE..=CHECKPOINT_VERSION).contains(&version)).then(|| {
+        format!(
+            "format version {version}: this build {verb} {OLDEST_READABLE} to {CHECKPOINT_VERSION}"
+        )
+    })
+}
+
 thread_local! {
     /// The version of the checkpoint this thread is decoding or encoding, for the one type
     /// whose layout depends on it (`HistoryStore`'s warm starts).
